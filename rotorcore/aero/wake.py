@@ -1,0 +1,198 @@
+"""Hover wake geometry in the rotating frame: Landgrebe prescribed wake and free-wake marker relaxation.
+
+Nondimensionalisation: lengths by R, time by 1/Omega (wake age psi_w in rad), velocities by Omega R.
+The wake is a lattice of markers trailed from each blade's trailing-edge stations:
+
+    markers[k, a, j] : blade k, wake age a * dpsi (a = 0 is the trailing edge), station j = 0..n_span
+
+Panel (k, a, j) spans ages a..a+1 and stations j..j+1.  Age panel a = 0 is the Kutta panel of strip
+(k, j); age panel a = r + 1 is wake row r of the shared contract (``rotorcore.aero.discrete.WakeLayout``:
+wake index = strip * n_rows + row, strip = k * n_span + j).  The wake is steady in the rotating frame, so
+its panels never move during a time march; only the strengths shift (THEORY.md §4.2).
+Corner order: the right-hand normal points to the upper-surface side (Kutta strength mu_upper - mu_lower).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class WakeGeometry:
+    """Wake markers (n_blades, n_rows + 2, n_span + 1, 3) in the rotating frame and the shedding step dpsi (rad)."""
+
+    markers: np.ndarray
+    dpsi: float
+
+    @property
+    def n_blades(self) -> int:
+        return self.markers.shape[0]
+
+    @property
+    def n_rows(self) -> int:
+        return self.markers.shape[1] - 2
+
+    @property
+    def n_span(self) -> int:
+        return self.markers.shape[2] - 1
+
+    @property
+    def n_strips(self) -> int:
+        return self.n_blades * self.n_span
+
+    def _panels(self, ages: slice) -> np.ndarray:
+        m = self.markers[:, ages]
+        a, b = m[:, :-1, :-1], m[:, 1:, :-1]
+        c, d = m[:, 1:, 1:], m[:, :-1, 1:]
+        quad = np.stack([a, b, c, d], axis=-2)              # (nb, n_age_panels, ns, 4, 3)
+        return np.swapaxes(quad, 1, 2)                        # (nb, ns, n_age_panels, 4, 3)
+
+    def kutta_corners(self) -> np.ndarray:
+        """(n_strips, 4, 3) corners of the Kutta panels (age 0..dpsi), strip = blade * n_span + j."""
+        return self._panels(slice(0, 2)).reshape(-1, 4, 3)
+
+    def wake_corners(self) -> np.ndarray:
+        """(n_strips * n_rows, 4, 3) corners of the free-wake rows in WakeLayout order (strip-major, then row)."""
+        return self._panels(slice(1, None)).reshape(-1, 4, 3)
+
+    def all_corners(self) -> np.ndarray:
+        """(n_strips * (n_rows + 1), 4, 3): Kutta panel followed by its rows, strip-major."""
+        return self._panels(slice(None)).reshape(-1, 4, 3)
+
+
+@dataclass(frozen=True)
+class LandgrebeConstants:
+    """Landgrebe (1972) generalised hover wake, as recalled in THEORY.md §4.3 (not checked against the report).
+
+    Tip vortex:  r/R = A + (1 - A) exp(-Lambda psi_w),  Lambda = lambda0 + lambda_ct C_T
+                 z/R = k1 psi_w (psi_w <= 2 pi / N_b),  k1 2 pi/N_b + k2 (psi_w - 2 pi/N_b) afterwards,
+                 k1 = -k1_ct (C_T / sigma + k1_tw theta_tw[deg]),  k2 = -(1 + k2_tw theta_tw[deg]) sqrt(C_T).
+    Inboard sheet (recall, unverified): z/R = psi_w sqrt(C_T / 2) [sheet_root + (sheet_tip - sheet_root) eta],
+                 eta = r/R of the trailing station; its contraction is the tip-vortex ratio applied to r.
+    """
+
+    contraction_limit: float = 0.78
+    lambda0: float = 0.145
+    lambda_ct: float = 27.0
+    k1_ct: float = 0.25
+    k1_tw: float = 0.001
+    k2_tw: float = 0.01
+    sheet_root: float = -2.7
+    sheet_tip: float = -2.2
+
+
+def landgrebe_descent(wake_age: np.ndarray, eta: np.ndarray, *, thrust_coefficient: float, solidity: float,
+                      n_blades: int, twist_deg: float = 0.0,
+                      constants: LandgrebeConstants = LandgrebeConstants()) -> tuple[np.ndarray, np.ndarray]:
+    """Tip-vortex and inboard-sheet positions of Landgrebe's wake.
+
+    wake_age : (n,) rad.  eta : scalar r/R of the trailing station.
+    Returns (contraction ratio r_w / r_0 (n,), descent z/R (n,), negative = down) for the tip vortex when
+    eta >= 1, for the inboard sheet otherwise.
+    """
+    cst = constants
+    age = np.asarray(wake_age, dtype=float)
+    ct = max(float(thrust_coefficient), 0.0)
+    lam = cst.lambda0 + cst.lambda_ct * ct
+    radius = cst.contraction_limit + (1.0 - cst.contraction_limit) * np.exp(-lam * age)
+    if eta >= 1.0 - 1e-12:
+        k1 = -cst.k1_ct * (ct / solidity + cst.k1_tw * twist_deg)
+        k2 = -(1.0 + cst.k2_tw * twist_deg) * np.sqrt(ct)
+        passage = 2.0 * np.pi / n_blades
+        z = np.where(age <= passage, k1 * age, k1 * passage + k2 * (age - passage))
+    else:
+        rate = np.sqrt(ct / 2.0) * (cst.sheet_root + (cst.sheet_tip - cst.sheet_root) * eta)
+        z = rate * age
+    return radius, z
+
+
+def landgrebe_hover_wake(te_points: np.ndarray, *, thrust_coefficient: float, solidity: float, dpsi: float,
+                         n_revolutions: float = 2.0, twist_deg: float = 0.0,
+                         constants: LandgrebeConstants = LandgrebeConstants()) -> WakeGeometry:
+    """Prescribed hover wake trailed from the trailing-edge stations te_points (n_blades, n_span + 1, 3).
+
+    The blades turn towards +y (about +z), so in the rotating frame a marker of age psi_w sits at the azimuth of
+    its trailing-edge point minus psi_w.  The outermost station carries the tip vortex law, the others the
+    inboard sheet law; contraction is applied to each station's radius.  n_rows = round(2 pi n_rev / dpsi).
+    """
+    te = np.asarray(te_points, dtype=float)
+    n_blades = te.shape[0]
+    n_rows = int(round(2.0 * np.pi * n_revolutions / dpsi))
+    ages = dpsi * np.arange(n_rows + 2)
+    radius0 = np.hypot(te[..., 0], te[..., 1])
+    azimuth0 = np.arctan2(te[..., 1], te[..., 0])
+    tip_radius = radius0.max()
+    markers = np.empty((n_blades, ages.size, te.shape[1], 3))
+    for j in range(te.shape[1]):
+        eta = radius0[0, j] / tip_radius
+        ratio, z = landgrebe_descent(ages, 1.0 if j == te.shape[1] - 1 else eta,
+                                     thrust_coefficient=thrust_coefficient, solidity=solidity,
+                                     n_blades=n_blades, twist_deg=twist_deg, constants=constants)
+        for k in range(n_blades):
+            phi = azimuth0[k, j] - ages
+            rad = radius0[k, j] * ratio
+            markers[k, :, j, 0] = rad * np.cos(phi)
+            markers[k, :, j, 1] = rad * np.sin(phi)
+            markers[k, :, j, 2] = te[k, j, 2] + z
+    return WakeGeometry(markers=markers, dpsi=float(dpsi))
+
+
+def _rotate_z(vectors: np.ndarray, angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    out = vectors.copy()
+    out[..., 0] = c * vectors[..., 0] - s * vectors[..., 1]
+    out[..., 1] = s * vectors[..., 0] + c * vectors[..., 1]
+    return out
+
+
+def convect_markers(wake: WakeGeometry, marker_velocity: np.ndarray, *, relaxation: float = 0.5,
+                    free_ages: int | None = None) -> WakeGeometry:
+    """One relaxation sweep of the steady rotating-frame wake: dP/dpsi_w = V_ind(P) - z x P.
+
+    marker_velocity : (n_blades, n_rows + 2, n_span + 1, 3) induced (inertial-frame) velocity at the current
+    markers, per Omega R, in rotating-frame components.  Each trailed line is re-integrated from its
+    trailing-edge point along the wake age with a trapezoidal induced displacement and the exact frame rotation
+    -z x P, then blended with the old line: P <- P_old + relaxation (P_new - P_old).
+    Markers older than ``free_ages`` keep the velocity of the last free age (a rigid far-wake continuation,
+    avoiding the roll-up of the truncated wake end).  Returns the new WakeGeometry.
+    """
+    m_old = wake.markers
+    vel = np.array(marker_velocity, dtype=float)
+    n_age = m_old.shape[1]
+    if free_ages is not None and free_ages < n_age:
+        for a in range(free_ages, n_age):
+            vel[:, a] = _rotate_z(vel[:, free_ages - 1], -(a - free_ages + 1) * wake.dpsi)
+    h = wake.dpsi
+    new = np.empty_like(m_old)
+    new[:, 0] = m_old[:, 0]
+    for a in range(n_age - 1):
+        step = 0.5 * h * (vel[:, a] + _rotate_z(vel[:, a + 1], h))
+        new[:, a + 1] = _rotate_z(new[:, a] + step, -h)
+    return WakeGeometry(markers=m_old + relaxation * (new - m_old), dpsi=wake.dpsi)
+
+
+def follow_trailing_edge(wake: WakeGeometry, te_points: np.ndarray, *, blend_age: float = np.deg2rad(30.0)) -> WakeGeometry:
+    """Near wake that follows a moved trailing edge (THEORY §7 item 9): markers shift by the trailing-edge
+    displacement, blended linearly from 1 at age 0 to 0 at ``blend_age`` (rad); the far wake is unchanged.
+
+    te_points : (n_blades, n_span + 1, 3) new trailing-edge points.
+    """
+    shift = np.asarray(te_points, dtype=float) - wake.markers[:, 0]
+    ages = wake.dpsi * np.arange(wake.markers.shape[1])
+    weight = np.clip(1.0 - ages / blend_age, 0.0, 1.0)
+    return WakeGeometry(markers=wake.markers + weight[None, :, None, None] * shift[:, None], dpsi=wake.dpsi)
+
+
+def flat_wake(te_points: np.ndarray, *, direction: np.ndarray, row_length: float, n_rows: int) -> WakeGeometry:
+    """Planar wake for a translating wing: markers at te + a * row_length * direction, a = 0..n_rows+1.
+
+    te_points : (n_blades, n_span + 1, 3); direction : (3,) unit vector (downstream); row_length = U dt.
+    ``dpsi`` of the result is the row length (time step with U = 1).
+    """
+    te = np.asarray(te_points, dtype=float)
+    d = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
+    ages = row_length * np.arange(n_rows + 2)
+    markers = te[:, None, :, :] + ages[None, :, None, None] * d
+    return WakeGeometry(markers=markers, dpsi=float(row_length))
