@@ -1,0 +1,260 @@
+"""Morino source-doublet panel system of lifting bodies with a rotating-frame-steady wake (paper Eqs. 1-10).
+
+Nondimensionalisation: lengths by R, velocities by Omega R, time psi = Omega t (for a test wing: chord-based
+units with U = 1).  Formulation (THEORY.md §4.1-4.2): internal Dirichlet condition, mu = Phi on the body,
+sigma = n . V_b with V_b the kinematic velocity of the surface, collocation at the panel centroids,
+
+    sum_j C_ij mu_j + sum_K C^K_iK mu_K + sum_W C^W_iW mu_W = - sum_j S_ij sigma_j        (Eq. 1, body rows)
+    mu_K,s - mu_upperTE,s + mu_lowerTE,s = 0                                               (Kutta rows)
+
+All blades are stacked (no symmetry reduction), so identical and differential blade motions are both
+representable; A11 is (n_body + n_strips) square with n_strips = n_blades * n_span.  The wake geometry is
+frozen in the rotating frame; only the strengths shift (``discrete.WakeLayout``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+import scipy.linalg as sla
+
+from . import kernels
+from .discrete import DiscretePanelSystem, WakeLayout
+from .geometry import LiftingSurface
+from .wake import WakeGeometry
+
+
+def _kernel_orientation() -> bool:
+    """True if kernels.panel_set returns the right-hand normal (c2 - c0) x (c3 - c1) of the corner order."""
+    square = np.array([[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]]])
+    return bool(kernels.panel_set(square).normals[0, 2] > 0.0)
+
+
+_RIGHT_HANDED = None
+
+
+def oriented(corners: np.ndarray) -> np.ndarray:
+    """Corners (N, 4, 3) reordered, if needed, so that kernels.panel_set's normal is the right-hand normal."""
+    global _RIGHT_HANDED
+    if _RIGHT_HANDED is None:
+        _RIGHT_HANDED = _kernel_orientation()
+    return corners if _RIGHT_HANDED else corners[:, ::-1]
+
+
+@dataclass(frozen=True)
+class PanelModel:
+    """A lifting surface, its frozen wake and the assembled discrete system.
+
+    panels : kernels.PanelSet of the body (N_body panels, outward normals)
+    system : DiscretePanelSystem (A11 with Kutta rows, A12, source influence, WakeLayout)
+    kutta_sum : (n_body + n_strips, n_strips) A12 summed over the rows of each strip (steady wake columns)
+    """
+
+    surface: LiftingSurface
+    wake: WakeGeometry
+    panels: object
+    system: DiscretePanelSystem
+    kutta_sum: np.ndarray
+
+
+def assemble_panel_system(surface: LiftingSurface, wake: WakeGeometry, *,
+                          last_row_factor: float = 1.0 - 1e-4, far_field_factor: float = 5.0) -> PanelModel:
+    """Influence matrices of paper Eq. (1): A11 = [[C, C^K], [-D, I]], A12 = [[C^W], [0]], S.
+
+    Kutta panel of strip s = blade * n_span + j is the wake age panel 0..dpsi behind the trailing edge; its strength
+    is mu_upperTE - mu_lowerTE of that strip.  Returns a PanelModel; sizes n_body = surface.n_panels,
+    n_strips = surface.n_blades * surface.n_span, n_wake = n_strips * wake.n_rows.
+    """
+    if wake.n_blades != surface.n_blades or wake.n_span != surface.n_span:
+        raise ValueError("wake and surface disagree on blades or strips")
+    panels = kernels.panel_set(oriented(surface.corners))
+    n_body = surface.n_panels
+    points = panels.centroids
+    S, C = kernels.source_doublet_influence(panels, points, self_panel=np.arange(n_body),
+                                            far_field_factor=far_field_factor)
+    kutta = kernels.panel_set(oriented(wake.kutta_corners()))
+    rows = kernels.panel_set(oriented(wake.wake_corners()))
+    CK = kernels.doublet_potential(kutta, points)
+    CW = kernels.doublet_potential(rows, points)
+    n_strips = surface.n_blades * surface.n_span
+    A11 = np.zeros((n_body + n_strips, n_body + n_strips))
+    A11[:n_body, :n_body] = C
+    A11[:n_body, n_body:] = CK
+    s = np.arange(n_strips)
+    A11[n_body + s, surface.upper_te.ravel()] = -1.0
+    A11[n_body + s, surface.lower_te.ravel()] = 1.0
+    A11[n_body + s, n_body + s] = 1.0
+    A12 = np.zeros((n_body + n_strips, n_strips * wake.n_rows))
+    A12[:n_body] = CW
+    layout = WakeLayout(n_strips=n_strips, n_rows=wake.n_rows, last_row_factor=last_row_factor)
+    system = DiscretePanelSystem(A11=A11, A12=A12, source_influence=S, layout=layout)
+    kutta_sum = A12.reshape(n_body + n_strips, n_strips, wake.n_rows).sum(axis=2)
+    return PanelModel(surface=surface, wake=wake, panels=panels, system=system, kutta_sum=kutta_sum)
+
+
+def rotor_surface_velocity(points: np.ndarray, elastic_velocity: np.ndarray | None = None) -> np.ndarray:
+    """Kinematic velocity V_b = z x r (+ dr/dpsi elastic) of points (M, 3), per Omega R, rotating-frame components."""
+    v = np.stack([-points[:, 1], points[:, 0], np.zeros(points.shape[0])], axis=-1)
+    return v if elastic_velocity is None else v + elastic_velocity
+
+
+def source_strength(panels, surface_velocity: np.ndarray) -> np.ndarray:
+    """sigma = n . V_b (n_body,), the Neumann condition of the moving body in air at rest."""
+    return np.einsum("ij,ij->i", panels.normals, surface_velocity)
+
+
+@dataclass(frozen=True)
+class PanelSolution:
+    """Doublet strengths at one time level: body (n_body,), Kutta (n_strips,), wake rows (n_wake,)."""
+
+    mu_body: np.ndarray
+    mu_kutta: np.ndarray
+    mu_wake: np.ndarray
+
+
+def solve_steady(model: PanelModel, sigma: np.ndarray) -> PanelSolution:
+    """Steady hover (or steady flight) solution: every wake row of strip s carries mu_K,s (THEORY §4.5 step 1).
+
+    Solves (A11 + A12 E) Phi_b = w_b with E (n_wake, n_body + n_strips) copying mu_K into all rows of its strip.
+    """
+    sys_ = model.system
+    n_body = sys_.n_body
+    A = sys_.A11.copy()
+    A[:, n_body:] += model.kutta_sum
+    phi_b = np.linalg.solve(A, sys_.body_rhs(sigma))
+    mu_k = phi_b[n_body:]
+    return PanelSolution(mu_body=phi_b[:n_body], mu_kutta=mu_k, mu_wake=np.repeat(mu_k, sys_.layout.n_rows))
+
+
+@dataclass(frozen=True)
+class MarchHistory:
+    """Time march of paper Eq. (1): mu_body (n_steps, n_body), mu_kutta (n_steps, n_strips), final wake (n_wake,)."""
+
+    mu_body: np.ndarray
+    mu_kutta: np.ndarray
+    mu_wake: np.ndarray
+
+
+def march(model: PanelModel, sigma: Callable[[int], np.ndarray] | np.ndarray, n_steps: int,
+          wake_initial: np.ndarray | None = None) -> MarchHistory:
+    """March A11 Phi_b^n = w_b^n - A12 Phi_w^n, Phi_w^{n+1} = S_h Phi_w^n + P Phi_b^n for n = 0..n_steps-1.
+
+    sigma : callable step -> (n_body,) source strengths, or a fixed (n_body,) array (impulsive start when the
+    wake starts at zero).  wake_initial : (n_wake,) strengths at step 0 (default zero).
+    """
+    sys_ = model.system
+    lu = sla.lu_factor(sys_.A11)
+    shift = sys_.layout.shift_matrix()
+    inject = sys_.layout.kutta_injection_matrix(sys_.n_body)
+    phi_w = np.zeros(sys_.layout.n_wake) if wake_initial is None else np.array(wake_initial, dtype=float)
+    mu_b = np.empty((n_steps, sys_.n_body))
+    mu_k = np.empty((n_steps, sys_.n_kutta))
+    for n in range(n_steps):
+        sig = sigma(n) if callable(sigma) else sigma
+        phi_b = sla.lu_solve(lu, sys_.body_rhs(sig) - sys_.A12 @ phi_w)
+        mu_b[n], mu_k[n] = phi_b[:sys_.n_body], phi_b[sys_.n_body:]
+        phi_w = shift @ phi_w + inject @ phi_b
+    return MarchHistory(mu_body=mu_b, mu_kutta=mu_k, mu_wake=phi_w)
+
+
+def induced_velocity_field(model: PanelModel, solution: PanelSolution, sigma: np.ndarray, points: np.ndarray, *,
+                           core_radius: float) -> np.ndarray:
+    """Perturbation velocity grad(Phi) (M, 3) at field points, per Omega R.
+
+    Body and wake doublets act as vortex rings (Gamma = mu, core cut-off ``core_radius``); body sources as point
+    sources sigma A (P - c) / (4 pi |P - c|^3) with the same core (adequate away from the surface).
+    """
+    rings = np.concatenate([oriented(model.surface.corners), oriented(model.wake.kutta_corners()),
+                            oriented(model.wake.wake_corners())], axis=0)
+    strengths = np.concatenate([solution.mu_body, solution.mu_kutta, solution.mu_wake])
+    vel = kernels.induced_velocity(rings, strengths, points, core_radius=core_radius)
+    areas, cent = model.panels.areas, model.panels.centroids
+    for start in range(0, points.shape[0], 512):
+        d = points[start:start + 512, None, :] - cent[None, :, :]
+        r2 = np.einsum("mnk,mnk->mn", d, d) + core_radius**2
+        vel[start:start + 512] += np.einsum("mn,mnk->mk", sigma * areas / (4.0 * np.pi * r2**1.5), d)
+    return vel
+
+
+@dataclass(frozen=True)
+class HoverSolution:
+    """Steady hover panel solution with its wake iteration history.
+
+    pressure : (n_body,) p_bar = (p - p_inf) / (rho (Omega R)^2), incompressible, zero on caps
+    thrust_history : C_T after each wake iteration (the last entry belongs to ``model``)
+    """
+
+    model: PanelModel
+    solution: PanelSolution
+    sigma: np.ndarray
+    surface_velocity: np.ndarray
+    pressure: np.ndarray
+    thrust_coefficient: float
+    torque_coefficient: float
+    thrust_history: tuple
+
+
+def _steady_hover_on(surface: LiftingSurface, wake: WakeGeometry, last_row_factor: float):
+    from .loads import rotor_coefficients, surface_pressure
+    model = assemble_panel_system(surface, wake, last_row_factor=last_row_factor)
+    vb = rotor_surface_velocity(model.panels.centroids)
+    sigma = source_strength(model.panels, vb)
+    sol = solve_steady(model, sigma)
+    p = surface_pressure(surface, model.panels.centroids, model.panels.normals, sol.mu_body, vb)
+    ct, cq = rotor_coefficients(model.panels.centroids, model.panels.areas, model.panels.normals, p)
+    return model, sol, sigma, vb, p, ct, cq
+
+
+def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = np.deg2rad(5.0),
+                          n_revolutions: float = 2.0, thrust_guess: float = 0.004, tolerance: float = 5e-3,
+                          max_iterations: int = 20, relaxation: float = 0.7,
+                          last_row_factor: float = 1.0 - 1e-4, wake_constants=None) -> HoverSolution:
+    """Steady hover with the Landgrebe prescribed wake, iterated on C_T (fixed point, under-relaxed).
+
+    Stops when |C_T^(k) - C_T^(k-1)| < tolerance |C_T^(k)|.  Angles in rad, C_T = T / (rho pi R^2 (Omega R)^2).
+    """
+    from .wake import LandgrebeConstants, landgrebe_hover_wake
+    cst = LandgrebeConstants() if wake_constants is None else wake_constants
+    ct_wake = thrust_guess
+    history = []
+    for _ in range(max_iterations):
+        wake = landgrebe_hover_wake(surface.te_points, thrust_coefficient=ct_wake, solidity=solidity, dpsi=dpsi,
+                                    n_revolutions=n_revolutions, constants=cst)
+        model, sol, sigma, vb, p, ct, cq = _steady_hover_on(surface, wake, last_row_factor)
+        history.append(ct)
+        if abs(ct - ct_wake) < tolerance * abs(ct):
+            break
+        ct_wake = ct_wake + relaxation * (ct - ct_wake)
+    return HoverSolution(model, sol, sigma, vb, p, ct, cq, tuple(history))
+
+
+def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = np.deg2rad(5.0),
+                    n_revolutions: float = 2.0, core_radius: float | None = None, relaxation: float = 0.5,
+                    tolerance: float = 5e-3, max_iterations: int = 12, free_fraction: float = 0.75,
+                    initial: HoverSolution | None = None, last_row_factor: float = 1.0 - 1e-4) -> HoverSolution:
+    """Steady hover with a free wake relaxed in the rotating frame (THEORY §4.3), started from Landgrebe.
+
+    Each iteration: solve the steady panel system on the current wake, evaluate the induced velocity at all
+    markers, re-integrate the trailed lines (``wake.convect_markers``) with under-relaxation.  core_radius
+    defaults to 0.05 chord; markers older than free_fraction of the wake keep the last free velocity.
+    Stops when the C_T change between iterations is below ``tolerance`` relative (or at max_iterations).
+    """
+    from .wake import convect_markers
+    start = initial if initial is not None else hover_prescribed_wake(
+        surface, solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions, last_row_factor=last_row_factor)
+    core = 0.05 * surface.chord if core_radius is None else core_radius
+    wake = start.model.wake
+    model, sol, sigma, vb = start.model, start.solution, start.sigma, start.surface_velocity
+    history = [start.thrust_coefficient]
+    free_ages = max(2, int(round(free_fraction * (wake.n_rows + 2))))
+    for _ in range(max_iterations):
+        pts = wake.markers.reshape(-1, 3)
+        vel = induced_velocity_field(model, sol, sigma, pts, core_radius=core).reshape(wake.markers.shape)
+        wake = convect_markers(wake, vel, relaxation=relaxation, free_ages=free_ages)
+        model, sol, sigma, vb, p, ct, cq = _steady_hover_on(surface, wake, last_row_factor)
+        history.append(ct)
+        if abs(history[-1] - history[-2]) < tolerance * abs(ct):
+            break
+    return HoverSolution(model, sol, sigma, vb, p, ct, cq, tuple(history))

@@ -1,0 +1,114 @@
+"""Blade and wing panelling: closure, volume, orientation, pitch/precone/azimuth, deflection, wake lattice."""
+
+import numpy as np
+import pytest
+
+from rotorcore.aero import kernels
+from rotorcore.aero.bem import oriented
+from rotorcore.aero.geometry import naca00_half_thickness, rectangular_wing, rotor_blades
+from rotorcore.aero.wake import flat_wake, landgrebe_hover_wake
+
+# integral_0^1 of the closed-trailing-edge NACA 00xx half thickness / (5 t): analytic term by term
+NACA_AREA_FACTOR = 0.2969 * 2 / 3 - 0.1260 / 2 - 0.3516 / 3 + 0.2843 / 4 - 0.1036 / 5
+
+
+def _area_vectors(corners):
+    return 0.5 * np.cross(corners[:, 2] - corners[:, 0], corners[:, 3] - corners[:, 1])
+
+
+def test_half_thickness_closed_trailing_edge_and_maximum():
+    xi = np.linspace(0.0, 1.0, 20001)
+    t = naca00_half_thickness(xi, 0.12)
+    assert t[0] == 0.0 and abs(t[-1]) < 1e-12
+    assert 2 * t.max() == pytest.approx(0.12, rel=2e-3)      # NACA 0012: 12% thick near 30% chord
+    assert xi[np.argmax(t)] == pytest.approx(0.30, abs=0.01)
+
+
+def test_blade_surface_is_closed_and_outward_with_the_section_volume():
+    chord, cut = np.pi / 40, 0.1
+    s = rotor_blades(chord=chord, root_cutout=cut, collective=np.deg2rad(6.0), n_chord=40, n_span=8)
+    per = s.panels_per_blade
+    for k in range(s.n_blades):
+        c = s.corners[k * per:(k + 1) * per]
+        av = _area_vectors(c)
+        assert np.abs(av.sum(axis=0)).max() < 1e-12                           # closed surface
+        volume = np.sum(c.mean(axis=1) * av) / 3.0                             # divergence theorem, > 0: outward
+        exact = 2 * 5 * 0.12 * NACA_AREA_FACTOR * chord**2 * (1.0 - cut)
+        assert volume == pytest.approx(exact, rel=5e-3)
+
+
+def test_kernel_orientation_gives_interior_doublet_sum_minus_one():
+    """The §4.1 sign test through oriented(): sum_j C_ij = -1 inside the blade, 0 outside."""
+    s = rotor_blades(n_blades=1, chord=0.2, root_cutout=0.2, n_chord=16, n_span=6)
+    panels = kernels.panel_set(oriented(s.corners))
+    inside = np.array([[0.6, 0.0, 0.0], [0.9, -0.05, 0.002]])
+    outside = np.array([[0.6, 0.0, 0.1], [1.2, 0.0, 0.0]])
+    c_in = kernels.doublet_potential(panels, inside, far_field_factor=np.inf).sum(axis=1)
+    c_out = kernels.doublet_potential(panels, outside, far_field_factor=np.inf).sum(axis=1)
+    np.testing.assert_allclose(c_in, -1.0, atol=1e-9)
+    np.testing.assert_allclose(c_out, 0.0, atol=1e-9)
+    # the normals of kernels and the right-hand normal of the geometry agree
+    np.testing.assert_allclose(np.einsum("ij,ij->i", panels.normals, _area_vectors(s.corners)), panels.areas,
+                               rtol=1e-6)
+
+
+def test_pitch_is_nose_up_about_the_quarter_chord_and_blades_are_rotated():
+    theta, chord = np.deg2rad(10.0), 0.1
+    s = rotor_blades(n_blades=3, chord=chord, collective=theta, n_chord=12, n_span=4)
+    te = s.te_points[0]
+    np.testing.assert_allclose(te[:, 1], -0.75 * chord * np.cos(theta), atol=1e-14)
+    np.testing.assert_allclose(te[:, 2], -0.75 * chord * np.sin(theta), atol=1e-14)   # nose up: TE down
+    np.testing.assert_allclose(s.section_normal[0, 0], [0.0, -np.sin(theta), np.cos(theta)], atol=1e-14)
+    rot = np.array([[np.cos(2 * np.pi / 3), -np.sin(2 * np.pi / 3), 0], [np.sin(2 * np.pi / 3), np.cos(2 * np.pi / 3), 0], [0, 0, 1]])
+    per = s.panels_per_blade
+    np.testing.assert_allclose(s.corners[per:2 * per], s.corners[:per] @ rot.T, atol=1e-14)
+    # trailing-edge bookkeeping: upper/lower TE panels of a strip touch the TE line
+    for idx in (s.upper_te[1, 2], s.lower_te[1, 2]):
+        assert s.strip[idx] == 2 and s.blade[idx] == 1 and s.chord_fraction[idx] > 0.95
+    assert s.is_upper[s.upper_te[1, 2]] and not s.is_upper[s.lower_te[1, 2]]
+
+
+def test_precone_and_deflection_move_the_sections():
+    beta = np.deg2rad(2.0)
+    s0 = rotor_blades(n_blades=1, precone=beta, n_chord=8, n_span=4)
+    tip_qc = s0.quarter_chord[0, -1]
+    assert tip_qc[2] / tip_qc[0] == pytest.approx(np.tan(beta), rel=1e-12)
+    x = rotor_blades(n_blades=1, n_chord=8, n_span=4).stations
+    w = 0.02 * x**2
+    phi = -0.01 * x
+    s = rotor_blades(n_blades=1, n_chord=8, n_span=4, flap=lambda r: 0.02 * r**2, twist=phi, lead=-0.003)
+    np.testing.assert_allclose(s.te_points[0, :, 2], w - 0.75 * s.chord * np.sin(phi), atol=1e-14)
+    np.testing.assert_allclose(s.te_points[0, :, 1], -0.003 - 0.75 * s.chord * np.cos(phi), atol=1e-14)
+    with pytest.raises(ValueError):
+        rotor_blades(n_blades=1, n_chord=8, n_span=4, flap=np.zeros(3))
+
+
+def test_wing_planform_area_and_wake_lattice_order():
+    s = rectangular_wing(aspect_ratio=6.0, chord=1.0, n_chord=10, n_span=6)
+    assert s.stations[0] == pytest.approx(-3.0) and s.stations[-1] == pytest.approx(3.0)
+    w = flat_wake(s.te_points, direction=np.array([0.0, -1.0, 0.0]), row_length=0.5, n_rows=4)
+    assert w.kutta_corners().shape == (6, 4, 3) and w.wake_corners().shape == (24, 4, 3)
+    # wake normals point to the upper side, row r of strip j is behind row r-1
+    wc = w.wake_corners()
+    assert np.all(_area_vectors(wc)[:, 2] > 0)
+    cy = wc.mean(axis=1)[:, 1].reshape(6, 4)
+    assert np.all(np.diff(cy, axis=1) < 0)
+
+
+def test_landgrebe_wake_contracts_descends_and_trails_behind():
+    s = rotor_blades(collective=np.deg2rad(8.0), n_chord=8, n_span=5)
+    ct, sig, dpsi = 0.005, 0.05, np.deg2rad(10.0)
+    w = landgrebe_hover_wake(s.te_points, thrust_coefficient=ct, solidity=sig, dpsi=dpsi, n_revolutions=2)
+    assert w.n_rows == 72
+    tip = w.markers[0, :, -1]
+    radius = np.hypot(tip[:, 0], tip[:, 1])
+    ages = dpsi * np.arange(tip.shape[0])
+    lam = 0.145 + 27 * ct
+    np.testing.assert_allclose(radius / radius[0], 0.78 + 0.22 * np.exp(-lam * ages), rtol=1e-12)
+    # first blade passage: slope k1 = -0.25 C_T / sigma; afterwards -sqrt(C_T)
+    dz = np.diff(tip[:, 2]) / dpsi
+    assert dz[5] == pytest.approx(-0.25 * ct / sig, rel=1e-9)
+    assert dz[-1] == pytest.approx(-np.sqrt(ct), rel=1e-9)
+    # marker of age psi sits at azimuth -psi (blade turns towards +y)
+    az = np.unwrap(np.arctan2(tip[:, 1], tip[:, 0]))
+    np.testing.assert_allclose(np.diff(az), -dpsi, atol=1e-12)
