@@ -1,0 +1,112 @@
+"""Command line: ``python -m pipeline +study=NAME [overrides...]``.
+
+The config is composed and validated *before* Hydra starts the job (and creates its run folder), so a
+malformed override -- unknown key, wrong type, out-of-range value, empty sweep list, unknown study, a model
+that is not available yet -- exits with status 2 and a one-line message naming the problem, and writes
+nothing. Then ``hydra.main`` runs the study (logging to ``outputs/hydra/...``).
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from omegaconf import DictConfig, OmegaConf
+
+from .config import Config, register_schema, validate
+
+CONFIG_DIR = (Path(__file__).resolve().parent.parent / "conf").as_posix()
+EXIT_BAD_CONFIG = 2
+EXIT_FAILED = 1
+
+log = logging.getLogger("pipeline")
+
+
+def compose_config(overrides: Sequence[str] = ()) -> Config:
+    """Compose ``conf/config.yaml`` with ``overrides`` (Hydra syntax), validate, return a ``Config``."""
+    from hydra import compose, initialize_config_dir
+
+    register_schema()
+    with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3", job_name="pipeline"):
+        cfg = compose(config_name="config", overrides=list(overrides))
+    return validate(cfg)
+
+
+def one_line(exc: BaseException) -> str:
+    """A one-line description of a config/composition error, naming the key where one is known."""
+    from hydra.errors import MissingConfigException
+
+    chain: list[BaseException] = []
+    while exc is not None and exc not in chain:
+        chain.append(exc)
+        exc = exc.__cause__ if exc.__cause__ is not None else (
+            None if exc.__suppress_context__ else exc.__context__)
+    missing = next((e for e in chain if isinstance(e, MissingConfigException)), None)
+    if missing is not None:
+        text = str(missing).strip().splitlines()[0]
+        options = getattr(missing, "options", None) or []
+        return f"{text} (available: {', '.join(sorted(options))})" if options else text
+
+    def first_line(e: BaseException) -> str:
+        lines = str(e).strip().splitlines()
+        return lines[0].strip() if lines and "$VALUE" not in lines[0] else ""
+
+    keyed = next((e for e in chain if getattr(e, "full_key", None) and first_line(e)), None)
+    described = [e for e in chain if first_line(e)]
+    main_exc = keyed or (described[-1] if described else chain[0])
+    text = first_line(main_exc) or type(main_exc).__name__
+    full_key = getattr(main_exc, "full_key", None)
+    if full_key and not text.startswith(f"{full_key}:"):
+        text = f"{full_key}: {text}"
+    if described and described[0] is not main_exc:
+        text = f"{text} [{first_line(described[0])}]"
+    return " ".join(text.split())
+
+
+def _precheck(argv: Sequence[str]) -> int:
+    job_overrides = [a for a in argv if not a.startswith("-") and not a.lstrip("+~").startswith("hydra.")]
+    try:
+        cfg = compose_config(job_overrides)
+        from .plan import build_plan
+        from .stages import default_registry
+
+        build_plan(cfg, default_registry())
+    except Exception as exc:  # every composition/validation failure becomes one line and status 2
+        print(f"error: {one_line(exc)}", file=sys.stderr)
+        return EXIT_BAD_CONFIG
+    return 0
+
+
+def _job(cfg: DictConfig) -> None:
+    from .run import run_study
+
+    config = validate(cfg)
+    try:
+        manifest = run_study(config)
+    except Exception as exc:
+        if os.environ.get("PIPELINE_DEBUG"):
+            raise
+        log.exception("study %s failed", config.study_name)
+        print(f"error: study {config.study_name} failed: {one_line(exc)} (PIPELINE_DEBUG=1 for the "
+              "traceback)", file=sys.stderr)
+        raise SystemExit(EXIT_FAILED) from None
+    print(f"study {config.study_name}: {manifest['n_computed']} computed, {manifest['n_cached']} cached; "
+          f"tables and figures in {Path(config.paths.root) / 'studies' / config.study_name}")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    flags = [a for a in argv if a.startswith("-")]
+    if not flags:  # --help, --cfg job, ... go straight to Hydra
+        code = _precheck(argv)
+        if code:
+            return code
+    import hydra
+
+    register_schema()
+    sys.argv = [sys.argv[0], *argv]
+    hydra.main(version_base="1.3", config_path=CONFIG_DIR, config_name="config")(_job)()
+    return 0

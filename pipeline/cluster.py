@@ -1,0 +1,137 @@
+"""Executors for the sweep, built from the ``cluster`` config group.
+
+- ``sync``: in-process, tasks run one after the other at submission (tests, debugging, pdb).
+- ``local``: dask ``LocalCluster`` with ``n_workers`` worker processes x ``threads_per_worker`` threads and
+  the BLAS/OpenMP thread pools capped at ``blas_threads`` in every worker, so 2 workers use 2 cores.
+- ``address``: a ``distributed.Client`` connected to an existing scheduler (``cluster.address``), the way
+  to use any real cluster whose workers see the same ``outputs/`` folder.
+- ``slurm``: ``dask_jobqueue.SLURMCluster(**cluster.jobqueue)`` scaled to ``n_workers`` jobs.
+
+All of them expose ``submit(fn, *args, deps=[...]) -> future`` and ``as_completed(futures)``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+from collections.abc import Iterable, Iterator
+from typing import Any
+
+from .config import ClusterConfig, ClusterKind
+
+BLAS_ENV_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "VECLIB_MAXIMUM_THREADS",
+                 "NUMEXPR_NUM_THREADS")
+
+
+class _DoneFuture:
+    """Result holder of the sync executor (the task already ran when it was submitted)."""
+
+    def __init__(self, fn, args):
+        self._result = self._error = None
+        try:
+            self._result = fn(*args)
+        except Exception as exc:  # re-raised by result(), as a dask future would
+            self._error = exc
+
+    def result(self) -> Any:
+        if self._error is not None:
+            raise self._error
+        return self._result
+
+    def exception(self) -> BaseException | None:
+        return self._error
+
+
+class SyncExecutor:
+    """Runs every task immediately, in the caller's process."""
+
+    n_workers = 1
+
+    def submit(self, fn, *args, deps: Iterable[Any] = (), name: str | None = None) -> _DoneFuture:
+        for dep in deps:
+            dep.result()  # an upstream failure propagates, as it does on dask
+        return _DoneFuture(fn, args)
+
+    def as_completed(self, futures: Iterable[_DoneFuture]) -> Iterator[_DoneFuture]:
+        yield from futures
+
+    def close(self) -> None:
+        pass
+
+
+class DaskExecutor:
+    """Wraps a ``distributed.Client``; dependencies are passed as futures so dask orders the tasks."""
+
+    def __init__(self, client, cluster=None):
+        self.client = client
+        self.cluster = cluster
+
+    @property
+    def n_workers(self) -> int:
+        return len(self.client.scheduler_info().get("workers", {}))
+
+    def submit(self, fn, *args, deps: Iterable[Any] = (), name: str | None = None):
+        return self.client.submit(_run_after, fn, args, list(deps), key=name, pure=False, retries=0)
+
+    def as_completed(self, futures):
+        from distributed import as_completed
+
+        return as_completed(list(futures))
+
+    def close(self) -> None:
+        with contextlib.suppress(Exception):
+            self.client.close()
+        if self.cluster is not None:
+            with contextlib.suppress(Exception):
+                self.cluster.close()
+
+
+def _run_after(fn, args, _deps):
+    """Worker-side call; ``_deps`` are the (already resolved) upstream results, only an ordering device."""
+    return fn(*args)
+
+
+def blas_environment(threads: int) -> dict[str, str]:
+    return {name: str(threads) for name in BLAS_ENV_VARS}
+
+
+def make_executor(cluster: ClusterConfig):
+    """Build the executor selected by ``cluster.kind`` (see module docstring)."""
+    kind = ClusterKind(cluster.kind)
+    if kind is ClusterKind.sync:
+        return SyncExecutor()
+    from distributed import Client
+
+    if kind is ClusterKind.local:
+        from distributed import LocalCluster
+
+        env = blas_environment(cluster.blas_threads)
+        # Worker processes start with these variables, before numpy loads its BLAS.
+        saved = {name: os.environ.get(name) for name in env}
+        os.environ.update(env)
+        try:
+            local = LocalCluster(n_workers=cluster.n_workers, threads_per_worker=cluster.threads_per_worker,
+                                 processes=True, dashboard_address=None, env=env,
+                                 silence_logs=logging.WARNING)
+        finally:
+            for name, value in saved.items():
+                if value is None:
+                    os.environ.pop(name, None)
+                else:
+                    os.environ[name] = value
+        return DaskExecutor(Client(local), local)
+    if kind is ClusterKind.address:
+        return DaskExecutor(Client(cluster.address))
+    if kind is ClusterKind.slurm:
+        try:
+            from dask_jobqueue import SLURMCluster
+        except ImportError as exc:
+            raise RuntimeError("cluster=slurm needs dask-jobqueue: pip install 'rotor-mrom[slurm]'") from exc
+        options = dict(cluster.jobqueue)
+        options.setdefault("job_script_prologue", [f"export {k}={v}"
+                                                   for k, v in blas_environment(cluster.blas_threads).items()])
+        slurm = SLURMCluster(**options)
+        slurm.scale(jobs=cluster.n_workers)
+        return DaskExecutor(Client(slurm), slurm)
+    raise ValueError(f"cluster.kind: unknown kind {kind!r}")

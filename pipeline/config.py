@@ -1,0 +1,310 @@
+"""Structured config (Hydra 1.3 / OmegaConf) and its validation.
+
+The dataclasses below are the schema: they are registered in Hydra's ConfigStore as ``schema`` and listed
+first in ``conf/config.yaml``'s defaults, so every YAML group file and every command-line override is merged
+onto typed, struct-mode nodes. An unknown key or a value of the wrong type is therefore rejected by OmegaConf
+while the config is composed; ``validate`` then checks ranges (positive frequencies, non-empty sweep lists,
+...) and names the offending key. Physical values are never defaulted here: they live in ``conf/`` (or in
+``rotorcore.params.RotorParameters``), and a missing one is an error.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import Any, Optional
+
+from omegaconf import MISSING, DictConfig, OmegaConf
+
+
+class AeroModel(str, Enum):
+    strip2d = "strip2d"
+    panel3d = "panel3d"
+
+
+class Method(str, Enum):
+    direct = "direct"
+    mrom = "mrom"
+
+
+class ClusterKind(str, Enum):
+    sync = "sync"
+    local = "local"
+    address = "address"
+    slurm = "slurm"
+
+
+class ModeFamily(str, Enum):
+    lag = "lag"
+    flap = "flap"
+    torsion = "torsion"
+
+
+@dataclass
+class RotorConfig:
+    """Fields of ``rotorcore.params.RotorParameters`` (same names, same meaning, nondimensional)."""
+
+    omega_v: float = MISSING
+    omega_w: float = MISSING
+    omega_phi: float = MISSING
+    kA_over_km_sq: float = MISSING
+    km_over_R: float = MISSING
+    km1_over_km2: float = MISSING
+    lock_number: float = MISSING
+    chord_over_R: float = MISSING
+    cd0: float = MISSING
+    lift_slope: float = MISSING
+    n_blades: int = MISSING
+    structural_coupling: float = MISSING
+    kinematic_torsion: bool = MISSING
+
+
+@dataclass
+class AeroConfig:
+    """Aerodynamic model. Panel fields are only read when ``model=panel3d``."""
+
+    model: AeroModel = MISSING
+    n_chordwise: Optional[int] = None
+    n_spanwise: Optional[int] = None
+    root_cutout: Optional[float] = None
+    airfoil: Optional[str] = None
+
+
+@dataclass
+class WakeConfig:
+    """Wake of the panel model (ignored by ``aero=strip2d``)."""
+
+    kind: str = MISSING
+    revolutions: Optional[float] = None
+    core_radius_over_chord: Optional[float] = None
+    relaxation: Optional[float] = None
+    near_wake_blend_deg: Optional[float] = None
+    last_row_decay: Optional[float] = None
+    free_wake_iterations: Optional[int] = None
+
+
+@dataclass
+class StructureConfig:
+    """Galerkin basis of ``rotorcore.structure.beam.BladeModel``."""
+
+    n_lag: int = MISSING
+    n_flap: int = MISSING
+    n_torsion: int = MISSING
+    n_gauss: int = MISSING
+
+
+@dataclass
+class MromConfig:
+    """Wake-eigenmode reduced-order model (panel model only); n_modes is a sweep axis."""
+
+    static_correction: bool = MISSING
+
+
+@dataclass
+class SolverConfig:
+    """Numerical settings: equilibrium Newton, time step, time response, flutter search."""
+
+    equilibrium_tol: float = MISSING
+    equilibrium_max_iter: int = MISSING
+    continuation_step_deg: float = MISSING
+    dpsi_deg: float = MISSING
+    response_revolutions: float = MISSING
+    response_perturbation: float = MISSING
+    flutter_n_scan: int = MISSING
+
+
+@dataclass
+class RotorVariant:
+    """One blade configuration of a study: overrides of ``rotor`` fields (None keeps the rotor group's)."""
+
+    label: Optional[str] = None
+    omega_v: Optional[float] = None
+    omega_w: Optional[float] = None
+    omega_phi: Optional[float] = None
+
+
+@dataclass
+class SweepConfig:
+    """Sweep axes. The run covers configurations x omega_v x pitch_deg x methods x n_modes.
+
+    omega_v : None uses each configuration's (or the rotor group's) omega_v.
+    configurations : empty means one configuration, the rotor group itself.
+    response_pitch_deg : pitches at which the time response is marched (may be empty).
+    flutter_modes : mode families whose flutter onset is searched over [min, max] of pitch_deg.
+    """
+
+    pitch_deg: list[float] = MISSING
+    omega_v: Optional[list[float]] = None
+    n_modes: list[int] = field(default_factory=lambda: [0])
+    methods: list[Method] = field(default_factory=lambda: [Method.direct])
+    configurations: list[RotorVariant] = field(default_factory=list)
+    response_pitch_deg: list[float] = field(default_factory=list)
+    flutter_modes: list[ModeFamily] = field(default_factory=list)
+
+
+@dataclass
+class ClusterConfig:
+    """Where the sweep runs. ``slurm`` needs the ``slurm`` extra (dask-jobqueue)."""
+
+    kind: ClusterKind = MISSING
+    n_workers: int = 2
+    threads_per_worker: int = 1
+    blas_threads: int = 1
+    address: Optional[str] = None
+    progress: bool = True
+    jobqueue: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass
+class PathsConfig:
+    root: str = "outputs"
+
+
+@dataclass
+class Config:
+    study_name: str = MISSING
+    rotor: RotorConfig = field(default_factory=RotorConfig)
+    aero: AeroConfig = field(default_factory=AeroConfig)
+    wake: WakeConfig = field(default_factory=WakeConfig)
+    structure: StructureConfig = field(default_factory=StructureConfig)
+    mrom: MromConfig = field(default_factory=MromConfig)
+    solver: SolverConfig = field(default_factory=SolverConfig)
+    sweep: SweepConfig = field(default_factory=SweepConfig)
+    cluster: ClusterConfig = field(default_factory=ClusterConfig)
+    paths: PathsConfig = field(default_factory=PathsConfig)
+
+
+def register_schema() -> None:
+    """Register ``Config`` as ``schema`` in Hydra's ConfigStore (idempotent)."""
+    from hydra.core.config_store import ConfigStore
+
+    ConfigStore.instance().store(name="schema", node=Config)
+
+
+class ConfigError(ValueError):
+    """A config value is out of range; the message starts with the full key."""
+
+
+_POSITIVE = {
+    "rotor": ("omega_v", "omega_w", "omega_phi", "km_over_R", "lock_number", "chord_over_R", "lift_slope"),
+    "solver": ("equilibrium_tol", "continuation_step_deg", "dpsi_deg", "response_revolutions",
+               "response_perturbation"),
+}
+_NON_NEGATIVE = {"rotor": ("kA_over_km_sq", "km1_over_km2", "cd0")}
+_AT_LEAST_ONE = {
+    "rotor": ("n_blades",),
+    "structure": ("n_lag", "n_flap", "n_torsion", "n_gauss"),
+    "solver": ("equilibrium_max_iter",),
+    "cluster": ("n_workers", "threads_per_worker", "blas_threads"),
+}
+# Collective pitch beyond this magnitude is outside any rotor's operating range and outside the small-angle
+# assumptions of the inflow model; it is a validation bound, not a physical parameter.
+PITCH_LIMIT_DEG = 45.0
+
+
+def _finite(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def validate(cfg: DictConfig | Config) -> Config:
+    """Check ranges and cross-field rules; return the config as a ``Config`` object.
+
+    Raises ConfigError whose message starts with the dotted key, e.g.
+    ``rotor.omega_v: must be > 0, got -1.0``.
+    """
+    obj: Config = OmegaConf.to_object(cfg) if isinstance(cfg, DictConfig) else cfg
+
+    def fail(key: str, why: str) -> None:
+        raise ConfigError(f"{key}: {why}") from None
+
+    for group, names in _POSITIVE.items():
+        for name in names:
+            value = getattr(getattr(obj, group), name)
+            if not (_finite(value) and value > 0):
+                fail(f"{group}.{name}", f"must be a finite number > 0, got {value!r}")
+    for group, names in _NON_NEGATIVE.items():
+        for name in names:
+            value = getattr(getattr(obj, group), name)
+            if not (_finite(value) and value >= 0):
+                fail(f"{group}.{name}", f"must be a finite number >= 0, got {value!r}")
+    for group, names in _AT_LEAST_ONE.items():
+        for name in names:
+            value = getattr(getattr(obj, group), name)
+            if value < 1:
+                fail(f"{group}.{name}", f"must be >= 1, got {value!r}")
+    if not 0.0 <= obj.rotor.structural_coupling <= 1.0:
+        fail("rotor.structural_coupling", f"must lie in [0, 1], got {obj.rotor.structural_coupling!r}")
+    if obj.solver.flutter_n_scan < 2:
+        fail("solver.flutter_n_scan", f"must be >= 2, got {obj.solver.flutter_n_scan!r}")
+    if not obj.study_name or "/" in obj.study_name or obj.study_name.startswith("."):
+        fail("study_name", f"must be a plain folder name, got {obj.study_name!r}")
+
+    sweep = obj.sweep
+    if len(sweep.pitch_deg) == 0:
+        fail("sweep.pitch_deg", "must not be empty")
+    for pitch in list(sweep.pitch_deg) + list(sweep.response_pitch_deg):
+        if not (_finite(pitch) and abs(pitch) <= PITCH_LIMIT_DEG):
+            key = "sweep.pitch_deg" if pitch in sweep.pitch_deg else "sweep.response_pitch_deg"
+            fail(key, f"every pitch must be finite with |pitch| <= {PITCH_LIMIT_DEG:g} deg, got {pitch!r}")
+    if sweep.omega_v is not None:
+        if len(sweep.omega_v) == 0:
+            fail("sweep.omega_v", "must not be empty (use null to take rotor.omega_v)")
+        for value in sweep.omega_v:
+            if not (_finite(value) and value > 0):
+                fail("sweep.omega_v", f"every frequency must be > 0, got {value!r}")
+    if len(sweep.n_modes) == 0:
+        fail("sweep.n_modes", "must not be empty")
+    if any(n < 0 for n in sweep.n_modes):
+        fail("sweep.n_modes", f"mode counts must be >= 0, got {list(sweep.n_modes)}")
+    if len(sweep.methods) == 0:
+        fail("sweep.methods", "must not be empty")
+    for i, variant in enumerate(sweep.configurations):
+        for name in ("omega_v", "omega_w", "omega_phi"):
+            value = getattr(variant, name)
+            if value is not None and not (_finite(value) and value > 0):
+                fail(f"sweep.configurations[{i}].{name}", f"must be > 0, got {value!r}")
+        if variant.omega_v is not None and sweep.omega_v is not None:
+            fail(f"sweep.configurations[{i}].omega_v", "set omega_v either per configuration or in "
+                 "sweep.omega_v, not both")
+    if obj.aero.model is AeroModel.strip2d and Method.mrom in sweep.methods:
+        fail("sweep.methods", "method 'mrom' needs aero=panel3d (the strip model has no wake modes)")
+    if obj.aero.model is AeroModel.panel3d:
+        for name in ("n_chordwise", "n_spanwise", "root_cutout"):
+            if getattr(obj.aero, name) is None:
+                fail(f"aero.{name}", "must be set for aero=panel3d")
+    if obj.cluster.kind is ClusterKind.address and not obj.cluster.address:
+        fail("cluster.address", "must be set (e.g. tcp://host:8786) for cluster=address")
+
+    try:
+        from rotorcore.params import RotorParameters
+    except ImportError:  # physics package not importable: the stages will say so when they run
+        return obj
+    for i, rotor in enumerate(_rotor_variants(obj)):
+        try:
+            RotorParameters(**rotor)
+        except (TypeError, ValueError) as exc:
+            where = "rotor" if not obj.sweep.configurations else f"sweep.configurations[{i}]"
+            message = str(exc).removeprefix("RotorParameters.")
+            name = message.split(" ", 1)[0]
+            if name in RotorConfig.__dataclass_fields__:
+                rest = message[len(name):]
+                if rest.startswith(" ="):  # "omega_w = 0.9: why" reads best kept whole
+                    raise ConfigError(f"{where}.{name}{rest}") from None
+                where, message = f"{where}.{name}", rest.lstrip(" :")
+            fail(where, message)
+    return obj
+
+
+def _rotor_variants(obj: Config) -> list[dict[str, Any]]:
+    base = {name: getattr(obj.rotor, name) for name in RotorConfig.__dataclass_fields__}
+    variants = obj.sweep.configurations or [RotorVariant()]
+    out = []
+    for variant in variants:
+        rotor = dict(base)
+        for name in ("omega_v", "omega_w", "omega_phi"):
+            if getattr(variant, name) is not None:
+                rotor[name] = getattr(variant, name)
+        for omega_v in (obj.sweep.omega_v or [rotor["omega_v"]]):
+            out.append({**rotor, "omega_v": omega_v})
+    return out

@@ -1,0 +1,222 @@
+"""Report stage: tidy tables (CSV), figures laid out like the paper's (PNG), ``report.md`` and metrics.
+
+Everything is built from stored artifacts only, so it can be regenerated at any time without computing
+physics. The report has a key like every stage (its upstream keys are all the study's task keys); a stamp
+``report.stamp.json`` records that key and the sha256 of each file written, and the report is ``cached``
+when the stamp matches and every file is intact.
+
+Units and signs in the tables: tip_lag and tip_flap are divided by R (lead and up positive),
+tip_torsion_deg is in degrees (nose-up positive), eigenvalues are per rev (s/Omega), damping_ratio is
+-Re(s)/|s|, lag damping in the figures is -Re(s)/Omega (positive = stable).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import tempfile
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from .cache import stage_key
+from .plan import Plan
+from .stages import is_available
+from .store import ArtifactStore
+
+REPORT_VERSION = 1
+STAMP = "report.stamp.json"
+
+EQUILIBRIUM_COLUMNS = ["aero_model", "omega_v", "omega_w", "omega_phi", "pitch_deg", "tip_lag", "tip_flap",
+                       "tip_torsion_deg", "thrust_coefficient", "converged"]
+EIGEN_COLUMNS = ["aero_model", "omega_v", "omega_w", "omega_phi", "pitch_deg", "method", "n_modes",
+                 "static_correction", "mode", "real_per_rev", "imag_per_rev", "damping_ratio"]
+FLUTTER_COLUMNS = ["aero_model", "omega_v", "omega_w", "omega_phi", "method", "n_modes", "mode",
+                   "critical_pitch_deg"]
+RESPONSE_COLUMNS = ["pitch_deg", "method", "n_modes", "psi_deg", "tip_lag", "tip_flap", "tip_torsion_deg"]
+CPU_COLUMNS = ["stage", "method", "n_modes", "cpu_s", "wall_s"]
+TABLES = {"equilibrium": EQUILIBRIUM_COLUMNS, "eigenvalues": EIGEN_COLUMNS,
+          "flutter_boundary": FLUTTER_COLUMNS, "time_response": RESPONSE_COLUMNS, "cpu_time": CPU_COLUMNS}
+_POINT = ["aero_model", "configuration", "omega_v", "omega_w", "omega_phi"]
+
+
+def report_key(plan: Plan, study_name: str) -> str:
+    upstream = {f"{t.stage}:{t.key}": t.key for t in plan.tasks.values()}
+    return stage_key("report", REPORT_VERSION, {"study_name": study_name}, upstream)
+
+
+def _frame(rows: list[dict[str, Any]], columns: list[str]) -> pd.DataFrame:
+    """DataFrame with the issue's columns first (in order), then any extra columns."""
+    extras = []
+    for row in rows:
+        extras += [c for c in row if c not in columns and c not in extras]
+    return pd.DataFrame(rows, columns=columns + extras)
+
+
+def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
+    """The study's tidy tables, from the artifacts of ``plan`` (rows in plan order)."""
+    eq_rows, eig_rows, flutter_rows, response_rows, cpu = [], [], [], [], {}
+    for task in plan.ordered():
+        art = store.read(task.stage, task.key)
+        labels = task.labels
+        point = {name: labels.get(name) for name in _POINT}
+        if task.stage == "equilibrium":
+            ok = is_available(art)
+            value = (lambda n: float(art.arrays[n])) if ok else (lambda n: math.nan)
+            eq_rows.append({**point, "pitch_deg": labels["pitch_deg"], "tip_lag": value("tip_lag"),
+                            "tip_flap": value("tip_flap"),
+                            "tip_torsion_deg": math.degrees(value("tip_torsion")),
+                            "thrust_coefficient": value("thrust_coefficient"), "converged": ok,
+                            "inflow_ratio": value("inflow_ratio"),
+                            "iterations": int(art.arrays["iterations"]) if ok else -1,
+                            "residual_norm": value("residual_norm")})
+        elif task.stage == "eigen" and is_available(art):
+            s = np.atleast_1d(art.arrays["s"]).astype(complex)
+            modes = art.meta.get("mode", ["other"] * s.size)
+            order = np.atleast_1d(art.arrays.get("order", np.zeros(s.size, int)))
+            zeta = np.atleast_1d(art.arrays["damping_ratio"])
+            for i in range(s.size):
+                eig_rows.append({**point, "pitch_deg": labels["pitch_deg"], "method": labels["method"],
+                                 "n_modes": labels["n_modes"],
+                                 "static_correction": bool(labels["static_correction"]), "mode": modes[i],
+                                 "real_per_rev": float(s[i].real), "imag_per_rev": float(s[i].imag),
+                                 "damping_ratio": float(zeta[i]), "order": int(order[i])})
+        elif task.stage == "flutter":
+            crit = float(art.arrays["critical_pitch"])
+            flutter_rows.append({**point, "method": labels["method"], "n_modes": labels["n_modes"],
+                                 "mode": labels["mode"],
+                                 "critical_pitch_deg": math.degrees(crit) if math.isfinite(crit) else math.nan,
+                                 "configuration": labels["configuration"]})
+        elif task.stage == "response" and is_available(art):
+            psi = art.arrays["psi"]
+            frame = {"pitch_deg": labels["pitch_deg"], "method": labels["method"],
+                     "n_modes": labels["n_modes"]}
+            for j in range(psi.size):
+                response_rows.append({**frame, "psi_deg": math.degrees(float(psi[j])),
+                                      "tip_lag": float(art.arrays["tip_lag"][j]),
+                                      "tip_flap": float(art.arrays["tip_flap"][j]),
+                                      "tip_torsion_deg": math.degrees(float(art.arrays["tip_torsion"][j])),
+                                      **point})
+        method_specific = task.stage in ("eigen", "response")
+        group = (task.stage, labels.get("method", "direct") if method_specific else "shared",
+                 int(labels.get("n_modes", 0)) if method_specific else 0)
+        timing = store.timing(task.stage, task.key)
+        entry = cpu.setdefault(group, {"cpu_s": 0.0, "wall_s": 0.0, "n_tasks": 0})
+        entry["cpu_s"] += float(timing.get("cpu_s", math.nan))
+        entry["wall_s"] += float(timing.get("wall_s", math.nan))
+        entry["n_tasks"] += 1
+    cpu_rows = [{"stage": s, "method": m, "n_modes": n, **v} for (s, m, n), v in cpu.items()]
+    return {"equilibrium": _frame(eq_rows, EQUILIBRIUM_COLUMNS),
+            "eigenvalues": _frame(eig_rows, EIGEN_COLUMNS),
+            "flutter_boundary": _frame(flutter_rows, FLUTTER_COLUMNS),
+            "time_response": _frame(response_rows, RESPONSE_COLUMNS),
+            "cpu_time": _frame(cpu_rows, CPU_COLUMNS)}
+
+
+# ----------------------------------------------------------------------------------------------- files
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _atomic_write(path: Path, data: bytes) -> None:
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def report_is_current(study_dir: Path, key: str) -> bool:
+    try:
+        stamp = json.loads((study_dir / STAMP).read_text())
+    except (OSError, ValueError):
+        return False
+    if stamp.get("key") != key:
+        return False
+    return all((study_dir / name).is_file() and _sha256(study_dir / name) == digest
+               for name, digest in stamp.get("files", {}).items())
+
+
+def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: str, key: str,
+                 summary: dict[str, Any]) -> list[Path]:
+    """Write the CSV tables, PNG figures, metrics.json and report.md; return the files written."""
+    study_dir.mkdir(parents=True, exist_ok=True)
+    tables = build_tables(plan, store)
+    written: list[Path] = []
+    for name, frame in tables.items():
+        path = study_dir / f"{name}.csv"
+        _atomic_write(path, frame.to_csv(index=False, float_format="%.10g", lineterminator="\n").encode())
+        written.append(path)
+    from . import figures
+
+    figure_files = figures.write_figures(tables, study_dir)
+    written += figure_files
+    metrics = _metrics(tables)
+    path = study_dir / "metrics.json"
+    _atomic_write(path, (json.dumps(metrics, indent=1, sort_keys=True) + "\n").encode())
+    written.append(path)
+    path = study_dir / "report.md"
+    _atomic_write(path, _markdown(study_name, tables, figure_files, summary).encode())
+    written.append(path)
+    stamp = {"key": key, "files": {p.name: _sha256(p) for p in written}}
+    _atomic_write(study_dir / STAMP, (json.dumps(stamp, indent=1, sort_keys=True) + "\n").encode())
+    return written
+
+
+def _metrics(tables: dict[str, pd.DataFrame]) -> dict[str, Any]:
+    eq, eig = tables["equilibrium"], tables["eigenvalues"]
+    lag = eig[(eig["mode"] == "lag") & (eig["imag_per_rev"] >= 0)] if len(eig) else eig
+    crit = tables["flutter_boundary"]["critical_pitch_deg"].dropna() if len(tables["flutter_boundary"]) else []
+    return {"n_equilibria": int(len(eq)), "n_converged": int(eq["converged"].sum()) if len(eq) else 0,
+            "max_tip_flap": float(eq["tip_flap"].max()) if len(eq) else None,
+            "min_lag_damping_per_rev": float(-lag["real_per_rev"].max()) if len(lag) else None,
+            "lowest_critical_pitch_deg": float(min(crit)) if len(crit) else None}
+
+
+def _md_table(frame: pd.DataFrame, columns: Iterable[str]) -> str:
+    columns = [c for c in columns if c in frame.columns]
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    for _, row in frame.iterrows():
+        cells = []
+        for c in columns:
+            v = row[c]
+            cells.append("" if isinstance(v, float) and math.isnan(v) else
+                         (f"{v:.4g}" if isinstance(v, float) else str(v)))
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def _markdown(study_name: str, tables: dict[str, pd.DataFrame], figure_files: list[Path],
+              summary: dict[str, Any]) -> str:
+    eq = tables["equilibrium"]
+    parts = [f"# Study `{study_name}`", "",
+             f"Aerodynamic model(s): {', '.join(sorted(set(eq['aero_model']))) if len(eq) else '-'}; "
+             f"{len(eq)} equilibrium points ({int(eq['converged'].sum()) if len(eq) else 0} converged), "
+             f"{summary.get('n_tasks', 0)} stage results.", "",
+             "Signs: lag (lead +), flap (up +), torsion (nose-up +); deflections divided by R; eigenvalues "
+             "per rev; lag damping = -Re(s)/Omega (positive = stable).", "",
+             "Tables (CSV, read with `pipeline.analysis.load_results`): " +
+             ", ".join(f"`{name}.csv`" for name in TABLES) + ".", ""]
+    flutter = tables["flutter_boundary"]
+    if len(flutter):
+        parts += ["## Flutter boundary", "",
+                  "Critical collective pitch (empty: no zero crossing of the damping in the swept range).", "",
+                  _md_table(flutter, ["configuration", "omega_v", "omega_w", "omega_phi", "mode",
+                                      "critical_pitch_deg"]), ""]
+    parts += ["## Figures", ""]
+    for path in figure_files:
+        parts += [f"![{path.stem}]({path.name})", ""]
+    cpu = tables["cpu_time"]
+    if len(cpu):
+        parts += ["## CPU time", "", "Summed over the study's stage results when they were computed.", "",
+                  _md_table(cpu, ["stage", "method", "n_modes", "n_tasks", "cpu_s", "wall_s"]), ""]
+    return "\n".join(parts)

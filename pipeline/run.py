@@ -1,0 +1,82 @@
+"""Run one study: plan -> cached/compute on the executor -> report -> manifest.
+
+``run_study`` is what ``python -m pipeline`` calls after the config is composed and validated; tests call
+it directly with ``cluster=sync`` and stand-in registries.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import tempfile
+import time
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from . import __version__
+from .cluster import make_executor
+from .config import Config
+from .plan import build_plan
+from .report import report_is_current, report_key, write_report
+from .stages import Stage, default_registry
+from .store import ArtifactStore
+from .sweep import run_plan
+
+log = logging.getLogger(__name__)
+
+
+def cache_dir(cfg: Config) -> Path:
+    return Path(cfg.paths.root) / "cache"
+
+
+def study_dir(cfg: Config, study: str | None = None) -> Path:
+    return Path(cfg.paths.root) / "studies" / (study or cfg.study_name)
+
+
+def run_study(cfg: Config, registry: Mapping[str, Stage] | None = None, executor=None) -> dict[str, Any]:
+    """Run the study described by ``cfg``; return the manifest (also written to the study folder)."""
+    registry = dict(registry or default_registry())
+    plan = build_plan(cfg, registry)  # raises before anything is written if a stage is unavailable
+    store = ArtifactStore(cache_dir(cfg))
+    own_executor = executor is None
+    wall0 = time.perf_counter()
+    if own_executor:
+        executor = make_executor(cfg.cluster)
+    try:
+        records = run_plan(plan, store, executor, registry, progress=cfg.cluster.progress)
+    finally:
+        if own_executor:
+            executor.close()
+
+    out = study_dir(cfg)
+    key = report_key(plan, cfg.study_name)
+    if report_is_current(out, key):
+        report_record = {"stage": "report", "key": key, "status": "cached", "cpu_s": 0.0, "wall_s": 0.0}
+    else:
+        cpu0, t0 = time.process_time(), time.perf_counter()
+        write_report(plan, store, out, cfg.study_name, key, {"n_tasks": len(records)})
+        report_record = {"stage": "report", "key": key, "status": "computed",
+                         "cpu_s": time.process_time() - cpu0, "wall_s": time.perf_counter() - t0}
+    stages = [r.as_dict() for r in records] + [report_record]
+    manifest = {
+        "study": cfg.study_name, "package_version": __version__,
+        "n_computed": sum(s["status"] == "computed" for s in stages),
+        "n_cached": sum(s["status"] == "cached" for s in stages),
+        "wall_s": time.perf_counter() - wall0,
+        "stages": stages,
+    }
+    _write_json(out / "manifest.json", manifest)
+    log.info("study %s: %d computed, %d cached -> %s", cfg.study_name, manifest["n_computed"],
+             manifest["n_cached"], out)
+    return manifest
+
+
+def _write_json(path: Path, data: Any) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    with os.fdopen(fd, "w") as fh:
+        json.dump(data, fh, indent=1)
+        fh.write("\n")
+    os.replace(tmp, path)

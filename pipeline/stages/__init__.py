@@ -1,0 +1,68 @@
+"""Stage registry: one module per stage, each a thin adapter config subset -> rotorcore call -> arrays.
+
+A stage is an object with ``name``, ``version`` (bump when what it returns changes), ``units`` (dataset ->
+unit) and ``compute(config, upstream) -> StageOutput``, where ``config`` is the stage's own plain-dict config
+subset (the one its key is computed from) and ``upstream`` maps role -> ``Artifact`` of the upstream stages.
+``available()`` is False for stages whose physics is not implemented yet; selecting such a stage fails at
+start with a clear message, never with a fake result.
+
+Stage order (the plan follows it): geometry (+ free wake), influence, mrom (eigenbasis), equilibrium (per
+pitch), linearize, eigen, response, flutter, report. With ``aero=strip2d`` the first three are skipped.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+
+from ..store import Artifact
+
+STAGE_ORDER = ("geometry", "influence", "mrom", "equilibrium", "linearize", "eigen", "response", "flutter",
+               "report")
+
+
+class StageUnavailable(RuntimeError):
+    """The selected model needs a stage whose physics does not exist yet."""
+
+
+@dataclass(frozen=True)
+class StageOutput:
+    """What a stage returns: numeric datasets and JSON-able scalar metadata.
+
+    ``meta["available"] = False`` (with ``meta["reason"]``) marks a result that could not be produced
+    for a physical reason (e.g. an upstream equilibrium that did not converge); it is cached like any other
+    result, so a re-run does not retry it, and the report leaves it out.
+    """
+
+    arrays: dict[str, np.ndarray] = field(default_factory=dict)
+    meta: dict[str, Any] = field(default_factory=dict)
+
+
+class Stage(Protocol):
+    name: str
+    version: int
+    units: Mapping[str, str]
+
+    def available(self) -> bool: ...
+
+    def compute(self, config: Mapping[str, Any], upstream: Mapping[str, Artifact]) -> StageOutput: ...
+
+
+def unavailable_output(reason: str) -> StageOutput:
+    return StageOutput(arrays={}, meta={"available": False, "reason": reason})
+
+
+def is_available(artifact: Artifact) -> bool:
+    return bool(artifact.meta.get("available", True))
+
+
+def default_registry() -> dict[str, Stage]:
+    """The physics stages of the package, by name."""
+    from . import eigen, equilibrium, flutter, geometry, influence, linearize, mrom, response
+
+    stages = (geometry.STAGE, influence.STAGE, mrom.STAGE, equilibrium.STAGE, linearize.STAGE, eigen.STAGE,
+              response.STAGE, flutter.STAGE)
+    return {stage.name: stage for stage in stages}

@@ -1,0 +1,59 @@
+"""Stage ``equilibrium``: steady deflection of the blade at one collective pitch (Newton-Raphson).
+
+Config subset: rotor (RotorParameters fields), structure (Galerkin sizes), aero (model), newton (tol,
+max_iter, continuation_step_deg), pitch_deg [deg]. If Newton from the undeformed blade fails, the pitch is
+approached by continuation from 0 in steps of at most ``continuation_step_deg``. A point that still fails
+is stored as ``available = False`` with the solver's message, and reported as ``converged = False``.
+
+Datasets: the fields of ``rotorcore.equilibrium.Equilibrium`` (q: generalised coordinates, tip_lag and
+tip_flap divided by R, lead/up positive; tip_torsion [rad], nose-up positive; thrust_coefficient; ...).
+"""
+
+from __future__ import annotations
+
+import math
+
+from .. import codec
+from . import StageOutput, unavailable_output
+from ._models import blade_and_aero, deg
+
+
+class EquilibriumStage:
+    name = "equilibrium"
+    version = 1
+    units = {"pitch": "rad", "q": "generalised coordinates (tip-normalised modes, /R and rad)",
+             "tip_lag": "R, lead +", "tip_flap": "R, up +", "tip_torsion": "rad, nose-up +",
+             "thrust_coefficient": "-", "inflow_ratio": "-", "iterations": "-", "residual_norm": "-"}
+
+    def available(self) -> bool:
+        try:
+            import rotorcore.equilibrium  # noqa: F401
+        except ImportError:
+            return False
+        return True
+
+    def compute(self, config, upstream) -> StageOutput:
+        from rotorcore.equilibrium import EquilibriumError, solve_equilibrium
+
+        blade, aero = blade_and_aero(config)
+        newton = config["newton"]
+        pitch = deg(config["pitch_deg"])
+        solve = lambda theta, initial: solve_equilibrium(  # noqa: E731
+            blade, aero, theta, initial=initial, tol=newton["tol"], max_iter=newton["max_iter"])
+        try:
+            eq = solve(pitch, None)
+            route = "direct"
+        except EquilibriumError:
+            n_steps = max(1, math.ceil(abs(config["pitch_deg"]) / newton["continuation_step_deg"]))
+            initial = None
+            try:
+                for i in range(1, n_steps + 1):
+                    eq = solve(pitch * i / n_steps, initial)
+                    initial = eq.q
+            except EquilibriumError as exc:
+                return StageOutput(meta={**unavailable_output(str(exc)).meta, "converged": False})
+            route = f"continuation in {n_steps} steps"
+        return codec.from_dataclass(eq, {"converged": True, "route": route})
+
+
+STAGE = EquilibriumStage()
