@@ -1,0 +1,181 @@
+"""Uniform rotating cantilever operators, their mode shapes, and stiffness calibration.
+
+Nondimensional operators on 0 <= x <= 1 (x = r/R), tension T(x) = (1 - x^2)/2:
+
+    flap     EI_y* w'''' - (T w')'       = omega^2 w          w(0) = w'(0) = 0, free tip
+    lag      EI_z* v'''' - (T v')' - v   = omega^2 v          v(0) = v'(0) = 0, free tip
+    torsion  -[(G + (K_A/K_m)^2 T) phi']' + d_k phi = omega^2 phi,   phi(0) = 0, phi'(1) = 0
+
+with G = GJ*/(k_m/R)^2 and d_k = (K_m2^2 - K_m1^2)/K_m^2 (propeller moment at zero pitch).  They are solved by
+a Rayleigh-Ritz method on shifted Legendre polynomials that satisfy the essential boundary conditions
+(x^2 P_k(2x - 1) in bending, x P_k(2x - 1) in torsion); the natural conditions come out of the weak form.
+Convergence is spectral: 24 functions give the first five bending frequencies to about 1e-8 (the
+round-off floor of the Ritz eigenproblem) and the reference table to 3e-7.
+
+The same Ritz discretisation is used to calibrate stiffnesses from target frequencies and to build the
+mode shapes of the Galerkin model, so the model's zero-pitch in-vacuo frequencies equal the targets.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+from numpy.polynomial import Legendre
+from scipy.optimize import brentq
+
+RITZ_SIZE = 24
+
+
+def gauss_points(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes and weights on [0, 1]."""
+    t, w = np.polynomial.legendre.leggauss(n)
+    return 0.5 * (t + 1.0), 0.5 * w
+
+
+def tension(x: np.ndarray) -> np.ndarray:
+    """Centrifugal tension T(x) = (1 - x^2)/2, in units of m Omega^2 R^2."""
+    return 0.5 * (1.0 - x ** 2)
+
+
+def _ritz_functions(root_power: int, size: int) -> list[Legendre]:
+    x = Legendre([0.5, 0.5], domain=[0.0, 1.0])
+    root = x ** root_power
+    return [root * Legendre.basis(k, domain=[0.0, 1.0]) for k in range(size)]
+
+
+def ritz_values(root_power: int, size: int, x: np.ndarray, derivatives: int = 2) -> np.ndarray:
+    """Values and derivatives of the Ritz functions at x: array (derivatives+1, size, len(x))."""
+    funcs = _ritz_functions(root_power, size)
+    out = np.empty((derivatives + 1, size, len(x)))
+    for k, f in enumerate(funcs):
+        for d in range(derivatives + 1):
+            out[d, k] = f.deriv(d)(x) if d else f(x)
+    return out
+
+
+@dataclass(frozen=True)
+class RitzOperators:
+    """Ritz matrices of one direction: mass, curvature (or slope) stiffness, tension stiffness."""
+
+    mass: np.ndarray          # int f_i f_j
+    stiffness: np.ndarray     # bending: int f_i'' f_j'' ; torsion: int f_i' f_j'
+    tension: np.ndarray       # int T f_i' f_j'
+    root_power: int
+
+    @property
+    def size(self) -> int:
+        return self.mass.shape[0]
+
+
+def _operators(root_power: int, size: int) -> RitzOperators:
+    x, w = gauss_points(2 * size + 8)
+    f = ritz_values(root_power, size, x)
+    stiff_order = 2 if root_power == 2 else 1
+    mass = (f[0] * w) @ f[0].T
+    stiffness = (f[stiff_order] * w) @ f[stiff_order].T
+    tens = (f[1] * (w * tension(x))) @ f[1].T
+    return RitzOperators(mass, stiffness, tens, root_power)
+
+
+def bending_operators(size: int = RITZ_SIZE) -> RitzOperators:
+    """Ritz matrices for cantilever bending (functions x^2 P_k(2x-1))."""
+    return _operators(2, size)
+
+
+def torsion_operators(size: int = RITZ_SIZE) -> RitzOperators:
+    """Ritz matrices for torsion fixed at the root (functions x P_k(2x-1))."""
+    return _operators(1, size)
+
+
+def bending_eigen(ops: RitzOperators, stiffness: float, in_plane: bool, tension_scale: float = 1.0):
+    """Eigenvalues omega^2 (ascending) and Ritz eigenvectors of EI* K + s T K_T (- M if in-plane).
+
+    ``tension_scale`` multiplies the centrifugal terms, tension and in-plane softening (1 for the rotating
+    blade; lambda^2 with ``stiffness`` = 1 gives the classical nondimensionalisation mu^2 = omega^2 m L^4/EI
+    of the reference tables).
+    """
+    k = stiffness * ops.stiffness + tension_scale * ops.tension
+    if in_plane:
+        k = k - tension_scale * ops.mass
+    return sla.eigh(k, ops.mass)
+
+
+def torsion_eigen(ops: RitzOperators, torsion_stiffness: float, trapeze: float, propeller: float):
+    """Eigenvalues omega^2 and eigenvectors of -[(G + trapeze T) phi']' + propeller phi (G = GJ*/k_m^2)."""
+    k = torsion_stiffness * ops.stiffness + trapeze * ops.tension + propeller * ops.mass
+    return sla.eigh(k, ops.mass)
+
+
+def _calibrate(frequency_sq_of, target: float, name: str, lower_bound: float) -> float:
+    target_sq = target ** 2
+    if target_sq <= lower_bound * (1 + 1e-12):
+        raise ValueError(
+            f"{name} = {target:g}/rev is not reachable: with zero stiffness the centrifugal field alone "
+            f"gives {np.sqrt(max(lower_bound, 0.0)):.6f}/rev; choose a larger {name}")
+
+    def g(log_s):
+        return frequency_sq_of(np.exp(log_s)) - target_sq
+
+    lo, hi = np.log(1e-10), np.log(1e6)
+    if g(hi) < 0:
+        raise ValueError(f"{name} = {target:g}/rev needs a stiffness beyond the calibration range")
+    return float(np.exp(brentq(g, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200)))
+
+
+def calibrate_bending_stiffness(target_frequency: float, in_plane: bool, ops: RitzOperators | None = None) -> float:
+    """EI* such that the lowest rotating bending frequency is ``target_frequency`` /rev."""
+    ops = ops or bending_operators()
+    zero = 0.0 if in_plane else 1.0   # EI* -> 0: a root-hinged string, omega^2 = 1 (lag: 1 - 1)
+    name = "omega_v" if in_plane else "omega_w"
+    return _calibrate(lambda s: bending_eigen(ops, s, in_plane)[0][0], target_frequency, name, zero)
+
+
+def calibrate_torsion_stiffness(target_frequency: float, trapeze: float, propeller: float,
+                                ops: RitzOperators | None = None) -> float:
+    """G = GJ*/(k_m/R)^2 such that the lowest rotating torsion frequency is ``target_frequency`` /rev."""
+    ops = ops or torsion_operators()
+    zero = torsion_eigen(ops, 0.0, trapeze, propeller)[0][0]
+    return _calibrate(lambda s: torsion_eigen(ops, s, trapeze, propeller)[0][0], target_frequency,
+                      "omega_phi", zero)
+
+
+@dataclass(frozen=True)
+class ModeShapes:
+    """Rotating mode shapes of one direction, sampled at quadrature points, normalised to unit tip value.
+
+    values, slopes, curvatures : (n_modes, n_points)   psi, psi', psi'' at ``x`` (curvatures zero-filled
+                                                       for torsion, where they are not needed)
+    frequencies : (n_modes,) rotating frequencies /rev of the uncoupled operator at zero pitch
+    tip_values : (n_modes,) psi(1) (= 1 after normalisation)
+    """
+
+    x: np.ndarray
+    values: np.ndarray
+    slopes: np.ndarray
+    curvatures: np.ndarray
+    frequencies: np.ndarray
+    tip_values: np.ndarray
+
+    @property
+    def n_modes(self) -> int:
+        return self.values.shape[0]
+
+
+def sample_modes(ops: RitzOperators, eigvecs: np.ndarray, eigvals: np.ndarray, n_modes: int,
+                 x: np.ndarray) -> ModeShapes:
+    """Sample the first ``n_modes`` Ritz eigenvectors at x and normalise each to a tip value of +1."""
+    if n_modes > ops.size // 3:
+        raise ValueError(f"n_modes = {n_modes} is too many for a Ritz basis of {ops.size} functions")
+    f = ritz_values(ops.root_power, ops.size, np.append(x, 1.0))
+    coeff = eigvecs[:, :n_modes]
+    vals = coeff.T @ f[0]
+    tip = vals[:, -1]
+    scale = 1.0 / tip
+    vals = vals[:, :-1] * scale[:, None]
+    slopes = (coeff.T @ f[1][:, :-1]) * scale[:, None]
+    curv = (coeff.T @ f[2][:, :-1]) * scale[:, None] if ops.root_power == 2 else np.zeros_like(vals)
+    freqs = np.sqrt(eigvals[:n_modes])
+    return ModeShapes(x=x, values=vals, slopes=slopes, curvatures=curv, frequencies=freqs,
+                      tip_values=np.ones(n_modes))
