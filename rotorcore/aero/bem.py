@@ -159,16 +159,39 @@ def march(model: PanelModel, sigma: Callable[[int], np.ndarray] | np.ndarray, n_
     return MarchHistory(mu_body=mu_b, mu_kutta=mu_k, mu_wake=phi_w)
 
 
+def bound_vortex_rings(surface: LiftingSurface) -> np.ndarray:
+    """(n_strips, 4, 3) rings quarter chord -> trailing edge of every strip, corner order as the Kutta panels.
+
+    With Gamma = mu_K they represent the blade as a lifting line whose bound vortex sits on the quarter chord.
+    """
+    te = surface.te_points
+    chordwise = surface.section_chordwise
+    at_station = np.concatenate([chordwise[:, :1], 0.5 * (chordwise[:, 1:] + chordwise[:, :-1]), chordwise[:, -1:]],
+                                axis=1)
+    qc = te - 0.75 * surface.chord * at_station
+    quad = np.stack([qc[:, :-1], te[:, :-1], te[:, 1:], qc[:, 1:]], axis=2)
+    return quad.reshape(-1, 4, 3)
+
+
 def induced_velocity_field(model: PanelModel, solution: PanelSolution, sigma: np.ndarray, points: np.ndarray, *,
-                           core_radius: float) -> np.ndarray:
+                           core_radius: float, body: str = "panels") -> np.ndarray:
     """Perturbation velocity grad(Phi) (M, 3) at field points, per Omega R.
 
-    Body and wake doublets act as vortex rings (Gamma = mu, core cut-off ``core_radius``); body sources as point
-    sources sigma A (P - c) / (4 pi |P - c|^3) with the same core (adequate away from the surface).
+    Wake doublets act as vortex rings (Gamma = mu, Vatistas core ``core_radius``).  body = "panels": body
+    doublets as rings and sources as point sources sigma A (P - c) / (4 pi |P - c|^3) with the same core
+    (adequate away from the surface); body = "lifting_line": the blade as quarter-chord bound vortex rings of
+    strength mu_K (``bound_vortex_rings``), smooth near the trailing edge, used for the free wake.
     """
-    rings = np.concatenate([oriented(model.surface.corners), oriented(model.wake.kutta_corners()),
-                            oriented(model.wake.wake_corners())], axis=0)
-    strengths = np.concatenate([solution.mu_body, solution.mu_kutta, solution.mu_wake])
+    wake_rings = [oriented(model.wake.kutta_corners()), oriented(model.wake.wake_corners())]
+    if body == "panels":
+        rings = np.concatenate([oriented(model.surface.corners)] + wake_rings, axis=0)
+        strengths = np.concatenate([solution.mu_body, solution.mu_kutta, solution.mu_wake])
+    elif body == "lifting_line":
+        rings = np.concatenate([oriented(bound_vortex_rings(model.surface))] + wake_rings, axis=0)
+        strengths = np.concatenate([solution.mu_kutta, solution.mu_kutta, solution.mu_wake])
+        return kernels.induced_velocity(rings, strengths, points, core_radius=core_radius)
+    else:
+        raise ValueError(f"body must be 'panels' or 'lifting_line', got {body!r}")
     vel = kernels.induced_velocity(rings, strengths, points, core_radius=core_radius)
     areas, cent = model.panels.areas, model.panels.centroids
     for start in range(0, points.shape[0], 512):
@@ -233,15 +256,18 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
 def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = np.deg2rad(5.0),
                     n_revolutions: float = 2.0, core_radius: float | None = None, relaxation: float = 0.5,
                     tolerance: float = 5e-3, max_iterations: int = 12, free_fraction: float = 0.75,
-                    initial: HoverSolution | None = None, last_row_factor: float = 1.0 - 1e-4) -> HoverSolution:
+                    initial: HoverSolution | None = None, last_row_factor: float = 1.0 - 1e-4,
+                    clearance: float = 0.15) -> HoverSolution:
     """Steady hover with a free wake relaxed in the rotating frame (THEORY §4.3), started from Landgrebe.
 
     Each iteration: solve the steady panel system on the current wake, evaluate the induced velocity at all
     markers, re-integrate the trailed lines (``wake.convect_markers``) with under-relaxation.  core_radius
     defaults to 0.05 chord; markers older than free_fraction of the wake keep the last free velocity.
-    Stops when the C_T change between iterations is below ``tolerance`` relative (or at max_iterations).
+    After each sweep, markers are kept ``clearance`` chords away from the blade chord surfaces
+    (``wake.keep_clear_of_blades``).  Stops when the C_T change between iterations is below ``tolerance``
+    relative (or at max_iterations).
     """
-    from .wake import convect_markers
+    from .wake import convect_markers, keep_clear_of_blades
     start = initial if initial is not None else hover_prescribed_wake(
         surface, solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions, last_row_factor=last_row_factor)
     core = 0.05 * surface.chord if core_radius is None else core_radius
@@ -251,8 +277,10 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
     free_ages = max(2, int(round(free_fraction * (wake.n_rows + 2))))
     for _ in range(max_iterations):
         pts = wake.markers.reshape(-1, 3)
-        vel = induced_velocity_field(model, sol, sigma, pts, core_radius=core).reshape(wake.markers.shape)
+        vel = induced_velocity_field(model, sol, sigma, pts, core_radius=core,
+                                     body="lifting_line").reshape(wake.markers.shape)
         wake = convect_markers(wake, vel, relaxation=relaxation, free_ages=free_ages)
+        wake = keep_clear_of_blades(wake, surface, clearance * surface.chord)
         model, sol, sigma, vb, p, ct, cq = _steady_hover_on(surface, wake, last_row_factor)
         history.append(ct)
         if abs(history[-1] - history[-2]) < tolerance * abs(ct):

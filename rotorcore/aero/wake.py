@@ -196,3 +196,30 @@ def flat_wake(te_points: np.ndarray, *, direction: np.ndarray, row_length: float
     ages = row_length * np.arange(n_rows + 2)
     markers = te[:, None, :, :] + ages[None, :, None, None] * d
     return WakeGeometry(markers=markers, dpsi=float(row_length))
+
+
+def keep_clear_of_blades(wake: WakeGeometry, surface, clearance: float) -> WakeGeometry:
+    """Numerical safeguard of the free-wake relaxation: markers (age >= 2) that come within ``clearance`` of a
+    blade's chord surface (inside its planform) are moved back to that distance, on the side they came from.
+
+    A wake panel crossing a body collocation point flips the potential there by its strength and ruins the
+    solution; a real vortex is pushed aside by the blade's own flow, which a relaxation sweep resolves poorly.
+    surface : geometry.LiftingSurface (strip quarter-chord points, section frames, span axes).
+    """
+    m = wake.markers.copy()
+    pts = m[:, 2:].reshape(-1, 3)
+    for k in range(surface.n_blades):
+        axis = surface.span_axis[k]
+        span = pts @ axis
+        j = np.clip(np.searchsorted(surface.stations, span) - 1, 0, surface.n_span - 1)
+        inside_span = (span >= surface.stations[0]) & (span <= surface.stations[-1] + clearance)
+        rel = pts - surface.quarter_chord[k, j]
+        xi = np.einsum("ij,ij->i", rel, surface.section_chordwise[k, j])
+        eta = np.einsum("ij,ij->i", rel, surface.section_normal[k, j])
+        inside = inside_span & (xi > -0.25 * surface.chord - clearance) & (xi < 0.75 * surface.chord + clearance) \
+            & (np.abs(eta) < clearance)
+        if np.any(inside):
+            side = np.where(eta[inside] >= 0.0, 1.0, -1.0)
+            pts[inside] += ((side * clearance - eta[inside])[:, None]) * surface.section_normal[k, j[inside]]
+    m[:, 2:] = pts.reshape(m[:, 2:].shape)
+    return WakeGeometry(markers=m, dpsi=wake.dpsi)
