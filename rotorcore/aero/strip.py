@@ -80,3 +80,29 @@ class StripTheory:
         _, lw, _ = self.section_loads(blade, pitch, kin, self.inflow(pitch))
         p = self.params
         return float(p.n_blades / (math.pi * p.density_ratio) * (blade.weights @ lw))
+
+
+@dataclass(frozen=True)
+class ProfileDrag:
+    """Viscous profile drag alone as a strip load, L_v = -(gamma/6)(Cd0/a) u_T^2 (u_T = x + v_dot + v v').
+
+    The inviscid panel method has no viscous drag; the paper uses the same Cd0 in both models, so the 3-D
+    aerodynamics adds this term (THEORY.md §4.4, ambiguity 11).
+    """
+
+    params: RotorParameters
+
+    name = "profile_drag"
+
+    def inflow(self, pitch: float) -> float:
+        return 0.0
+
+    def generalized_forces(self, blade, pitch: float, q, q_dot=None) -> np.ndarray:
+        kin = blade.kinematics(q, q_dot)
+        u_t = blade.x + kin.v_dot + kin.v * kin.v1
+        drag = -(self.params.lock_number / 6.0) * self.params.drag_ratio * u_t ** 2
+        zero = np.zeros_like(blade.x)
+        return blade.project(drag, zero * drag, zero * drag)
+
+    def thrust_coefficient(self, blade, pitch: float, q) -> float:
+        return 0.0

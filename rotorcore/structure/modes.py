@@ -157,10 +157,18 @@ class ModeShapes:
     curvatures: np.ndarray
     frequencies: np.ndarray
     tip_values: np.ndarray
+    ritz_coefficients: np.ndarray      # (ritz_size, n_modes), tip-normalised
+    root_power: int                    # 2 bending, 1 torsion
 
     @property
     def n_modes(self) -> int:
         return self.values.shape[0]
+
+    def evaluate(self, x: np.ndarray, derivative: int = 0) -> np.ndarray:
+        """Mode shapes (or their ``derivative``-th x-derivative) at arbitrary stations x: (n_modes, len(x))."""
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        f = ritz_values(self.root_power, self.ritz_coefficients.shape[0], x, derivatives=derivative)
+        return self.ritz_coefficients.T @ f[derivative]
 
 
 def sample_modes(ops: RitzOperators, eigvecs: np.ndarray, eigvals: np.ndarray, n_modes: int,
@@ -178,4 +186,5 @@ def sample_modes(ops: RitzOperators, eigvecs: np.ndarray, eigvals: np.ndarray, n
     curv = (coeff.T @ f[2][:, :-1]) * scale[:, None] if ops.root_power == 2 else np.zeros_like(vals)
     freqs = np.sqrt(eigvals[:n_modes])
     return ModeShapes(x=x, values=vals, slopes=slopes, curvatures=curv, frequencies=freqs,
-                      tip_values=np.ones(n_modes))
+                      tip_values=np.ones(n_modes), ritz_coefficients=coeff * scale[None, :],
+                      root_power=ops.root_power)

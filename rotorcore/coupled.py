@@ -1,0 +1,171 @@
+"""The coupled discrete-time aeroelastic system of the blade and the panel wake (paper Eqs. 13-19, corrected).
+
+THEORY.md §5.3.  Structural state (q, y = q'), perturbations about equilibrium, time step h = dpsi [rad]:
+
+    q^{n+1} - q^n = (h/2)(y^{n+1} + y^n)
+    M (y^{n+1} - y^n)/h + C (y^{n+1} + y^n)/2 + K (q^{n+1} + q^n)/2
+        = F_q (q^{n+1} + q^n)/2 + F_y (y^{n+1} + y^n)/2 + F_Phi (Phi_b^{n+1} + Phi_b^n)/2
+          + F_Phidot (Phi_b^{n+1} - Phi_b^n)/h
+    u^n = A11^{-1} w_b^n,   w_b^n = W_q q^n + W_y y^n                  (source-strength perturbation)
+    x^{n+1} = A x^n + B u_K^n                                          (wake: direct T or MROM, ``WakeStateSpace``)
+    Phi_b^n = u^n + C_body x^n + D_body u_K^n
+
+M, C, K hold the structure and every aerodynamic term that is not in the panel unknowns (profile drag);
+F_q, F_y, F_Phi, F_Phidot are the panel-load sensitivities (the paper's F_A1, F_A4, F_A2, F_A3).
+Stacking X = [x, q, y] gives L X^{n+1} = R X^n; its generalised eigenvalues z give s = ln z / h per rev.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+
+@dataclass(frozen=True)
+class PanelLoadLinearization:
+    """Sensitivities of the panel aerodynamics about an equilibrium (all perturbation quantities).
+
+    rhs_q, rhs_y : (n_b, n_dof)  d w_b / d q and d w_b / d q'  (w_b = [-S sigma; 0], the body right-hand side)
+    force_q, force_y : (n_dof, n_dof)  d Q / d q, d Q / d q' at frozen potentials (geometry, normal rotation,
+        kinematic velocity in Bernoulli)
+    force_phi, force_phi_rate : (n_dof, n_b)  d Q / d Phi_b and d Q / d Phi_b' (surface velocity and the
+        unsteady Bernoulli term)
+    a11_solve : callable, b -> A11^{-1} b for (n_b,) or (n_b, k)
+    """
+
+    rhs_q: np.ndarray
+    rhs_y: np.ndarray
+    force_q: np.ndarray
+    force_y: np.ndarray
+    force_phi: np.ndarray
+    force_phi_rate: np.ndarray
+    a11_solve: object
+
+
+@dataclass(frozen=True)
+class CoupledSystem:
+    """L X^{n+1} = R X^n with X = [x (n_x wake states), q (n_dof), y (n_dof)]; dense blocks where possible.
+
+    The wake row is explicit, so ``march`` advances x first and then solves only the 2 n_dof structural rows.
+    """
+
+    dpsi: float
+    n_wake_state: int
+    n_dof: int
+    wake_A: object                 # (n_x, n_x) array or LinearOperator
+    wake_in_q: np.ndarray          # B U_qK   (n_x, n_dof)
+    wake_in_y: np.ndarray          # B U_yK
+    body_x: object                 # P_s = C_body (n_b, n_x) array or LinearOperator
+    body_q: np.ndarray             # P_q (n_b, n_dof)
+    body_y: np.ndarray             # P_y
+    struct_left: np.ndarray        # (2n, 2n) structural rows at n+1 (q, y columns)
+    struct_right: np.ndarray       # (2n, 2n) structural rows at n
+    g_plus: np.ndarray             # (n_dof, n_b)  (h/2) F_Phi + F_Phidot
+    g_minus: np.ndarray            # (n_dof, n_b)  (h/2) F_Phi - F_Phidot
+
+    @property
+    def size(self) -> int:
+        return self.n_wake_state + 2 * self.n_dof
+
+    def _wake_dense(self):
+        if not isinstance(self.wake_A, np.ndarray) or not isinstance(self.body_x, np.ndarray):
+            raise ValueError("the wake blocks are operators (large direct wake): use march(), or a modal wake")
+        return self.wake_A, self.body_x
+
+    def pencil(self) -> tuple[np.ndarray, np.ndarray]:
+        """Dense (L, R) of the stacked system."""
+        a, ps = self._wake_dense()
+        nx, n = self.n_wake_state, self.n_dof
+        left = np.zeros((self.size, self.size))
+        right = np.zeros_like(left)
+        left[:nx, :nx] = np.eye(nx)
+        right[:nx, :nx] = a
+        right[:nx, nx:nx + n] = self.wake_in_q
+        right[:nx, nx + n:] = self.wake_in_y
+        left[nx:, nx:] = self.struct_left
+        right[nx:, nx:] = self.struct_right
+        # aerodynamic rows: the dynamics rows (last n) see Phi_b = P_s x + P_q q + P_y y at both levels
+        dyn = slice(nx + n, nx + 2 * n)
+        left[dyn, :nx] = -self.g_plus @ ps
+        left[dyn, nx:nx + n] -= self.g_plus @ self.body_q
+        left[dyn, nx + n:] -= self.g_plus @ self.body_y
+        right[dyn, :nx] = self.g_minus @ ps
+        right[dyn, nx:nx + n] += self.g_minus @ self.body_q
+        right[dyn, nx + n:] += self.g_minus @ self.body_y
+        return left, right
+
+    def multipliers(self) -> tuple[np.ndarray, np.ndarray]:
+        """All generalised eigenvalues z of R v = z L v and eigenvectors (dense)."""
+        left, right = self.pencil()
+        z, v = sla.eig(right, left)
+        return z, v
+
+    def march(self, x0: np.ndarray, q0: np.ndarray, y0: np.ndarray, n_steps: int):
+        """Advance n_steps; returns (q (n+1, n_dof), y (n+1, n_dof), x_final)."""
+        n = self.n_dof
+        a_mat = self.wake_A
+        apply_a = (lambda v: a_mat @ v)
+        apply_ps = (lambda v: self.body_x @ v)
+        # structural rows at n+1 including the body-potential terms that depend on (q, y)^{n+1}
+        lhs = self.struct_left.copy()
+        lhs[n:, :n] -= self.g_plus @ self.body_q
+        lhs[n:, n:] -= self.g_plus @ self.body_y
+        lu = sla.lu_factor(lhs)
+        q = np.empty((n_steps + 1, n))
+        y = np.empty((n_steps + 1, n))
+        q[0], y[0] = q0, y0
+        x = np.asarray(x0, dtype=float)
+        phi_x = apply_ps(x)
+        for k in range(n_steps):
+            x_new = apply_a(x) + self.wake_in_q @ q[k] + self.wake_in_y @ y[k]
+            phi_x_new = apply_ps(x_new)
+            rhs = self.struct_right @ np.concatenate([q[k], y[k]])
+            phi_old = phi_x + self.body_q @ q[k] + self.body_y @ y[k]
+            rhs[n:] += self.g_minus @ phi_old + self.g_plus @ phi_x_new
+            sol = sla.lu_solve(lu, rhs)
+            q[k + 1], y[k + 1] = sol[:n], sol[n:]
+            x, phi_x = x_new, phi_x_new
+        return q, y, x
+
+
+def assemble_coupled(structure, aero: PanelLoadLinearization | None, wake_space, dpsi: float,
+                     coupling: float = 1.0) -> CoupledSystem:
+    """Build the coupled system from a structural ``LinearSystem`` (M, C, K), panel sensitivities and a
+    ``rotorcore.mrom.WakeStateSpace`` (direct or modal).  ``coupling`` scales every panel-load term (0 gives
+    the structure alone, with the wake driven but not feeding back; used for root identification).
+    """
+    if not (dpsi > 0 and np.isfinite(dpsi)):
+        raise ValueError(f"dpsi must be a positive time step, got {dpsi!r}")
+    n = structure.M.shape[0]
+    h = float(dpsi)
+    M, C, K = structure.M, structure.C, structure.K
+    if aero is None:
+        zero_nb = np.zeros((wake_space.D_body.shape[0], n))
+        f_q = f_y = np.zeros((n, n))
+        f_phi = f_phid = np.zeros((n, zero_nb.shape[0]))
+        u_q = u_y = zero_nb
+    else:
+        f_q, f_y = coupling * aero.force_q, coupling * aero.force_y
+        f_phi, f_phid = coupling * aero.force_phi, coupling * aero.force_phi_rate
+        u_q = aero.a11_solve(aero.rhs_q)
+        u_y = aero.a11_solve(aero.rhs_y)
+    kx = wake_space.kutta_index
+    b = np.asarray(wake_space.B)
+    eye, zero = np.eye(n), np.zeros((n, n))
+    k_eff, c_eff = K - f_q, C - f_y
+    struct_left = np.block([[eye, -0.5 * h * eye], [0.5 * h * k_eff, M + 0.5 * h * c_eff]])
+    struct_right = np.block([[eye, 0.5 * h * eye], [-0.5 * h * k_eff, M - 0.5 * h * c_eff]])
+    d_body = np.asarray(wake_space.D_body)
+    return CoupledSystem(
+        dpsi=h, n_wake_state=b.shape[0], n_dof=n, wake_A=wake_space.A,
+        wake_in_q=b @ u_q[kx], wake_in_y=b @ u_y[kx], body_x=wake_space.C_body,
+        body_q=u_q + d_body @ u_q[kx], body_y=u_y + d_body @ u_y[kx],
+        struct_left=struct_left, struct_right=struct_right,
+        g_plus=0.5 * h * f_phi + f_phid, g_minus=0.5 * h * f_phi - f_phid)
+
+
+def continuous_roots(z: np.ndarray, dpsi: float) -> np.ndarray:
+    """s = ln z / dpsi (principal branch), per rev; valid for |Im s| < pi / dpsi."""
+    return np.log(z.astype(complex)) / dpsi

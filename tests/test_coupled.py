@@ -1,0 +1,125 @@
+"""The coupled discrete aeroelastic system (THEORY.md §5.3) on a small synthetic panel system."""
+
+import math
+
+import numpy as np
+import pytest
+
+from rotorcore.aero.discrete import DiscretePanelSystem, WakeLayout
+from rotorcore.aero.strip import ProfileDrag
+from rotorcore.coupled import PanelLoadLinearization, assemble_coupled, continuous_roots
+from rotorcore.equilibrium import solve_equilibrium
+from rotorcore.linear import linearize
+from rotorcore.mrom import DirectWake, ModalWake, wake_eigenbasis, wake_only_system
+from rotorcore.params import RotorParameters
+from rotorcore.structure.beam import BladeModel
+
+import scipy.linalg as sla
+
+
+def synthetic_panel(n_strips=3, n_rows=24, seed=1):
+    """Body of 4 panels per strip (2 upper, 2 lower), Kutta rows mu_K = mu_up,TE - mu_low,TE,
+    wake influence decaying with age plus a 'returning blade' bump."""
+    rng = np.random.default_rng(seed)
+    n_body = 4 * n_strips
+    nb = n_body + n_strips
+    c = np.eye(n_body) * -0.5 + 0.05 * rng.standard_normal((n_body, n_body))
+    a11 = np.zeros((nb, nb))
+    a11[:n_body, :n_body] = c
+    a11[:n_body, n_body:] = 0.1 * rng.standard_normal((n_body, n_strips))
+    for j in range(n_strips):
+        a11[n_body + j, 4 * j] = -1.0        # upper TE
+        a11[n_body + j, 4 * j + 3] = 1.0     # lower TE
+        a11[n_body + j, n_body + j] = 1.0
+    age = np.tile(np.arange(n_rows), n_strips)
+    decay = 0.3 / (1 + age) ** 2 + 0.05 * np.exp(-((age - n_rows / 2) / 2.0) ** 2)
+    a12 = np.zeros((nb, n_strips * n_rows))
+    a12[:n_body] = decay * (0.5 + 0.5 * rng.random((n_body, n_strips * n_rows)))
+    s = 0.2 * rng.standard_normal((n_body, n_body))
+    return DiscretePanelSystem(A11=a11, A12=a12, source_influence=s,
+                               layout=WakeLayout(n_strips, n_rows, 1 - 1e-4))
+
+
+@pytest.fixture(scope="module")
+def setup():
+    params = RotorParameters(omega_v=1.2, omega_w=1.15, omega_phi=2.5)
+    blade = BladeModel(params, n_lag=2, n_flap=2, n_torsion=1)
+    eq = solve_equilibrium(blade, ProfileDrag(params), 0.0)
+    structure = linearize(blade, ProfileDrag(params), eq)
+    panel = synthetic_panel()
+    wake = wake_only_system(panel)
+    rng = np.random.default_rng(7)
+    n, nb = blade.n_dof, panel.A11.shape[0]
+    lu = sla.lu_factor(panel.A11)
+    aero = PanelLoadLinearization(
+        rhs_q=0.3 * rng.standard_normal((nb, n)), rhs_y=0.3 * rng.standard_normal((nb, n)),
+        force_q=0.01 * rng.standard_normal((n, n)), force_y=0.01 * rng.standard_normal((n, n)),
+        force_phi=0.01 * rng.standard_normal((n, nb)), force_phi_rate=0.01 * rng.standard_normal((n, nb)),
+        a11_solve=lambda b: sla.lu_solve(lu, b))
+    return blade, structure, wake, aero
+
+
+def test_uncoupled_structural_multipliers_are_crank_nicolson_images(setup):
+    blade, structure, wake, aero = setup
+    h = math.radians(5)
+    sys0 = assemble_coupled(structure, aero, DirectWake(wake).state_space(), h, coupling=0.0)
+    z, _ = sys0.multipliers()
+    s_struct = np.linalg.eigvals(structure.state_matrix())
+    z_cn = (1 + s_struct * h / 2) / (1 - s_struct * h / 2)
+    for zc in z_cn:
+        assert np.min(np.abs(z - zc)) < 1e-10
+    # and the remaining multipliers are those of the wake-only system
+    t_eig = np.linalg.eigvals(wake.transition_matrix())
+    for zt in t_eig:
+        assert np.min(np.abs(z - zt)) < 1e-8
+
+
+def test_march_equals_pencil_recursion(setup):
+    blade, structure, wake, aero = setup
+    h = math.radians(5)
+    sys = assemble_coupled(structure, aero, DirectWake(wake).state_space(), h)
+    left, right = sys.pencil()
+    rng = np.random.default_rng(3)
+    x0 = rng.standard_normal(sys.n_wake_state)
+    q0, y0 = rng.standard_normal(blade.n_dof), rng.standard_normal(blade.n_dof)
+    q, y, x = sys.march(x0, q0, y0, 60)
+    big = np.concatenate([x0, q0, y0])
+    step = np.linalg.solve(left, right)
+    for _ in range(60):
+        big = step @ big
+    scale = np.max(np.abs(big))
+    assert np.max(np.abs(big[sys.n_wake_state:sys.n_wake_state + blade.n_dof] - q[-1])) < 1e-10 * scale
+    assert np.max(np.abs(big[:sys.n_wake_state] - x)) < 1e-10 * scale
+
+
+@pytest.mark.parametrize("static_correction", [True, False])
+def test_mrom_with_all_modes_equals_direct(setup, static_correction):
+    blade, structure, wake, aero = setup
+    h = math.radians(5)
+    direct = assemble_coupled(structure, aero, DirectWake(wake).state_space(), h)
+    basis = wake_eigenbasis(wake, method="dense")
+    modal = ModalWake(wake, basis, basis.n_available, static_correction=static_correction)
+    reduced = assemble_coupled(structure, aero, modal.state_space(), h)
+    zd = np.sort_complex(direct.multipliers()[0])
+    zr = np.sort_complex(reduced.multipliers()[0])
+    # structural roots: the ones nearest the CN images of the uncoupled roots
+    s_struct = np.linalg.eigvals(structure.state_matrix())
+    for zc in (1 + s_struct * h / 2) / (1 - s_struct * h / 2):
+        a = zd[np.argmin(np.abs(zd - zc))]
+        b = zr[np.argmin(np.abs(zr - a))]
+        assert abs(a - b) < 1e-9
+    # time histories from the same physical initial state (zero wake, perturbed structure)
+    q0 = 0.01 * np.ones(blade.n_dof)
+    qd, _, _ = direct.march(np.zeros(direct.n_wake_state), q0, 0 * q0, 200)
+    # zero wake potential <-> modal state with X_r chat + D_w u_K = 0 (u = 0 at start is not implied by q0,
+    # so start both from their states for Phi_w = 0 given u(q0))
+    u0 = aero.a11_solve(aero.rhs_q @ q0)
+    chat0 = modal.state_from_wake(np.zeros(wake.n_wake) - modal.feedthrough @ wake.kutta_input(u0))
+    qr, _, _ = reduced.march(chat0, q0, 0 * q0, 200)
+    assert np.max(np.abs(qr - qd)) < 1e-9 * np.max(np.abs(qd))
+
+
+def test_continuous_roots():
+    h = 0.1
+    s = np.array([-0.1 + 1.0j, -0.01 + 2.0j])
+    np.testing.assert_allclose(continuous_roots(np.exp(s * h), h), s, rtol=1e-13)
