@@ -15,8 +15,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
-import tempfile
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
@@ -27,7 +25,7 @@ import pandas as pd
 from .cache import stage_key
 from .plan import Plan
 from .stages import is_available
-from .store import ArtifactStore
+from .store import ArtifactStore, atomic_write_bytes
 
 REPORT_VERSION = 1
 STAMP = "report.stamp.json"
@@ -124,17 +122,6 @@ def _sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def _atomic_write(path: Path, data: bytes) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def report_is_current(study_dir: Path, key: str) -> bool:
     try:
         stamp = json.loads((study_dir / STAMP).read_text())
@@ -154,7 +141,7 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
     written: list[Path] = []
     for name, frame in tables.items():
         path = study_dir / f"{name}.csv"
-        _atomic_write(path, frame.to_csv(index=False, float_format="%.10g", lineterminator="\n").encode())
+        atomic_write_bytes(path, frame.to_csv(index=False, lineterminator="\n").encode())
         written.append(path)
     from . import figures
 
@@ -162,19 +149,19 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
     written += figure_files
     metrics = _metrics(tables)
     path = study_dir / "metrics.json"
-    _atomic_write(path, (json.dumps(metrics, indent=1, sort_keys=True) + "\n").encode())
+    atomic_write_bytes(path, (json.dumps(metrics, indent=1, sort_keys=True) + "\n").encode())
     written.append(path)
     path = study_dir / "report.md"
-    _atomic_write(path, _markdown(study_name, tables, figure_files, summary).encode())
+    atomic_write_bytes(path, _markdown(study_name, tables, figure_files, summary).encode())
     written.append(path)
     stamp = {"key": key, "files": {p.name: _sha256(p) for p in written}}
-    _atomic_write(study_dir / STAMP, (json.dumps(stamp, indent=1, sort_keys=True) + "\n").encode())
+    atomic_write_bytes(study_dir / STAMP, (json.dumps(stamp, indent=1, sort_keys=True) + "\n").encode())
     return written
 
 
 def _metrics(tables: dict[str, pd.DataFrame]) -> dict[str, Any]:
     eq, eig = tables["equilibrium"], tables["eigenvalues"]
-    lag = eig[(eig["mode"] == "lag") & (eig["imag_per_rev"] >= 0)] if len(eig) else eig
+    lag = eig[(eig["mode"] == "lag") & (eig["order"] == 1)] if len(eig) else eig
     crit = tables["flutter_boundary"]["critical_pitch_deg"].dropna() if len(tables["flutter_boundary"]) else []
     return {"n_equilibria": int(len(eq)), "n_converged": int(eq["converged"].sum()) if len(eq) else 0,
             "max_tip_flap": float(eq["tip_flap"].max()) if len(eq) else None,

@@ -8,8 +8,6 @@ from __future__ import annotations
 
 import json
 import logging
-import os
-import tempfile
 import time
 from collections.abc import Mapping
 from pathlib import Path
@@ -21,7 +19,7 @@ from .config import Config
 from .plan import build_plan
 from .report import report_is_current, report_key, write_report
 from .stages import Stage, default_registry
-from .store import ArtifactStore
+from .store import ArtifactStore, atomic_write_bytes
 from .sweep import run_plan
 
 log = logging.getLogger(__name__)
@@ -74,9 +72,4 @@ def run_study(cfg: Config, registry: Mapping[str, Stage] | None = None, executor
 
 
 def _write_json(path: Path, data: Any) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        json.dump(data, fh, indent=1)
-        fh.write("\n")
-    os.replace(tmp, path)
+    atomic_write_bytes(path, (json.dumps(data, indent=1) + "\n").encode())

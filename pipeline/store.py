@@ -72,6 +72,15 @@ def _fsync_file(path: Path) -> None:
         os.close(fd)
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+FILE_MODE = 0o666 & ~_umask()  # mkstemp creates 0600; published artifacts get the usual permissions
+
+
 def _pid_alive(pid: int) -> bool:
     try:
         os.kill(pid, 0)
@@ -80,6 +89,24 @@ def _pid_alive(pid: int) -> bool:
     except PermissionError:
         return True
     return True
+
+
+def atomic_write_bytes(target: Path, data: bytes) -> None:
+    """Write ``data`` to ``target`` through a temporary file in the same folder and ``os.replace``."""
+    target = Path(target)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.{socket.gethostname()}.{os.getpid()}.",
+                               suffix=_TMP_SUFFIX)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.chmod(tmp, FILE_MODE)
+        os.replace(tmp, target)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
 
 
 class ArtifactStore:
@@ -93,18 +120,6 @@ class ArtifactStore:
 
     def sidecar_path(self, stage: str, key: str) -> Path:
         return self.root / stage / f"{key}.json"
-
-    def _atomic_bytes(self, target: Path, data: bytes) -> None:
-        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=self._tmp_prefix(target), suffix=_TMP_SUFFIX)
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                fh.write(data)
-                fh.flush()
-                os.fsync(fh.fileno())
-            os.replace(tmp, target)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
 
     @staticmethod
     def _tmp_prefix(target: Path) -> str:
@@ -142,13 +157,14 @@ class ArtifactStore:
                 h5.attrs["versions"] = canonical_json(_package_versions())
                 h5.attrs["content_sha256"] = _content_digest(plain, meta_json)
             _fsync_file(Path(tmp))
+            os.chmod(tmp, FILE_MODE)
             os.replace(tmp, target)
         except BaseException:
             Path(tmp).unlink(missing_ok=True)
             raise
         sidecar = {"stage": stage, "key": key, "host": socket.gethostname(), "pid": os.getpid()}
         sidecar.update(dict(timing or {}))
-        self._atomic_bytes(self.sidecar_path(stage, key),
+        atomic_write_bytes(self.sidecar_path(stage, key),
                            (json.dumps(sidecar, sort_keys=True, indent=1) + "\n").encode())
         return target
 

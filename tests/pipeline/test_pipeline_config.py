@@ -1,0 +1,77 @@
+"""Config composition and validation: every malformed override exits non-zero, in one line naming the
+problem, and writes nothing."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from pipeline.config import AeroModel, ConfigError
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def test_default_config_composes_with_all_groups(compose):
+    cfg = compose()
+    assert cfg.aero.model is AeroModel.strip2d
+    assert cfg.cluster.kind.value == "sync"
+    assert cfg.rotor.omega_w > 1 and cfg.structure.n_lag >= 1 and cfg.sweep.pitch_deg
+
+
+@pytest.mark.parametrize("study", sorted(p.stem for p in (REPO / "conf" / "study").glob("*.yaml")))
+def test_every_study_composes_and_names_itself(compose, study):
+    cfg = compose(f"+study={study}")
+    assert cfg.study_name == study
+
+
+def test_study_values_and_command_line_precedence(compose):
+    cfg = compose("+study=hodges_ormiston_2d", "rotor.omega_v=0.8")
+    assert [c.omega_phi for c in cfg.sweep.configurations] == [5.0, 5.0, 2.5]
+    assert cfg.rotor.omega_v == 0.8
+
+
+@pytest.mark.parametrize("override, fragment", [
+    ("rotor.omega_v=-1", "rotor.omega_v"),
+    ("rotor.omega_phi=0", "rotor.omega_phi"),
+    ("rotor.cd0=-0.01", "rotor.cd0"),
+    ("sweep.pitch_deg=[]", "sweep.pitch_deg"),
+    ("sweep.omega_v=[]", "sweep.omega_v"),
+    ("sweep.omega_v=[0.7,-1.5]", "sweep.omega_v"),
+    ("sweep.pitch_deg=[0,90]", "sweep.pitch_deg"),
+    ("structure.n_lag=0", "structure.n_lag"),
+    ("rotor.structural_coupling=2", "rotor.structural_coupling"),
+    ("rotor.omega_w=0.9", "rotor.omega_w"),
+    ("sweep.methods=[mrom]", "sweep.methods"),
+])
+def test_out_of_range_values_name_the_key(compose, override, fragment):
+    with pytest.raises(ConfigError) as info:
+        compose("+study=smoke", override)
+    assert str(info.value).startswith(fragment)
+
+
+def _run_cli(tmp_path, *args):
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    return subprocess.run([sys.executable, "-m", "pipeline", *args, f"paths.root={tmp_path / 'out'}",
+                           f"hydra.run.dir={tmp_path / 'out' / 'hydra'}"],
+                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["+study=smoke", "rotor.omega_vv=0.7"], "rotor.omega_vv"),           # unknown key
+    (["+study=smoke", "rotor.omega_v=abc"], "rotor.omega_v"),             # wrong type
+    (["+study=smoke", "rotor.n_blades=2.5"], "rotor.n_blades"),           # wrong type
+    (["+study=smoke", "rotor.omega_v=-0.7"], "rotor.omega_v"),            # negative frequency
+    (["+study=smoke", "sweep.pitch_deg=[]"], "sweep.pitch_deg"),          # empty pitch list
+    (["+study=no_such_study"], "study/no_such_study"),                    # unknown study
+    (["+study=smoke", "aero=panel3d"], "aero=panel3d is not available"),  # model not there yet
+    (["+study=smoke", "cluster=address"], "cluster.address"),             # missing scheduler address
+])
+def test_malformed_override_exits_nonzero_in_one_line_and_writes_nothing(tmp_path, args, fragment):
+    result = _run_cli(tmp_path, *args)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and fragment in lines[0], result.stderr
+    assert not (tmp_path / "out").exists()
+    assert not list(tmp_path.iterdir())  # not even a Hydra log folder

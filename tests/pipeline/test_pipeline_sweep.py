@@ -1,0 +1,142 @@
+"""Partial re-runs: what a config change recomputes, with the stand-in stages (no physics).
+
+The stand-in registry includes the panel-model stages, so the tests also prove that changing omega_v
+reuses geometry/influence/mrom and that changing n_modes reuses everything up to linearize.
+"""
+
+import json
+
+import pandas as pd
+import pytest
+from conftest import statuses
+from pipeline_standin import REGISTRY
+
+from pipeline.report import TABLES
+from pipeline.run import run_study
+from pipeline.store import ArtifactStore
+
+SMALL = ("+study=smoke", "sweep.pitch_deg=[0,4,8,12]", "sweep.response_pitch_deg=[8]",
+         "sweep.flutter_modes=[lag,flap]")
+PANEL = ("aero=panel3d", "sweep.methods=[direct,mrom]", "sweep.n_modes=[4,20]")
+
+
+def _csv_bytes(outputs, study="smoke"):
+    folder = outputs / "studies" / study
+    return {name: (folder / f"{name}.csv").read_bytes() for name in TABLES}
+
+
+def _computed(manifest):
+    return {stage: s.count("computed") for stage, s in statuses(manifest).items()}
+
+
+def test_second_run_computes_nothing_and_csvs_are_byte_identical(compose, outputs):
+    cfg = compose(*SMALL)
+    first = run_study(cfg, registry=REGISTRY)
+    assert first["n_cached"] == 0
+    assert _computed(first) == {"equilibrium": 4, "linearize": 4, "eigen": 4, "response": 1, "flutter": 2,
+                                "report": 1}
+    before = _csv_bytes(outputs)
+    second = run_study(cfg, registry=REGISTRY)
+    assert second["n_computed"] == 0
+    assert {e["status"] for e in second["stages"]} == {"cached"}
+    assert _csv_bytes(outputs) == before
+    # regenerating the report from the cache alone (e.g. after DVC removed the outs) gives the same bytes
+    for path in (outputs / "studies" / "smoke").iterdir():
+        path.unlink()
+    third = run_study(cfg, registry=REGISTRY)
+    assert statuses(third)["report"] == ["computed"] and third["n_computed"] == 1
+    assert _csv_bytes(outputs) == before
+
+
+def test_tables_have_the_issue_columns_and_stand_in_values(compose, outputs):
+    run_study(compose(*SMALL), registry=REGISTRY)
+    from pipeline.analysis import load_results
+
+    tables = load_results("smoke", root=outputs)
+    for name, columns in TABLES.items():
+        assert list(tables[name].columns[: len(columns)]) == columns, name
+    eq = tables["equilibrium"]
+    assert list(eq["pitch_deg"]) == [0, 4, 8, 12] and eq["converged"].all()
+    # Equilibrium stand-in: tip_flap = 0.3 theta[rad], tip_torsion = -0.05 theta[rad] -> degrees in the table
+    assert eq["tip_flap"].iloc[2] == pytest.approx(0.3 * 8 * 3.141592653589793 / 180, rel=1e-12)
+    assert eq["tip_torsion_deg"].iloc[3] == pytest.approx(-0.05 * 12, rel=1e-9)
+    flutter = tables["flutter_boundary"]
+    assert flutter.set_index("mode")["critical_pitch_deg"]["lag"] == pytest.approx(0.2 * 180 / 3.141592653589793)
+    assert flutter.set_index("mode")["critical_pitch_deg"].isna()["flap"]  # empty: no crossing
+    response = tables["time_response"]
+    assert set(response["pitch_deg"]) == {8} and response["psi_deg"].iloc[-1] == pytest.approx(3600.0)
+    cpu = tables["cpu_time"]
+    assert set(cpu["stage"]) == {"equilibrium", "linearize", "eigen", "response", "flutter"}
+
+
+def test_changing_omega_v_recomputes_equilibrium_and_later_only(compose):
+    run_study(compose(*SMALL, *PANEL), registry=REGISTRY)
+    manifest = run_study(compose(*SMALL, *PANEL, "rotor.omega_v=0.8"), registry=REGISTRY)
+    st = statuses(manifest)
+    for stage in ("geometry", "influence", "mrom"):
+        assert set(st[stage]) == {"cached"}, stage
+    for stage in ("equilibrium", "linearize", "eigen", "response", "flutter", "report"):
+        assert set(st[stage]) == {"computed"}, stage
+
+
+def test_changing_n_modes_reuses_everything_up_to_linearize(compose):
+    run_study(compose(*SMALL, *PANEL), registry=REGISTRY)
+    manifest = run_study(compose(*SMALL, "aero=panel3d", "sweep.methods=[direct,mrom]", "sweep.n_modes=[4,8]"),
+                         registry=REGISTRY)
+    st = statuses(manifest)
+    for stage in ("geometry", "influence", "mrom", "equilibrium", "linearize", "flutter"):
+        assert set(st[stage]) == {"cached"}, stage
+    # direct (n_modes 0) and mrom-4 are reused; only the mrom-8 eigen and response points are new
+    assert st["eigen"].count("computed") == 4 and st["eigen"].count("cached") == 8
+    assert st["response"].count("computed") == 1 and st["response"].count("cached") == 2
+
+
+def test_adding_one_pitch_computes_only_the_new_point(compose):
+    run_study(compose(*SMALL), registry=REGISTRY)
+    manifest = run_study(compose("+study=smoke", "sweep.pitch_deg=[0,4,6,8,12]", "sweep.response_pitch_deg=[8]",
+                                 "sweep.flutter_modes=[lag,flap]"), registry=REGISTRY)
+    computed = [(e["stage"]) for e in manifest["stages"] if e["status"] == "computed"]
+    assert computed == ["equilibrium", "linearize", "eigen", "report"]
+
+
+def test_duplicate_sweep_points_are_computed_once(compose):
+    # the strip model ignores n_modes: three n_modes values give one eigen task per pitch
+    manifest = run_study(compose(*SMALL, "sweep.n_modes=[0,4,20]", "sweep.pitch_deg=[4,4,8]"),
+                         registry=REGISTRY)
+    assert statuses(manifest)["eigen"] == ["computed", "computed"]
+
+
+def test_corrupt_artifact_is_reported_and_recomputed(compose, outputs, caplog):
+    cfg = compose(*SMALL)
+    first = run_study(cfg, registry=REGISTRY)
+    victim = next(e for e in first["stages"] if e["stage"] == "linearize")
+    store = ArtifactStore(outputs / "cache")
+    path = store.path("linearize", victim["key"])
+    path.write_bytes(path.read_bytes()[:100])
+    with caplog.at_level("WARNING"):
+        second = run_study(cfg, registry=REGISTRY)
+    entry = next(e for e in second["stages"] if e["key"] == victim["key"])
+    assert entry["status"] == "computed" and "corrupt" in entry["note"]
+    assert any("corrupt artifact" in r.message for r in caplog.records)
+    assert [e["stage"] for e in second["stages"] if e["status"] == "computed"] == ["linearize"]
+    assert store.probe("linearize", victim["key"]) == ("ok", "")
+
+
+def test_unconverged_point_is_cached_and_reported(compose, outputs):
+    cfg = compose("+study=smoke", "sweep.pitch_deg=[4,42]", "sweep.response_pitch_deg=[]")  # the stand-in fails above 40 deg
+    run_study(cfg, registry=REGISTRY)
+    eq = pd.read_csv(outputs / "studies" / "smoke" / "equilibrium.csv")
+    assert list(eq["converged"]) == [True, False] and eq["tip_flap"].isna().tolist() == [False, True]
+    eig = pd.read_csv(outputs / "studies" / "smoke" / "eigenvalues.csv")
+    assert set(eig["pitch_deg"]) == {4}
+    assert run_study(cfg, registry=REGISTRY)["n_computed"] == 0
+
+
+def test_manifest_lists_every_key_with_status_and_cpu(compose, outputs):
+    run_study(compose(*SMALL), registry=REGISTRY)
+    manifest = json.loads((outputs / "studies" / "smoke" / "manifest.json").read_text())
+    assert manifest["study"] == "smoke"
+    for entry in manifest["stages"]:
+        assert entry["status"] in ("computed", "cached") and len(entry["key"]) == 64
+        assert entry["cpu_s"] >= 0
+    assert len({e["key"] for e in manifest["stages"]}) == len(manifest["stages"])
