@@ -396,7 +396,11 @@ def _segment_velocity(
     cross_sq += (((core_radius**2 + 1e-20 * seg_len_sq) * seg_len_sq) ** 2)[None, :]
     np.sqrt(cross_sq, out=cross_sq)
     cross_sq *= FOUR_PI
-    factor /= cross_sq
+    with np.errstate(divide="ignore", invalid="ignore"):
+        factor /= cross_sq
+    degenerate = seg_len_sq == 0.0
+    if np.any(degenerate):
+        factor[:, degenerate] = 0.0
     return cx, cy, cz, factor
 
 
