@@ -1,0 +1,364 @@
+"""Tests of the MROM wake model (rotorcore.mrom) on synthetic rotor-like panel systems.
+
+Tier 1: exact algebra (operator = dense elimination, Woodbury = dense solve, det T from the block-companion
+structure, bi-orthonormality); tier 2: the model identities of THEORY §5.2 (all modes = direct, static
+correction exact at steady state for any r); tier 3: convergence of the harmonic response with mode count.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rotorcore.aero.discrete import DiscretePanelSystem, WakeLayout
+from rotorcore.mrom import (
+    DirectWake,
+    ModalWake,
+    WakeEigenbasis,
+    mode_order,
+    wake_eigenbasis,
+    wake_only_system,
+)
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Synthetic rotor-like panel systems
+# ---------------------------------------------------------------------------------------------------------
+def synthetic_rotor_system(n_blades: int = 2, n_span: int = 3, n_chord: int = 6, n_rows: int = 72,
+                           dpsi_deg: float = 10.0, last_row_factor: float = 1.0 - 1e-4,
+                           feedback: float = 0.5, bump: float = 0.5, seed: int = 0) -> DiscretePanelSystem:
+    """A panel system with the structure of the hovering rotor's (layout of rotorcore.aero.discrete).
+
+    n_blades x n_span strips of n_chord body panels (chordwise index 0 = lower trailing edge, n_chord-1 =
+    upper trailing edge), one Kutta panel per strip, n_rows wake rows per strip of dpsi_deg each.
+    A11 = [[C, C_K], [-D, I]] with C = -1/2 I + off-diagonal coupling (row sums of |.| = 0.4, diagonally
+    dominant), C_K antisymmetric about the chord line and D the upper-minus-lower trailing-edge difference.
+    The body response to the wake, M = A11^{-1} A12, is prescribed: antisymmetric about the chord line,
+    decaying with wake age as dpsi/(1 + age)^2 for a strip's own blade, plus a bump where a wake passes under
+    a blade (the other blade at age 2 pi/n_blades, the own blade at 2 pi, ...), and scaled so that the largest
+    total Kutta feedback of one strip is ``feedback``.  A12 = A11 M then has zero Kutta rows, as in the BEM.
+    """
+    rng = np.random.default_rng(seed)
+    dpsi = np.deg2rad(dpsi_deg)
+    n_strips = n_blades * n_span
+    n_body = n_strips * n_chord
+    layout = WakeLayout(n_strips=n_strips, n_rows=n_rows, last_row_factor=last_row_factor)
+    blade = np.repeat(np.arange(n_blades), n_span)            # per strip
+    span = np.tile(np.arange(n_span), n_blades)               # per strip
+    strip_of_panel = np.repeat(np.arange(n_strips), n_chord)
+    chord_pos = np.tile(np.arange(n_chord), n_strips)
+    side = np.where(chord_pos >= n_chord // 2, 1.0, -1.0)      # upper +1, lower -1
+    te_dist = np.minimum(chord_pos, n_chord - 1 - chord_pos)
+    panel_blade, panel_span = blade[strip_of_panel], span[strip_of_panel]
+
+    dist = np.abs(chord_pos[:, None] - chord_pos[None, :]) + np.abs(panel_span[:, None] - panel_span[None, :])
+    off = rng.uniform(-1.0, 1.0, (n_body, n_body)) / (1.0 + dist) ** 2
+    off *= np.where(panel_blade[:, None] == panel_blade[None, :], 1.0, 0.05)
+    np.fill_diagonal(off, 0.0)
+    off *= 0.4 / np.abs(off).sum(axis=1, keepdims=True)
+    c_body = -0.5 * np.eye(n_body) + off
+    c_kutta = 0.25 * side[:, None] / (1.0 + te_dist[:, None]) ** 2 / (1.0 + np.abs(panel_span[:, None] - span[None, :])) ** 2
+    c_kutta *= np.where(panel_blade[:, None] == blade[None, :], 1.0, 0.02)
+    d_kutta = np.zeros((n_strips, n_body))
+    d_kutta[np.arange(n_strips), np.arange(n_strips) * n_chord + n_chord - 1] = 1.0
+    d_kutta[np.arange(n_strips), np.arange(n_strips) * n_chord] = -1.0
+    a11 = np.block([[c_body, c_kutta], [-d_kutta, np.eye(n_strips)]])
+
+    age = (np.arange(n_rows) + 0.5) * dpsi
+    coupling = (1.0 + 0.2 * rng.uniform(-1.0, 1.0, (n_strips, n_strips))) / (1.0 + np.abs(span[:, None] - span[None, :])) ** 2
+    lag = ((blade[:, None] - blade[None, :]) % n_blades) * 2.0 * np.pi / n_blades   # (receiving, shedding)
+    profile = np.where(lag[:, :, None] == 0.0, 1.0 / (1.0 + age) ** 2, 0.0)
+    for k in range(3):
+        pass_age = lag + 2.0 * np.pi * k
+        valid = (pass_age > 0.0) & (pass_age < age[-1] - 1.0)
+        profile += np.where(valid[:, :, None],
+                            bump / (1.0 + ((age - pass_age[:, :, None]) / 0.3) ** 2) / (1.0 + pass_age[:, :, None]), 0.0)
+    g = coupling[:, :, None] * profile * dpsi                  # (receiving strip, shedding strip, row)
+    g *= feedback / g.sum(axis=(1, 2)).max()
+    m_body = 0.5 * (side / (1.0 + te_dist) ** 2)[:, None] * g[strip_of_panel].reshape(n_body, -1)
+    a12 = a11 @ np.vstack([m_body, d_kutta @ m_body])
+    a12[n_body:] = 0.0
+    source = -np.eye(n_body) / (4.0 * np.pi) + 0.01 * rng.uniform(-1.0, 1.0, (n_body, n_body))
+    return DiscretePanelSystem(A11=a11, A12=a12, source_influence=source, layout=layout)
+
+
+def dense_transition(panel: DiscretePanelSystem) -> np.ndarray:
+    """T = S_h - P A11^{-1} A12 by plain dense elimination (independent of rotorcore.mrom)."""
+    p = panel.layout.kutta_injection_matrix(panel.n_body).toarray()
+    return panel.layout.shift_matrix().toarray() - p @ np.linalg.solve(panel.A11, panel.A12)
+
+
+def body_input(panel: DiscretePanelSystem, seed: int = 3) -> np.ndarray:
+    """u = A11^{-1} w_b for a random source distribution sigma."""
+    sigma = np.random.default_rng(seed).standard_normal(panel.n_body)
+    return np.linalg.solve(panel.A11, panel.body_rhs(sigma))
+
+
+def relative_error(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.abs(a - b).max() / np.abs(b).max())
+
+
+@pytest.fixture(scope="module")
+def small():
+    panel = synthetic_rotor_system()
+    wake = wake_only_system(panel)
+    return panel, wake, wake_eigenbasis(wake, method="dense")
+
+
+@pytest.fixture(scope="module")
+def five_degree():
+    """2 blades x 2 strips x 144 rows: two revolutions of wake at dpsi = 5 deg."""
+    panel = synthetic_rotor_system(n_span=2, n_rows=144, dpsi_deg=5.0)
+    wake = wake_only_system(panel)
+    return panel, wake, wake_eigenbasis(wake, method="dense")
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Tier 1: the wake-only operator
+# ---------------------------------------------------------------------------------------------------------
+def test_transition_operator_equals_dense_elimination(small):
+    panel, wake, _ = small
+    t_ref = dense_transition(panel)
+    v = np.random.default_rng(1).standard_normal((wake.n_wake, 3))
+    assert np.abs(wake.transition_matrix() - t_ref).max() < 1e-13
+    assert np.abs(wake.apply(v) - t_ref @ v).max() < 1e-13
+    assert np.abs(wake.apply_transpose(v) - t_ref.T @ v).max() < 1e-13
+    # Eq. (8) step against the original body-then-shed recursion of rotorcore.aero.discrete
+    u = body_input(panel)
+    phi_b = np.linalg.solve(panel.A11, panel.A11 @ u - panel.A12 @ v[:, 0])
+    shed = panel.layout.shift_matrix() @ v[:, 0] + panel.layout.kutta_injection_matrix(panel.n_body) @ phi_b
+    assert np.abs(wake.step(v[:, 0], u) - shed).max() < 1e-13
+    assert np.abs(wake.body_potential(v[:, 0], u) - phi_b).max() < 1e-13
+
+
+def test_operator_path_without_dense_transition(small):
+    panel, _, _ = small
+    wake = wake_only_system(panel, dense_limit=0)
+    assert wake.transition_dense is None
+    v = np.random.default_rng(2).standard_normal(wake.n_wake)
+    assert np.abs(wake.operator() @ v - dense_transition(panel) @ v).max() < 1e-13
+
+
+def test_static_correction_woodbury_equals_dense_solve(small):
+    panel, wake, _ = small
+    t_ref = dense_transition(panel)
+    p = panel.layout.kutta_injection_matrix(panel.n_body).toarray()
+    h_ref = np.linalg.solve(np.eye(wake.n_wake) - t_ref, p)
+    assert np.abs(h_ref[:, : panel.n_body]).max() == 0.0       # H = H_K E_K^T: only Kutta columns
+    h_k = wake.static_correction()
+    assert relative_error(h_k, h_ref[:, panel.n_body:]) < 1e-12
+    rhs = np.random.default_rng(4).standard_normal(wake.n_wake)
+    assert relative_error(wake.static_solve(rhs), np.linalg.solve(np.eye(wake.n_wake) - t_ref, rhs)) < 1e-12
+
+
+def test_static_correction_without_last_row_accumulation_fallback():
+    panel = synthetic_rotor_system(n_span=2, n_rows=24, last_row_factor=1.0)
+    t_ref = dense_transition(panel)
+    p_k = panel.layout.kutta_injection_matrix(panel.n_body).toarray()[:, panel.n_body:]
+    h_ref = np.linalg.solve(np.eye(panel.layout.n_wake) - t_ref, p_k)
+    for dense_limit in (10**6, 0):                             # dense solve and GMRES
+        h_k = wake_only_system(panel, dense_limit=dense_limit).static_correction()
+        assert relative_error(h_k, h_ref) < 1e-9
+
+
+def test_wake_spectrum_hover_like_and_determinant(small):
+    """|z| < 1, and det T = (-1)^{n_K (N_r - 1)} det(f G_{N_r-2} - G_{N_r-1}) != 0: no zero eigenvalue.
+
+    The determinant follows from the block-companion structure of T (THEORY §5.1): subtracting f times
+    block column N_r-2 from block column N_r-1 leaves the identity shift and one n_K x n_K corner block.
+    """
+    panel, wake, basis = small
+    z = basis.multipliers
+    assert z.size == wake.n_wake
+    assert np.abs(z).max() < 1.0
+    lay = panel.layout
+    g = wake.kutta_feedback.reshape(lay.n_strips, lay.n_strips, lay.n_rows)   # (kutta, strip, row)
+    corner = lay.last_row_factor * g[:, :, -2] - g[:, :, -1]
+    det_expected = (-1.0) ** (lay.n_strips * (lay.n_rows - 1)) * np.linalg.det(corner)
+    det_from_eigs = np.prod(z)
+    assert abs(det_from_eigs.imag) < 1e-10 * abs(det_from_eigs)
+    assert det_from_eigs.real == pytest.approx(det_expected, rel=1e-8)
+    assert np.abs(z).min() > 0.5                             # rings at |feedback|^(1/N_r), far from zero
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Tier 1: eigenbasis
+# ---------------------------------------------------------------------------------------------------------
+def test_mode_order_ties_and_conjugate_pairs():
+    z = np.array([0.5, 0.8 * np.exp(0.3j), 0.8 * np.exp(-0.3j), 0.8, -0.8, 0.9 * np.exp(-0.1j), 0.9 * np.exp(0.1j)])
+    order = mode_order(z)
+    assert list(order) == [6, 5, 3, 1, 2, 4, 0]
+    sorted_z = z[order]
+    basis = WakeEigenbasis(multipliers=sorted_z, right=np.zeros((3, 7)), left=np.zeros((3, 7)), method="test")
+    assert [basis.n_kept(n) for n in (1, 2, 3, 4, 5, 6, 7)] == [2, 2, 3, 5, 5, 6, 7]
+
+
+def test_dense_basis_biorthonormal_and_invariant(small):
+    panel, _, basis = small
+    t_ref = dense_transition(panel)
+    x, y, z = basis.right, basis.left, basis.multipliers
+    assert np.abs(y.T @ x - np.eye(z.size)).max() < 1e-8
+    # residuals relative to the vector norms: with y^T x = 1 the left vectors carry the eigenvalue condition
+    # numbers ||x|| ||y|| (up to ~1e5 here: T is strongly non-normal, THEORY §5.1)
+    assert (np.linalg.norm(t_ref @ x - x * z, axis=0) / np.linalg.norm(x, axis=0)).max() < 1e-12
+    assert (np.linalg.norm(y.T @ t_ref - z[:, None] * y.T, axis=1) / np.linalg.norm(y, axis=0)).max() < 1e-9
+    assert np.all(np.diff(np.abs(z)) <= 1e-12)               # largest |z| first
+    x_r, y_r, z_r = basis.real_form(20)
+    assert np.isrealobj(x_r) and np.isrealobj(z_r)
+    assert np.abs(y_r.T @ x_r - np.eye(z_r.shape[0])).max() < 1e-8
+    assert np.abs(t_ref @ x_r - x_r @ z_r).max() < 1e-12 * np.abs(x_r).max()
+    assert np.abs(y_r.T @ t_ref - z_r @ y_r.T).max() < 1e-9 * np.abs(y_r).max()
+    assert np.allclose(np.sort_complex(np.linalg.eigvals(z_r)), np.sort_complex(z[: z_r.shape[0]]), atol=1e-12)
+
+
+@pytest.mark.slow
+def test_dense_and_arnoldi_agree_on_leading_modes(small):
+    panel, _, dense = small
+    wake_op = wake_only_system(panel, dense_limit=0)           # no dense T: operator + Woodbury path
+    arnoldi = wake_eigenbasis(wake_op, n_modes=20, method="arnoldi")
+    r = arnoldi.n_kept(20)
+    assert r >= 20 and dense.n_kept(20) == r
+    assert np.abs(arnoldi.multipliers[:r] - dense.multipliers[:r]).max() < 1e-9
+    assert np.abs(arnoldi.left.T @ arnoldi.right - np.eye(r)).max() < 1e-8
+    t_ref = dense_transition(panel)
+    assert np.abs(t_ref @ arnoldi.right - arnoldi.right * arnoldi.multipliers).max() < 1e-9
+    # same reduced model: harmonic response of MROM-20 from either basis
+    wake = wake_only_system(panel)
+    u = body_input(panel)
+    history = np.cos(0.5 * np.deg2rad(10.0) * np.arange(200))[:, None] * u[None, :]
+    body_dense, _ = ModalWake(wake, dense, 20).march(history)
+    body_arnoldi, _ = ModalWake(wake_op, arnoldi, 20).march(history)
+    assert relative_error(body_arnoldi, body_dense) < 1e-8
+
+
+def test_shift_invert_basis_equals_dense_nearest_one(small):
+    panel, wake, _ = small
+    dense = wake_eigenbasis(wake, method="dense", selection="nearest_one")
+    wake_op = wake_only_system(panel, dense_limit=0)
+    shift_invert = wake_eigenbasis(wake_op, n_modes=30, method="shift-invert")
+    r = shift_invert.n_kept(30)
+    assert r >= 30 and dense.n_kept(30) == r
+    assert np.abs(shift_invert.multipliers[:r] - dense.multipliers[:r]).max() < 1e-9
+    assert np.abs(shift_invert.left.T @ shift_invert.right - np.eye(r)).max() < 1e-8
+    t_ref = dense_transition(panel)
+    x, y, z = shift_invert.right, shift_invert.left, shift_invert.multipliers
+    assert (np.linalg.norm(t_ref @ x - x * z, axis=0) / np.linalg.norm(x, axis=0)).max() < 1e-12
+    assert (np.linalg.norm(y.T @ t_ref - z[:, None] * y.T, axis=1) / np.linalg.norm(y, axis=0)).max() < 1e-10
+    rhs = np.random.default_rng(8).standard_normal(wake.n_wake)
+    assert relative_error(wake.static_solve_transpose(rhs), np.linalg.solve((np.eye(wake.n_wake) - t_ref).T, rhs)) < 1e-12
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Tier 2: model identities (THEORY §5.2, verification ladder item 10)
+# ---------------------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("static_correction", [True, False])
+def test_all_modes_reproduce_direct_march(small, static_correction):
+    panel, wake, basis = small
+    rng = np.random.default_rng(5)
+    u = body_input(panel)
+    n_steps = 2 * panel.layout.n_rows
+    history = (np.cos(0.7 * np.deg2rad(10.0) * np.arange(n_steps))[:, None] * u[None, :]
+               + 0.3 * rng.standard_normal((n_steps, wake.n_b)))
+    direct = DirectWake(wake)
+    modal = ModalWake(wake, basis, basis.n_available, static_correction=static_correction)
+    assert modal.n_modes == wake.n_wake
+    phi0 = rng.standard_normal(wake.n_wake)                    # arbitrary initial wake
+    body_d, phi_end = direct.march(history, state=phi0)
+    body_m, state_end = modal.march(history, state=modal.state_from_wake(phi0, history[0]))
+    assert relative_error(body_m, body_d) < 1e-10
+    assert relative_error(modal.wake_potential(state_end, history[-1]), phi_end) < 1e-10
+
+
+@pytest.mark.parametrize("n_modes", [2, 4, 20])
+def test_static_correction_exact_at_steady_state(small, n_modes):
+    panel, wake, basis = small
+    u = body_input(panel)
+    t_ref = dense_transition(panel)
+    p = panel.layout.kutta_injection_matrix(panel.n_body).toarray()
+    phi_w_steady = np.linalg.solve(np.eye(wake.n_wake) - t_ref, p @ u)
+    phi_b_steady = np.linalg.solve(panel.A11, panel.A11 @ u - panel.A12 @ phi_w_steady)
+    corrected = ModalWake(wake, basis, n_modes, static_correction=True)
+    state = corrected.initial(u)
+    assert np.abs(corrected.modal_coordinates(state, u)).max() == 0.0   # c = 0 at steady state
+    assert relative_error(corrected.step(state, u), state) < 1e-12      # a fixed point of the recursion
+    assert relative_error(corrected.wake_potential(state, u), phi_w_steady) < 1e-10
+    assert relative_error(corrected.body_potential(state, u), phi_b_steady) < 1e-10
+    # without the correction a truncated basis misses the steady wake
+    uncorrected = ModalWake(wake, basis, n_modes, static_correction=False)
+    steady_error = relative_error(uncorrected.body_potential(uncorrected.initial(u), u), phi_b_steady)
+    assert steady_error > 1e-3
+
+
+def test_state_space_blocks_reproduce_the_steppers(small):
+    panel, wake, basis = small
+    u_hist = np.random.default_rng(6).standard_normal((30, wake.n_b))
+    for model in (DirectWake(wake), ModalWake(wake, basis, 20), ModalWake(wake, basis, 7, static_correction=False)):
+        ss = model.state_space()
+        x_step = model.initial(u_hist[0])
+        x_ss = x_step.copy()
+        for u in u_hist:
+            u_k = u[ss.kutta_index]
+            assert relative_error(ss.C_wake @ x_ss + ss.D_wake @ u_k, model.wake_potential(x_step, u)) < 1e-12
+            assert relative_error(u + ss.C_body @ x_ss + ss.D_body @ u_k, model.body_potential(x_step, u)) < 1e-12
+            x_step = model.step(x_step, u)
+            x_ss = ss.A @ x_ss + ss.B @ u_k
+        assert relative_error(x_ss, x_step) < 1e-12
+    # the reduced state matrix carries exactly the selected multipliers
+    ss = ModalWake(wake, basis, 20).state_space()
+    assert np.allclose(np.sort_complex(np.linalg.eigvals(ss.A)), np.sort_complex(basis.multipliers[:20]), atol=1e-12)
+
+
+def test_direct_state_space_as_operators_matches_dense(small):
+    panel, wake, _ = small
+    wake_op = wake_only_system(panel, dense_limit=0)
+    ss_dense, ss_op = DirectWake(wake).state_space(), DirectWake(wake_op).state_space()
+    v = np.random.default_rng(7).standard_normal(wake.n_wake)
+    assert np.abs(ss_op.A @ v - ss_dense.A @ v).max() < 1e-13
+    assert np.abs(ss_op.C_body @ v - ss_dense.C_body @ v).max() < 1e-12
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Tier 3: convergence with the number of modes (harmonic input, dpsi = 5 deg, up to 2/rev)
+# ---------------------------------------------------------------------------------------------------------
+HARMONIC_FREQUENCIES = (0.25, 0.5, 1.0, 2.0)                  # per rev
+MODE_COUNTS = (4, 8, 12, 20, 40, 80, 120, 200, 300, 400)
+
+
+def harmonic_errors(panel, wake, basis, n_modes_list, static_correction):
+    """Max relative error of Phi_b over the second half of 6 revolutions of u^n = cos(omega n dpsi) u."""
+    dpsi = np.deg2rad(5.0)
+    u = body_input(panel)
+    n_steps = 6 * 72
+    tail = slice(n_steps // 2, None)
+    errors = np.zeros((len(HARMONIC_FREQUENCIES), len(n_modes_list)))
+    direct = DirectWake(wake)
+    for i, omega in enumerate(HARMONIC_FREQUENCIES):
+        history = np.cos(omega * dpsi * np.arange(n_steps))[:, None] * u[None, :]
+        body_d, _ = direct.march(history)
+        for j, r in enumerate(n_modes_list):
+            body_m, _ = ModalWake(wake, basis, r, static_correction=static_correction).march(history)
+            errors[i, j] = relative_error(body_m[tail], body_d[tail])
+    return errors
+
+
+@pytest.mark.slow
+def test_harmonic_error_falls_with_mode_count(five_degree):
+    """MROM with static correction: algebraic convergence in r at every frequency up to 2/rev.
+
+    The fall is not monotone mode by mode (at 1-2/rev the error rises from r = 4 to r = 12: the slowest
+    |z| modes are the last-row accumulation modes and low-|arg z| ring modes, not the ones the input
+    excites), so the rate is fitted, as in a mesh-convergence test, over r = 4 ... 400.
+    """
+    panel, wake, basis = five_degree
+    counts = MODE_COUNTS + (basis.n_available,)
+    errors = harmonic_errors(panel, wake, basis, counts, static_correction=True)
+    assert np.all(errors[:, -1] < 1e-10)                        # all modes: the direct model
+    fit_counts = np.array(MODE_COUNTS)
+    for i, omega in enumerate(HARMONIC_FREQUENCIES):
+        slope = np.polyfit(np.log(fit_counts), np.log(errors[i, :-1]), 1)[0]
+        assert slope < -0.5, (omega, slope, errors[i])
+    assert np.all(errors[:, -2] < 0.25 * errors[:, 0])          # 400 modes beat 4 modes by > 4x everywhere
+    assert np.all(np.diff(errors[:, -2]) > 0.0)                 # the quasi-static correction is best at low frequency
+    # without the correction the paper's r = 20 is > 2x worse up to 1/rev (at 2/rev both are near 20 %)
+    uncorrected = harmonic_errors(panel, wake, basis, (20,), static_correction=False)
+    assert np.all(uncorrected[:3, 0] > 2.0 * errors[:3, MODE_COUNTS.index(20)])
