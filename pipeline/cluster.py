@@ -103,6 +103,8 @@ def make_executor(cluster: ClusterConfig):
         return SyncExecutor()
     from distributed import Client
 
+    # the scheduler runs in this process; its INFO chatter would drown the sweep's progress lines
+    logging.getLogger("distributed").setLevel(logging.WARNING)
     if kind is ClusterKind.local:
         from distributed import LocalCluster
 

@@ -1,0 +1,37 @@
+"""The default cluster=local path: 2 dask worker processes with BLAS capped at one thread give the same
+tables as the in-process run."""
+
+import os
+
+from conftest import statuses
+from pipeline_standin import REGISTRY
+
+from pipeline.cluster import BLAS_ENV_VARS, make_executor
+from pipeline.report import TABLES
+from pipeline.run import run_study
+
+
+def _blas_env():
+    return {name: os.environ.get(name) for name in BLAS_ENV_VARS}
+
+
+def test_local_cluster_runs_sweep_on_two_single_threaded_workers(compose, outputs, tmp_path):
+    local_cfg = compose("+study=smoke", "cluster=local", "sweep.pitch_deg=[0,3,6,9]")
+    executor = make_executor(local_cfg.cluster)
+    try:
+        info = executor.client.scheduler_info()["workers"]
+        assert len(info) == 2 and all(w["nthreads"] == 1 for w in info.values())
+        env = executor.client.run(_blas_env)
+        assert all(set(v.values()) == {"1"} for v in env.values()), env
+        manifest = run_study(local_cfg, registry=REGISTRY, executor=executor)
+    finally:
+        executor.close()
+    assert set(statuses(manifest)["eigen"]) == {"computed"}
+    sync_out = tmp_path / "sync"
+    sync_cfg = compose("+study=smoke", "sweep.pitch_deg=[0,3,6,9]", f"paths.root={sync_out}")
+    run_study(sync_cfg, registry=REGISTRY)
+    for name in TABLES:
+        if name == "cpu_time":
+            continue  # timings differ between runs
+        local_csv = (outputs / "studies" / "smoke" / f"{name}.csv").read_bytes()
+        assert local_csv == (sync_out / "studies" / "smoke" / f"{name}.csv").read_bytes(), name

@@ -1,0 +1,65 @@
+"""Killing a sweep part-way (SIGKILL of the main process) loses no finished point; the re-run computes only
+the unfinished ones."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from conftest import read_manifest
+
+from pipeline.store import ArtifactStore
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parents[1]
+PITCHES = "[0,1,2,3,4,5,6,7,8,9,10,11]"
+
+
+def _start(outputs: Path, sleep: str) -> subprocess.Popen:
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(REPO), str(HERE)]), "STANDIN_SLEEP": sleep}
+    return subprocess.Popen([sys.executable, str(HERE / "pipeline_standin.py"), "+study=smoke",
+                             "cluster=sync", f"paths.root={outputs}", f"sweep.pitch_deg={PITCHES}",
+                             "sweep.response_pitch_deg=[]", "sweep.flutter_modes=[]"],
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _finished_equilibria(cache: Path) -> set[str]:
+    return {p.stem for p in (cache / "equilibrium").glob("*.h5")} if (cache / "equilibrium").exists() else set()
+
+
+def test_sigkill_mid_sweep_then_resume(tmp_path):
+    outputs = tmp_path / "outputs"
+    cache = outputs / "cache"
+    proc = _start(outputs, sleep="0.4")
+    deadline = time.monotonic() + 120
+    while len(_finished_equilibria(cache)) < 3:
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline, "the sweep did not start"
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(30)
+    assert proc.returncode == -signal.SIGKILL
+
+    store = ArtifactStore(cache)
+    survivors = {stage.name: {p.stem for p in stage.glob("*.h5")} for stage in cache.iterdir() if stage.is_dir()}
+    n_before = sum(len(v) for v in survivors.values())
+    assert 3 <= len(survivors["equilibrium"]) < 12  # killed part-way
+    for stage, keys in survivors.items():
+        for key in keys:
+            assert store.probe(stage, key) == ("ok", ""), (stage, key)  # every file on disk is complete
+    assert not (outputs / "studies" / "smoke" / "manifest.json").exists()
+
+    resumed = _start(outputs, sleep="0")
+    out, err = resumed.communicate(timeout=300)
+    assert resumed.returncode == 0, err
+    manifest = read_manifest(outputs, "smoke")
+    for entry in manifest["stages"]:
+        if entry["stage"] == "report":
+            continue
+        was_there = entry["key"] in survivors.get(entry["stage"], set())
+        assert entry["status"] == ("cached" if was_there else "computed"), entry
+    n_tasks = len(manifest["stages"]) - 1
+    assert manifest["n_cached"] == n_before and n_tasks == 36  # 12 x (equilibrium, linearize, eigen)
+    assert not list(cache.glob("*/.*.tmp"))  # the killed writer's temporary file was cleaned up

@@ -1,0 +1,119 @@
+"""The real smoke study (2-D strip model) end to end: the tables carry what rotorcore computes, with the
+documented units and signs, and the command line runs it twice with the second run all cached."""
+
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from pipeline.report import TABLES
+from pipeline.run import run_study
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory):
+    from pipeline.app import compose_config
+
+    outputs = tmp_path_factory.mktemp("smoke") / "outputs"
+    cfg = compose_config([f"paths.root={outputs}", "cluster=sync", "+study=smoke"])
+    manifest = run_study(cfg)
+    from pipeline.analysis import load_results
+
+    return cfg, manifest, load_results("smoke", root=outputs), outputs
+
+
+def test_smoke_tables_match_direct_rotorcore_calls(smoke):
+    from rotorcore.aero.strip import StripTheory
+    from rotorcore.equilibrium import solve_equilibrium
+    from rotorcore.params import RotorParameters
+    from rotorcore.structure.beam import BladeModel
+
+    cfg, _, tables, _ = smoke
+    params = RotorParameters(**vars(cfg.rotor))
+    blade = BladeModel(params, **vars(cfg.structure))
+    aero = StripTheory(params)
+    eq_table = tables["equilibrium"].set_index("pitch_deg")
+    assert list(eq_table.index) == sorted(cfg.sweep.pitch_deg) and eq_table["converged"].all()
+    for pitch_deg in cfg.sweep.pitch_deg:
+        eq = solve_equilibrium(blade, aero, math.radians(pitch_deg), tol=cfg.solver.equilibrium_tol,
+                               max_iter=cfg.solver.equilibrium_max_iter)
+        row = eq_table.loc[pitch_deg]
+        assert row["tip_flap"] == pytest.approx(eq.tip_flap, rel=1e-9, abs=1e-15)
+        assert row["tip_lag"] == pytest.approx(eq.tip_lag, rel=1e-9, abs=1e-15)
+        assert row["tip_torsion_deg"] == pytest.approx(math.degrees(eq.tip_torsion), rel=1e-9, abs=1e-13)
+        assert row["thrust_coefficient"] == pytest.approx(eq.thrust_coefficient, rel=1e-9, abs=1e-15)
+
+
+def test_smoke_tables_against_analytic_limits(smoke):
+    cfg, _, tables, _ = smoke
+    rotor = cfg.rotor
+    sigma_a = rotor.n_blades * rotor.chord_over_R / math.pi * rotor.lift_slope
+    eq = tables["equilibrium"].set_index("pitch_deg")
+    for pitch_deg in cfg.sweep.pitch_deg:
+        theta = math.radians(pitch_deg)
+        inflow = sigma_a / 16 * (math.sqrt(1 + 64 * theta / (3 * sigma_a)) - 1)  # THEORY 3.1
+        assert eq.loc[pitch_deg, "inflow_ratio"] == pytest.approx(inflow, rel=1e-9, abs=1e-15)
+        # rigid-blade momentum thrust; the elastic nose-down twist lowers it a little
+        thrust_rigid = 2 * inflow**2
+        assert eq.loc[pitch_deg, "thrust_coefficient"] == pytest.approx(thrust_rigid, rel=0.15, abs=1e-12)
+        if pitch_deg > 0:  # signs of the table columns: flap up, lag back (negative), torsion nose-down
+            assert eq.loc[pitch_deg, "tip_flap"] > 0
+            assert eq.loc[pitch_deg, "tip_lag"] < 0 and eq.loc[pitch_deg, "tip_torsion_deg"] < 0
+    eig = tables["eigenvalues"]
+    first = eig[(eig["pitch_deg"] == 0) & (eig["order"] == 1)].set_index("mode")
+    # calibrated rotating frequencies at theta = 0 (aerodynamics shift them only slightly)
+    assert first.loc["lag", "imag_per_rev"] == pytest.approx(rotor.omega_v, abs=5e-3)
+    # lag damping at zero thrust is profile drag alone: -Re s ~ (gamma/8)(Cd0/a) (THEORY 3.2)
+    profile = rotor.lock_number / 8 * rotor.cd0 / rotor.lift_slope
+    assert -first.loc["lag", "real_per_rev"] == pytest.approx(profile, rel=0.1)
+    assert np.allclose(eig["damping_ratio"], -eig["real_per_rev"] / np.hypot(eig["real_per_rev"],
+                                                                             eig["imag_per_rev"]))
+
+
+def test_smoke_time_response_starts_at_the_perturbed_equilibrium(smoke):
+    cfg, _, tables, _ = smoke
+    response, eq = tables["time_response"], tables["equilibrium"].set_index("pitch_deg")
+    pitch = cfg.sweep.response_pitch_deg[0]
+    start = response[(response["pitch_deg"] == pitch) & (response["psi_deg"] == 0)].iloc[0]
+    for column in ("tip_lag", "tip_flap", "tip_torsion_deg"):
+        assert start[column] == pytest.approx(cfg.solver.response_perturbation * eq.loc[pitch, column],
+                                              rel=1e-9)
+    assert response["psi_deg"].max() == pytest.approx(360 * cfg.solver.response_revolutions)
+    assert np.allclose(np.diff(response["psi_deg"]), cfg.solver.dpsi_deg)
+
+
+def test_smoke_leaves_tables_figures_and_report(smoke):
+    _, manifest, tables, outputs = smoke
+    folder = outputs / "studies" / "smoke"
+    for name, columns in TABLES.items():
+        assert list(tables[name].columns[: len(columns)]) == columns
+    figures = sorted(p.name for p in folder.glob("*.png"))
+    assert {"tip_deflections.png", "lag_damping.png", "root_locus.png", "time_response.png"} <= set(figures)
+    report = (folder / "report.md").read_text()
+    assert all(f"]({name})" in report for name in figures)
+    assert set(pd.read_csv(folder / "flutter_boundary.csv")["mode"]) == {"lag"}
+
+
+def test_command_line_twice_second_run_all_cached(tmp_path):
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    cmd = [sys.executable, "-m", "pipeline", "+study=smoke", "cluster=sync", "sweep.pitch_deg=[0,6]",
+           "sweep.response_pitch_deg=[]", "sweep.flutter_modes=[]", f"paths.root={tmp_path / 'out'}"]
+    first = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
+    assert first.returncode == 0, first.stderr
+    csv = {n: (tmp_path / "out" / "studies" / "smoke" / f"{n}.csv").read_bytes() for n in TABLES}
+    second = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
+    assert second.returncode == 0, second.stderr
+    assert "0 computed" in second.stdout
+    import json
+
+    manifest = json.loads((tmp_path / "out" / "studies" / "smoke" / "manifest.json").read_text())
+    assert {e["status"] for e in manifest["stages"]} == {"cached"}
+    assert csv == {n: (tmp_path / "out" / "studies" / "smoke" / f"{n}.csv").read_bytes() for n in TABLES}
+    assert list((tmp_path / "out" / "hydra" / "smoke").iterdir())  # Hydra's run logs
