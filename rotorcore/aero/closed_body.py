@@ -112,21 +112,36 @@ def surface_gradient(panels: PanelSet, values: np.ndarray, neighbours: list[np.n
     return grad
 
 
+def dirichlet_influence(panels: PanelSet, *, far_field_factor: float = 5.0) -> tuple[np.ndarray, np.ndarray]:
+    """(S, C), each (N, N): source and doublet influence of every panel on every collocation point, with the
+    inner-limit self-terms. Independent of the flow, so one pair serves any number of free streams."""
+    return source_doublet_influence(
+        panels, panels.centroids, self_panel=np.arange(panels.n_panels), far_field_factor=far_field_factor
+    )
+
+
 def solve_uniform_flow(
     panels: PanelSet,
     freestream: np.ndarray,
     *,
     far_field_factor: float = 5.0,
+    influence: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> ClosedBodySolution:
     """Solve the steady Dirichlet problem of a closed body (outward normals) in the uniform flow ``freestream``
-    (3,), collocating at the panel centroids with the inner-limit self-term. See the module docstring."""
+    (3,), collocating at the panel centroids with the inner-limit self-term. See the module docstring.
+
+    influence : optional (S, C) from :func:`dirichlet_influence` of the same panels (then far_field_factor is
+    not used), to reuse the matrices between free streams.
+    """
     freestream = np.asarray(freestream, dtype=float)
     if freestream.shape != (3,) or not np.any(freestream):
         raise ValueError(f"freestream must be a non-zero 3-vector, got {freestream}")
     n = panels.n_panels
-    source_inf, doublet_inf = source_doublet_influence(
-        panels, panels.centroids, self_panel=np.arange(n), far_field_factor=far_field_factor
-    )
+    if influence is None:
+        influence = dirichlet_influence(panels, far_field_factor=far_field_factor)
+    source_inf, doublet_inf = influence
+    if source_inf.shape != (n, n) or doublet_inf.shape != (n, n):
+        raise ValueError(f"influence matrices must be ({n}, {n})")
     sigma = -panels.normals @ freestream
     mu = scipy.linalg.solve(doublet_inf, -source_inf @ sigma)
     tangential_freestream = freestream[None, :] - (panels.normals @ freestream)[:, None] * panels.normals
