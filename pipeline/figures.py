@@ -167,9 +167,11 @@ def flutter_boundary(tables):
         return None
     fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
     found = flutter.dropna(subset=["critical_pitch_deg"])
-    for (mode, omega_phi), group in found.groupby(["mode", "omega_phi"], sort=False):
+    for (mode, _, omega_w, omega_phi), group in found.groupby(["mode", "configuration", "omega_w", "omega_phi"],
+                                                              sort=False):
         group = group.sort_values("omega_v")
-        ax.plot(group["omega_v"], group["critical_pitch_deg"], marker="o", label=f"{mode} mode, ω_φ={omega_phi:g}")
+        ax.plot(group["omega_v"], group["critical_pitch_deg"], marker="o",
+                label=f"{mode} mode, ω_w={omega_w:g}, ω_φ={omega_phi:g}")
     if len(found):
         ax.legend(fontsize=7)
     else:

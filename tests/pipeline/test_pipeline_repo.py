@@ -1,0 +1,53 @@
+"""The repository's entry points agree with each other: README commands, .ci/run, dvc.yaml, studies."""
+
+from pathlib import Path
+
+import yaml
+
+from pipeline.figures import FIGURES
+from pipeline.report import TABLES
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def _readme_commands():
+    lines = (REPO / "README.md").read_text().splitlines()
+    start = lines.index("```bash")
+    return lines[start + 1], lines[start + 2]
+
+
+def test_readme_opens_with_the_install_and_run_and_the_test_commands():
+    lines = (REPO / "README.md").read_text().splitlines()
+    assert lines.index("```bash") <= 3  # at the very top
+    run, test = _readme_commands()
+    assert run.startswith("pip install") and "python -m pipeline +study=" in run
+    assert test.startswith("pip install") and "pytest" in test
+    study = run.split("+study=")[1].split()[0]
+    assert (REPO / "conf" / "study" / f"{study}.yaml").is_file()
+    assert "## Python API" in lines
+
+
+def test_ci_runs_exactly_the_readme_test_command_then_dvc_repro():
+    script = (REPO / ".ci" / "run").read_text().splitlines()
+    _, test = _readme_commands()
+    assert script[0] == "#!/usr/bin/env bash" and "set -euo pipefail" in script
+    assert test in script
+    assert script.index(test) < script.index("dvc repro smoke")
+    assert (REPO / ".ci" / "run").stat().st_mode & 0o111
+
+
+def test_dvc_has_one_stage_per_study_with_the_report_files_as_outs():
+    dvc = yaml.safe_load((REPO / "dvc.yaml").read_text())
+    studies = {p.stem for p in (REPO / "conf" / "study").glob("*.yaml")}
+    assert set(dvc["stages"]) == studies
+    expected = {f"{t}.csv" for t in TABLES} | {f"{f}.png" for f in FIGURES} | {"report.md",
+                                                                                  "report.stamp.json",
+                                                                                  "manifest.json"}
+    for name, stage in dvc["stages"].items():
+        assert stage["cmd"] == f"python -m pipeline +study={name}"
+        assert {"rotorcore", "pipeline", f"conf/study/{name}.yaml"} <= set(stage["deps"])
+        outs = {(o if isinstance(o, str) else next(iter(o))) for o in stage["outs"]}
+        assert {Path(o).name for o in outs} == expected
+        assert all(o.startswith(f"outputs/studies/{name}/") for o in outs)
+        assert not any(str(d).startswith("outputs/cache") for d in stage["deps"] + list(outs))
+    assert (REPO / ".dvc" / "config").is_file()
