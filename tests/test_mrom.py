@@ -289,6 +289,39 @@ def test_static_correction_exact_at_steady_state(small, n_modes):
     assert steady_error > 1e-3
 
 
+@pytest.mark.parametrize("n_modes, static_correction", [(20, True), (7, False)])
+def test_truncated_model_equals_paper_form_complex_recursion(small, n_modes, static_correction):
+    """The input-shifted real state chat is the paper's complex recursion in other coordinates.
+
+    Independent reference: complex eigenvectors straight from scipy.linalg.eig, the full H = (I - T)^{-1} P,
+    and c^{n+1} = Z c^n - Y^T H (u^{n+1} - u^n), Phi_w = H u + X c (or c^{n+1} = Z c^n + Y^T P u^n, Phi_w = X c).
+    """
+    import scipy.linalg as sla
+
+    panel, wake, basis = small
+    t_ref = dense_transition(panel)
+    p = panel.layout.kutta_injection_matrix(panel.n_body).toarray()
+    h = np.linalg.solve(np.eye(wake.n_wake) - t_ref, p)
+    z, vl, vr = sla.eig(t_ref, left=True, right=True)
+    keep = np.lexsort((np.abs(np.angle(z)), -np.abs(z)))[: basis.n_kept(n_modes)]
+    x, z = vr[:, keep], z[keep]
+    y_t = vl[:, keep].conj().T / np.sum(vl[:, keep].conj() * x, axis=0)[:, None]
+    body_from_wake = np.linalg.solve(panel.A11, panel.A12)
+    rng = np.random.default_rng(10)
+    history = rng.standard_normal((60, wake.n_b))
+    c = np.zeros(z.size, dtype=complex)
+    body_ref = []
+    for n, u in enumerate(history):
+        phi_w = (h @ u + x @ c) if static_correction else x @ c
+        body_ref.append(u - body_from_wake @ phi_w.real)
+        if n + 1 < len(history):
+            c = z * c - y_t @ (h @ (history[n + 1] - u)) if static_correction else z * c + y_t @ (p @ u)
+    model = ModalWake(wake, basis, n_modes, static_correction=static_correction)
+    start = model.initial(history[0]) if static_correction else np.zeros(model.n_state)   # c^0 = 0 either way
+    body, _ = model.march(history, state=start)
+    assert relative_error(body, np.array(body_ref)) < 1e-10
+
+
 def test_state_space_blocks_reproduce_the_steppers(small):
     panel, wake, basis = small
     u_hist = np.random.default_rng(6).standard_normal((30, wake.n_b))
@@ -324,11 +357,11 @@ HARMONIC_FREQUENCIES = (0.25, 0.5, 1.0, 2.0)                  # per rev
 MODE_COUNTS = (4, 8, 12, 20, 40, 80, 120, 200, 300, 400)
 
 
-def harmonic_errors(panel, wake, basis, n_modes_list, static_correction):
+def harmonic_errors(panel, wake, basis, n_modes_list, static_correction, dpsi_deg=5.0):
     """Max relative error of Phi_b over the second half of 6 revolutions of u^n = cos(omega n dpsi) u."""
-    dpsi = np.deg2rad(5.0)
+    dpsi = np.deg2rad(dpsi_deg)
     u = body_input(panel)
-    n_steps = 6 * 72
+    n_steps = int(round(6 * 360.0 / dpsi_deg))
     tail = slice(n_steps // 2, None)
     errors = np.zeros((len(HARMONIC_FREQUENCIES), len(n_modes_list)))
     direct = DirectWake(wake)
@@ -362,3 +395,83 @@ def test_harmonic_error_falls_with_mode_count(five_degree):
     # without the correction the paper's r = 20 is > 2x worse up to 1/rev (at 2/rev both are near 20 %)
     uncorrected = harmonic_errors(panel, wake, basis, (20,), static_correction=False)
     assert np.all(uncorrected[:3, 0] > 2.0 * errors[:3, MODE_COUNTS.index(20)])
+
+
+# ---------------------------------------------------------------------------------------------------------
+# The real rotor panel system (rotorcore.aero.bem), small: 2 blades x 4 strips x 8 chordwise, 10 deg wake
+# ---------------------------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def real_rotor():
+    """Landgrebe-wake hover rotor at 8 deg collective; last row accumulated with 1 - 1e-3.
+
+    With the shared default 1 - 1e-4 this system has two real multipliers just above 1 (|z| = 1.0004 here,
+    1.00006 at the paper's 28 x 10 panels and 5 deg): the last-row self-feedback through the body exceeds the
+    1e-4 accumulation margin.  1 - 1e-3 (THEORY §5.2 allows 1e-4 to 1e-3) keeps the wake-only system stable.
+    """
+    from rotorcore.aero.bem import assemble_panel_system
+    from rotorcore.aero.geometry import rotor_blades
+    from rotorcore.aero.wake import landgrebe_hover_wake
+
+    surface = rotor_blades(n_blades=2, n_chord=8, n_span=4, collective=np.deg2rad(8.0))
+    wake_geometry = landgrebe_hover_wake(surface.te_points, thrust_coefficient=0.004, solidity=0.05,
+                                         dpsi=np.deg2rad(10.0), n_revolutions=2.0)
+    panel = assemble_panel_system(surface, wake_geometry, last_row_factor=1.0 - 1e-3).system
+    wake = wake_only_system(panel)
+    return panel, wake, wake_eigenbasis(wake, method="dense")
+
+
+def test_real_rotor_wake_spectrum(real_rotor):
+    panel, wake, basis = real_rotor
+    t_ref = dense_transition(panel)
+    assert np.abs(wake.transition_matrix() - t_ref).max() < 1e-12
+    z = basis.multipliers
+    assert np.abs(z).max() < 1.0
+    lay = panel.layout
+    g = wake.kutta_feedback.reshape(lay.n_strips, lay.n_strips, lay.n_rows)
+    det_expected = (-1.0) ** (lay.n_strips * (lay.n_rows - 1)) * np.linalg.det(lay.last_row_factor * g[:, :, -2] - g[:, :, -1])
+    assert np.prod(z).real == pytest.approx(det_expected, rel=1e-6)
+    assert np.abs(z).min() > 0.0 and det_expected != 0.0
+    assert np.abs(basis.left.T @ basis.right - np.eye(z.size)).max() < 1e-8
+    shift_invert = wake_eigenbasis(wake_only_system(panel, dense_limit=0), n_modes=20, method="shift-invert")
+    dense_near_one = wake_eigenbasis(wake, n_modes=20, method="dense", selection="nearest_one")
+    r = shift_invert.n_kept(20)
+    assert np.abs(shift_invert.multipliers[:r] - dense_near_one.multipliers[:r]).max() < 1e-9
+    assert np.abs(shift_invert.left.T @ shift_invert.right - np.eye(r)).max() < 1e-8
+
+
+@pytest.mark.parametrize("n_modes", [4, 20])
+def test_real_rotor_modal_identities(real_rotor, n_modes):
+    panel, wake, basis = real_rotor
+    rng = np.random.default_rng(9)
+    u = body_input(panel)
+    history = np.cos(np.deg2rad(10.0) * np.arange(144))[:, None] * u[None, :] + 0.1 * rng.standard_normal((144, wake.n_b))
+    direct = DirectWake(wake)
+    body_d, _ = direct.march(history)
+    body_all, _ = ModalWake(wake, basis, basis.n_available).march(history)
+    assert relative_error(body_all, body_d) < 1e-10
+    t_ref = dense_transition(panel)
+    p = panel.layout.kutta_injection_matrix(panel.n_body).toarray()
+    phi_w = np.linalg.solve(np.eye(wake.n_wake) - t_ref, p @ u)
+    phi_b = np.linalg.solve(panel.A11, panel.A11 @ u - panel.A12 @ phi_w)
+    model = ModalWake(wake, basis, n_modes)
+    assert relative_error(model.body_potential(model.initial(u), u), phi_b) < 1e-10
+
+
+def test_real_rotor_mode_selection_convergence(real_rotor):
+    """Harmonic response of the real rotor (dpsi = 10 deg, up to 2/rev), static correction on.
+
+    Measured (not tuned): the paper's largest-|z| rule does not converge on this strongly non-normal T
+    (the error grows from r = 20 to 400 at every frequency), while the nearest-to-1 rule converges with a
+    fitted rate below -1 despite a bump at r = 40.  Both reach the direct model with all modes.
+    """
+    panel, wake, _ = real_rotor
+    counts = (4, 20, 40, 80, 120, 200, 300, 400)
+    nearest = harmonic_errors(panel, wake, wake_eigenbasis(wake, method="dense", selection="nearest_one"),
+                              counts, True, dpsi_deg=10.0)
+    modulus = harmonic_errors(panel, wake, wake_eigenbasis(wake, method="dense", selection="modulus"),
+                              counts, True, dpsi_deg=10.0)
+    for i in range(len(HARMONIC_FREQUENCIES)):
+        assert np.polyfit(np.log(counts[1:]), np.log(nearest[i, 1:]), 1)[0] < -1.0
+        assert np.polyfit(np.log(counts[1:]), np.log(modulus[i, 1:]), 1)[0] > 0.0
+    assert np.all(nearest[:, -1] < 0.1 * nearest[:, 0])
+    assert np.all(nearest[:, -3:] < 0.3 * modulus[:, -3:])
