@@ -279,8 +279,8 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
         pts = wake.markers.reshape(-1, 3)
         vel = induced_velocity_field(model, sol, sigma, pts, core_radius=core,
                                      body="lifting_line").reshape(wake.markers.shape)
-        wake = convect_markers(wake, vel, relaxation=relaxation, free_ages=free_ages)
-        wake = keep_clear_of_blades(wake, surface, clearance * surface.chord)
+        moved = convect_markers(wake, vel, relaxation=relaxation, free_ages=free_ages)
+        wake = keep_clear_of_blades(moved, surface, clearance * surface.chord, previous=wake)
         model, sol, sigma, vb, p, ct, cq = _steady_hover_on(surface, wake, last_row_factor)
         history.append(ct)
         if abs(history[-1] - history[-2]) < tolerance * abs(ct):

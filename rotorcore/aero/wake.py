@@ -198,28 +198,35 @@ def flat_wake(te_points: np.ndarray, *, direction: np.ndarray, row_length: float
     return WakeGeometry(markers=markers, dpsi=float(row_length))
 
 
-def keep_clear_of_blades(wake: WakeGeometry, surface, clearance: float) -> WakeGeometry:
-    """Numerical safeguard of the free-wake relaxation: markers (age >= 2) that come within ``clearance`` of a
-    blade's chord surface (inside its planform) are moved back to that distance, on the side they came from.
+def keep_clear_of_blades(wake: WakeGeometry, surface, clearance: float,
+                         previous: WakeGeometry | None = None, margin: float | None = None) -> WakeGeometry:
+    """Numerical safeguard of the free-wake relaxation: markers (age >= 2) inside a blade's planform (widened by
+    ``clearance``) that come within ``clearance`` of its chord surface, or that crossed it since ``previous``,
+    are put back at that distance on the side they came from (the side in ``previous`` when given).  The
+    planform is widened chordwise by ``margin`` (default: half a chord) so that a panel between a marker
+    ahead of the leading edge and one under the blade cannot cut through it.
 
     A wake panel crossing a body collocation point flips the potential there by its strength and ruins the
-    solution; a real vortex is pushed aside by the blade's own flow, which a relaxation sweep resolves poorly.
-    surface : geometry.LiftingSurface (strip quarter-chord points, section frames, span axes).
+    solution; in potential flow the wake cannot pass through the blade, which a relaxation sweep does not
+    guarantee.  surface : geometry.LiftingSurface (strip quarter-chord points, section frames, span axes).
     """
     m = wake.markers.copy()
     pts = m[:, 2:].reshape(-1, 3)
+    old = pts if previous is None else previous.markers[:, 2:].reshape(-1, 3)
+    margin = 0.5 * surface.chord if margin is None else margin
     for k in range(surface.n_blades):
         axis = surface.span_axis[k]
         span = pts @ axis
         j = np.clip(np.searchsorted(surface.stations, span) - 1, 0, surface.n_span - 1)
         inside_span = (span >= surface.stations[0]) & (span <= surface.stations[-1] + clearance)
-        rel = pts - surface.quarter_chord[k, j]
-        xi = np.einsum("ij,ij->i", rel, surface.section_chordwise[k, j])
-        eta = np.einsum("ij,ij->i", rel, surface.section_normal[k, j])
-        inside = inside_span & (xi > -0.25 * surface.chord - clearance) & (xi < 0.75 * surface.chord + clearance) \
-            & (np.abs(eta) < clearance)
-        if np.any(inside):
-            side = np.where(eta[inside] >= 0.0, 1.0, -1.0)
-            pts[inside] += ((side * clearance - eta[inside])[:, None]) * surface.section_normal[k, j[inside]]
+        qc, chordwise, normal = surface.quarter_chord[k, j], surface.section_chordwise[k, j], surface.section_normal[k, j]
+        xi = np.einsum("ij,ij->i", pts - qc, chordwise)
+        eta = np.einsum("ij,ij->i", pts - qc, normal)
+        eta_old = np.einsum("ij,ij->i", old - qc, normal)
+        side = np.where(eta_old >= 0.0, 1.0, -1.0)
+        in_planform = inside_span & (xi > -0.25 * surface.chord - margin) & (xi < 0.75 * surface.chord + margin)
+        bad = in_planform & ((np.abs(eta) < clearance) | (np.sign(eta) != side))
+        if np.any(bad):
+            pts[bad] += ((side[bad] * clearance - eta[bad])[:, None]) * normal[bad]
     m[:, 2:] = pts.reshape(m[:, 2:].shape)
     return WakeGeometry(markers=m, dpsi=wake.dpsi)
