@@ -57,7 +57,8 @@ def time_per_call(function, n_calls: int, repeats: int = 3) -> float:
     return best
 
 
-def bench_system(label: str, panel, n_direct_steps: int, lm: bool, lm_maxiter: int) -> dict:
+def bench_system(label: str, panel, n_direct_steps: int, lm: bool, lm_maxiter: int, dpsi_deg: float,
+                 accuracy: bool) -> dict:
     print(f"\n=== {label}: n_body = {panel.n_body}, n_kutta = {panel.n_kutta}, n_wake = {panel.layout.n_wake}")
     rss0 = peak_rss_gb()
     t0 = time.perf_counter()
@@ -129,6 +130,20 @@ def bench_system(label: str, panel, n_direct_steps: int, lm: bool, lm_maxiter: i
         result["ratios"][r] = ratio
         print(f"{'MROM-' + str(model.n_modes):>10} {t_modal * 1e6:11.1f} {ratio:12.0f} "
               f"{(t_direct + t_solve) / (t_modal + t_solve):18.1f} {t_direct_wake / t_modal_wake:17.1f}")
+    if accuracy:
+        dpsi = np.deg2rad(dpsi_deg)
+        n_steps = int(round(4 * 2.0 * np.pi / dpsi))
+        tail = slice(n_steps // 2, None)
+        print(f"accuracy (not timing): max |Phi_b - Phi_b,direct| / max |Phi_b,direct| over revs 3-4 of "
+              f"u^n = cos(omega n dpsi) u, static correction, shift-invert basis")
+        for omega in (0.5, 1.0, 2.0):
+            history = np.cos(omega * dpsi * np.arange(n_steps))[:, None] * u[None, :]
+            body_direct, _ = direct.march(history)
+            errors = []
+            for r, model in models.items():
+                body_modal, _ = model.march(history)
+                errors.append(f"MROM-{model.n_modes} {np.abs(body_modal[tail] - body_direct[tail]).max() / np.abs(body_direct[tail]).max():.3f}")
+            print(f"  omega = {omega}/rev: " + ", ".join(errors))
     return result
 
 
@@ -153,14 +168,17 @@ def main(argv=None):
     print("BLAS threads capped at 1 (OPENBLAS/OMP/MKL_NUM_THREADS=1); synthetic systems from tests/test_mrom.py")
     results = {"default": bench_system("synthetic, dpsi = 5 deg",
                                        synthetic_rotor_system(n_span=10, n_chord=28, n_rows=144, dpsi_deg=5.0),
-                                       n_direct_steps=200, lm=args.lm, lm_maxiter=args.lm_maxiter)}
+                                       n_direct_steps=200, lm=args.lm, lm_maxiter=args.lm_maxiter, dpsi_deg=5.0,
+                                       accuracy=True)}
     if args.real:
         results["real"] = bench_system("real BEM rotor (bem.py, Landgrebe wake), dpsi = 5 deg", real_rotor_panel(5.0),
-                                       n_direct_steps=200, lm=args.lm, lm_maxiter=args.lm_maxiter)
+                                       n_direct_steps=200, lm=args.lm, lm_maxiter=args.lm_maxiter, dpsi_deg=5.0,
+                                       accuracy=True)
     if args.fine:
         results["fine"] = bench_system("synthetic, dpsi = 0.25 deg",
                                        synthetic_rotor_system(n_span=10, n_chord=28, n_rows=2880, dpsi_deg=0.25),
-                                       n_direct_steps=20, lm=args.lm, lm_maxiter=args.lm_maxiter)
+                                       n_direct_steps=20, lm=args.lm, lm_maxiter=args.lm_maxiter, dpsi_deg=0.25,
+                                       accuracy=False)
     print("\ntargets: MROM-20 >= 50x per step at 5 deg, >= 1000x at 57,600; 40-mode basis of 57,600 < 300 s, < 4 GB")
     for name, res in results.items():
         print(f"  {name}: MROM-20 {res['ratios'][20]:.0f}x per step; basis {res['basis_s']:.1f} s, "

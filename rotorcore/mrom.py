@@ -35,6 +35,13 @@ Reduced dynamics (paper Eq. 20-21, corrected signs)
 
 Body recovery: Phi_b^n = A11^{-1}(w_b^n - A12 Phi_w^n) = u^n - A11^{-1} A12 Phi_w^n.
 
+Mode selection (THEORY §5.2, §7.15): ``mode_order`` implements the paper's rule (largest |z|, ties by
+smallest |arg z|, conjugate pairs whole; a request that would split a pair keeps one mode more) and, as an
+option, the nearest-to-1 rule (smallest |z - 1|), which is what shift-invert Arnoldi about z = 1 computes
+cheaply for long wakes.  Measured in tests/test_mrom.py: on the real BEM rotor the largest-|z| truncation
+does not converge with r for harmonic input (T is strongly non-normal, eigenvalue condition numbers ~1e6;
+the slowest modes include high-frequency ones the input barely excites), the nearest-to-1 truncation does.
+
 Modes are stored in real block-diagonal form: a conjugate pair z = a +- ib with right vector x and left
 vector y (y^T x = 1) becomes the columns [Re x, Im x] of X_r, [2 Re y, -2 Im y] of Y_r and the block
 [[a, b], [-b, a]] of Z_r, so that Y_r^T X_r = I and all reduced matrices are real.
@@ -58,7 +65,7 @@ DENSE_WAKE_LIMIT = 3000
 # --------------------------------------------------------------------------------------------------------
 # Wake-only system
 # --------------------------------------------------------------------------------------------------------
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class WakeOnlySystem:
     """The wake-only recursion Phi_w^{n+1} = T Phi_w^n + P u^n of the paper's Eq. (8)-(9), as an operator.
 
@@ -206,6 +213,12 @@ class WakeOnlySystem:
             return np.linalg.solve(capacitance.T, k_p.T).T
         return self.static_solve(self.kutta_injection.toarray())
 
+    def static_correction_matrix(self) -> np.ndarray:
+        """The full H = (I - T)^{-1} P (n_wake, n_b) = H_K E_K^T (zero body columns); prefer ``static_correction``."""
+        full = np.zeros((self.n_wake, self.n_b))
+        full[:, self.kutta_index] = self.static_correction()
+        return full
+
 
 def _dense_transition(shift: sp.csr_matrix, kutta_injection: sp.csr_matrix, kutta_feedback: np.ndarray) -> np.ndarray:
     t = shift.toarray()
@@ -236,7 +249,7 @@ def wake_only_system(panel: DiscretePanelSystem, dense_limit: int = DENSE_WAKE_L
 # --------------------------------------------------------------------------------------------------------
 # Eigenbasis
 # --------------------------------------------------------------------------------------------------------
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class WakeEigenbasis:
     """Eigen-triplets of T: T X = X diag(z), Y^T T = diag(z) Y^T, Y^T X = I.
 
@@ -424,7 +437,7 @@ def wake_eigenbasis(wake: WakeOnlySystem, n_modes: int | None = None, method: st
 # --------------------------------------------------------------------------------------------------------
 # Reduced and direct wake models with one interface
 # --------------------------------------------------------------------------------------------------------
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class WakeStateSpace:
     """Blocks of a discrete-time wake model, the same for direct and modal wakes (THEORY §5.3):
 

@@ -147,6 +147,7 @@ def test_static_correction_woodbury_equals_dense_solve(small):
     assert np.abs(h_ref[:, : panel.n_body]).max() == 0.0       # H = H_K E_K^T: only Kutta columns
     h_k = wake.static_correction()
     assert relative_error(h_k, h_ref[:, panel.n_body:]) < 1e-12
+    assert relative_error(wake.static_correction_matrix(), h_ref) < 1e-12
     rhs = np.random.default_rng(4).standard_normal(wake.n_wake)
     assert relative_error(wake.static_solve(rhs), np.linalg.solve(np.eye(wake.n_wake) - t_ref, rhs)) < 1e-12
 
