@@ -113,6 +113,11 @@ def main(argv=None):
 
     # Large wake: 0.25 deg step, 2 revolutions -> 2 x 10 x 2880 = 57,600 panels, at ~5,000 points.
     _, big_wake = rotor(n_rows=args.wake_rows, dpsi=np.radians(720.0 / args.wake_rows))
+    big_wake_panels = panel_set(big_wake)
+    c_big, t_big_c = timed(doublet_potential, big_wake_panels, body.centroids)
+    print(f"wake on body  C   : {t_big_c:7.3f} s   {n_body * big_wake.shape[0] / t_big_c:10.3e} pairs/s "
+          f"({big_wake.shape[0]} wake panels, the 0.25 deg step of the paper)")
+    del c_big
     rng = np.random.default_rng(1)
     strengths = rng.standard_normal(big_wake.shape[0])
     points = np.concatenate([body.centroids, big_wake[:: max(1, big_wake.shape[0] // args.points), 0]])[: args.points]

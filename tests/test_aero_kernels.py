@@ -43,12 +43,16 @@ def warped(amplitude):
 
 def bilinear_quadrature(corners, points, n_cells=48, n_gauss=8):
     """Source and Green doublet potentials of the bilinear surface through the four corners, by composite
-    Gauss-Legendre quadrature in the parameter square (the test's own brute force, no kernel code)."""
+    Gauss-Legendre quadrature in the parameter square (the test's own brute force, no kernel code).
+    n_cells: cells along c0 -> c1 and c0 -> c3 (one number for both, or a pair)."""
     g, w = np.polynomial.legendre.leggauss(n_gauss)
-    u = ((np.arange(n_cells)[:, None] + 0.5 * (g[None, :] + 1.0)) / n_cells).ravel()
-    wu = np.tile(0.5 * w / n_cells, n_cells)
-    U, V = np.meshgrid(u, u, indexing="ij")
-    W = np.outer(wu, wu)[..., None]
+    n_u, n_v = (n_cells, n_cells) if np.isscalar(n_cells) else n_cells
+    u = ((np.arange(n_u)[:, None] + 0.5 * (g[None, :] + 1.0)) / n_u).ravel()
+    v = ((np.arange(n_v)[:, None] + 0.5 * (g[None, :] + 1.0)) / n_v).ravel()
+    wu = np.tile(0.5 * w / n_u, n_u)
+    wv = np.tile(0.5 * w / n_v, n_v)
+    U, V = np.meshgrid(u, v, indexing="ij")
+    W = np.outer(wu, wv)[..., None]
     c0, c1, c2, c3 = corners
     U, V = U[..., None], V[..., None]
     Q = (1 - U) * (1 - V) * c0 + U * (1 - V) * c1 + U * V * c2 + (1 - U) * V * c3
@@ -103,6 +107,27 @@ def test_planar_panel_matches_quadrature_near_and_far(corners):
     assert np.max(np.abs(doublet[:, 0] - doublet_q)) < 1e-12
     # doublet_potential is the same kernel without the source work
     assert np.allclose(doublet_potential(panels, pts, **EXACT), doublet, rtol=0, atol=1e-15)
+
+
+def test_slender_blade_panel_matches_quadrature_close_to_it():
+    """A span x chord panel of the rotor blade is ~30 times longer than wide: check points a fraction of the
+    *width* away, including the collocation point of a chordwise neighbour on the curved surface."""
+    width, length = 0.03, 1.0
+    corners = placed([[0, 0, 0], [0, length, 0], [width, length, 0], [width, 0, 0]])
+    panels = panel_set(corners)
+    c, n, l, m = panels.centroids[0], panels.normals[0], panels.tangents_l[0], panels.tangents_m[0]
+    across = l if abs(l @ (corners[3] - corners[0])) > abs(m @ (corners[3] - corners[0])) else m
+    across = across * np.sign(across @ (corners[3] - corners[0]))
+    pts = np.array(
+        [c + h * width * n for h in (0.3, 1.0, 3.0, -0.5)]
+        + [c + (0.5 + f) * width * across + z * width * n for f, z in ((0.3, 0.0), (0.3, 0.3), (-0.2, -0.3))]
+        + [c + width * across - 0.1 * width * n]  # neighbour's centroid on a curved (convex) surface
+        + [corners[1] + 0.3 * width * n]
+    )
+    source, doublet = source_doublet_influence(panels, pts, **EXACT)
+    source_q, doublet_q = bilinear_quadrature(corners, pts, n_cells=(240, 12))
+    assert np.max(np.abs(source[:, 0] - source_q)) < 1e-11 * np.max(np.abs(source_q))
+    assert np.max(np.abs(doublet[:, 0] - doublet_q)) < 1e-11
 
 
 def test_warped_panel_doublet_is_exact_and_source_error_is_first_order_in_warp():

@@ -1,9 +1,9 @@
 """Influence kernels of constant-strength quadrilateral panels: source, doublet and vortex ring.
 
-Formulation (THEORY.md section 4.1; Katz & Plotkin 2001, section 10.4; Hess & Smith 1967). All lengths are
-in whatever unit the caller uses (rotorcore passes lengths divided by R); the kernels are homogeneous, so a
-potential per unit source strength scales with length and a doublet potential and a velocity per unit
-circulation scale with 1 / length^0 and 1 / length respectively.
+Formulation (THEORY.md section 4.1; Katz & Plotkin 2001, section 10.4; Hess & Smith 1967). Lengths are in
+whatever unit the caller uses (rotorcore passes lengths divided by R). Per unit strength, the source
+potential has the unit of a length, the doublet potential is dimensionless and the vortex-ring velocity has
+the unit of 1 / length.
 
 Conventions
 -----------
