@@ -213,6 +213,23 @@ class WakeOnlySystem:
             return np.linalg.solve(capacitance.T, k_p.T).T
         return self.static_solve(self.kutta_injection.toarray())
 
+    def last_row_multipliers(self) -> np.ndarray:
+        """First-order estimate of the n_kutta multipliers born from the accumulated last row (complex, (n_kutta,)).
+
+        S_h has the n_kutta-fold eigenvalue f = last_row_factor (right vectors on the last rows, left vectors
+        f^r along each strip).  Keeping the full feedback of rows 0..N_r-2 in the steady sense gives
+            z ~= f - eig[(I + sum_{r<N_r-1} G_r f^{-r-1})^{-1} G_{N_r-1}] f^{-(N_r-1)},
+        with G_r the (n_kutta, n_kutta) block of G acting on row r of every strip.  A negative eigenvalue of
+        that matrix (last-row feedback of the same sign) larger than about (1 - f) pushes z above 1: the wake-only
+        system is then unstable through its accumulated last row, and 1 - f must be increased.
+        """
+        lay = self.panel.layout
+        f, n_rows = lay.last_row_factor, lay.n_rows
+        blocks = self.kutta_feedback.reshape(self.n_kutta, lay.n_strips, n_rows)
+        weights = f ** -(np.arange(n_rows - 1) + 1.0)
+        steady = np.eye(self.n_kutta) + np.tensordot(blocks[:, :, :-1], weights, axes=([2], [0]))
+        return f - np.linalg.eigvals(np.linalg.solve(steady, blocks[:, :, -1])) * f ** -(n_rows - 1.0)
+
     def static_correction_matrix(self) -> np.ndarray:
         """The full H = (I - T)^{-1} P (n_wake, n_b) = H_K E_K^T (zero body columns); prefer ``static_correction``."""
         full = np.zeros((self.n_wake, self.n_b))

@@ -182,6 +182,15 @@ def test_wake_spectrum_hover_like_and_determinant(small):
     assert np.abs(z).min() > 0.5                             # rings at |feedback|^(1/N_r), far from zero
 
 
+def test_last_row_multipliers_first_order_estimate(small):
+    """The n_kutta accumulation multipliers near f are predicted by first-order perturbation of S_h's f."""
+    panel, wake, basis = small
+    predicted = np.sort(wake.last_row_multipliers().real)
+    computed = np.sort(basis.multipliers[: panel.n_kutta].real)
+    shift = panel.layout.last_row_factor - computed
+    assert np.all(np.abs(predicted - computed) < 0.1 * np.abs(shift))
+
+
 # ---------------------------------------------------------------------------------------------------------
 # Tier 1: eigenbasis
 # ---------------------------------------------------------------------------------------------------------
@@ -438,6 +447,21 @@ def test_real_rotor_wake_spectrum(real_rotor):
     r = shift_invert.n_kept(20)
     assert np.abs(shift_invert.multipliers[:r] - dense_near_one.multipliers[:r]).max() < 1e-9
     assert np.abs(shift_invert.left.T @ shift_invert.right - np.eye(r)).max() < 1e-8
+
+
+def test_real_rotor_last_row_accumulation_margin(real_rotor):
+    """With 1 - 1e-4 the real rotor's accumulated last row is unstable (|z| > 1); the estimate says so too."""
+    from rotorcore.aero.discrete import DiscretePanelSystem, WakeLayout
+
+    panel, wake, basis = real_rotor
+    for factor in (1.0 - 1e-3, 1.0 - 1e-4):
+        layout = WakeLayout(panel.layout.n_strips, panel.layout.n_rows, factor)
+        variant = wake_only_system(DiscretePanelSystem(panel.A11, panel.A12, panel.source_influence, layout))
+        z = np.linalg.eigvals(variant.transition_matrix())
+        leading = np.sort(z[np.argsort(-np.abs(z))][: panel.n_kutta].real)
+        predicted = np.sort(variant.last_row_multipliers().real)
+        assert np.all(np.abs(predicted - leading) < 0.1 * np.abs(factor - leading))
+        assert (np.abs(z).max() > 1.0) == (factor == 1.0 - 1e-4) == (predicted.max() > 1.0)
 
 
 @pytest.mark.parametrize("n_modes", [4, 20])
