@@ -39,8 +39,10 @@ Mode selection (THEORY §5.2, §7.15): ``mode_order`` implements the paper's rul
 smallest |arg z|, conjugate pairs whole; a request that would split a pair keeps one mode more) and, as an
 option, the nearest-to-1 rule (smallest |z - 1|), which is what shift-invert Arnoldi about z = 1 computes
 cheaply for long wakes.  Measured in tests/test_mrom.py: on the real BEM rotor the largest-|z| truncation
-does not converge with r for harmonic input (T is strongly non-normal, eigenvalue condition numbers ~1e6;
-the slowest modes include high-frequency ones the input barely excites), the nearest-to-1 truncation does.
+does not converge with r for harmonic input up to 2/rev, the nearest-to-1 truncation does.  T is strongly
+non-normal (eigenvalue condition numbers ||x|| ||y|| up to ~1e6), and the slowest-decaying modes include
+high-frequency ones (at dpsi = 10 deg and r = 200 the largest-|z| set reaches |arg z|/dpsi = 17/rev, median
+5/rev; the nearest-to-1 set stays below 6.3/rev).
 
 Modes are stored in real block-diagonal form: a conjugate pair z = a +- ib with right vector x and left
 vector y (y^T x = 1) becomes the columns [Re x, Im x] of X_r, [2 Re y, -2 Im y] of Y_r and the block
@@ -578,6 +580,9 @@ class ModalWake(_WakeModel):
     basis : WakeEigenbasis; n_modes : modes requested (rounded up by one if that splits a conjugate pair);
     static_correction : use Phi_w = H u + X_r c (default, THEORY §7.15) instead of Phi_w = X_r c.
     The state is chat = c + Y_r^T H u (correction) or c (none), shape (r,); see the module docstring.
+    static : precomputed H_K (n_wake, n_kutta) to share between models of one wake (computed if None).
+    Attributes: right X_r, left Y_r (n_wake, r), multipliers Z_r (r, r) real block-diagonal, input_map B
+    (r, n_kutta), feedthrough D_w (n_wake, n_kutta), body_state_map C_b (n_b, r), body_feedthrough D_b.
     """
 
     def __init__(self, wake: WakeOnlySystem, basis: WakeEigenbasis, n_modes: int, static_correction: bool = True,
@@ -611,8 +616,12 @@ class ModalWake(_WakeModel):
         """chat^{n+1} = Z_r chat^n + B u_K^n (equivalent to Eq. 20 with the corrected sign of Z)."""
         return self.multipliers @ state + self.input_map @ self.wake.kutta_input(u)
 
-    def wake_potential(self, state, u):
-        """Phi_w = X_r chat + D_w u_K (= H u + X_r c with correction, X_r c without)."""
+    def wake_potential(self, state, u=None):
+        """Phi_w = X_r chat + D_w u_K (= H u + X_r c with correction, X_r c without; u only needed with it)."""
+        if u is None:
+            if self.static_correction:
+                raise ValueError("the statically corrected wake potential needs the current input u")
+            return self.right @ state
         return self.right @ state + self.feedthrough @ self.wake.kutta_input(u)
 
     def body_potential(self, state, u):
