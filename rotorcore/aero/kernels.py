@@ -38,6 +38,15 @@ Choices where THEORY.md is silent
 * Panel diameter = the longer diagonal; the far-field test is |P - centroid| > far_field_factor * diameter.
 * Vortex segments are regularised with the Vatistas n = 2 core (Bhagwat & Leishman), multiplying the
   induced velocity of each straight segment by h^2 / sqrt(r_c^4 + h^4), h = distance to the segment's line.
+
+Accuracy (measured in tests/test_aero_kernels.py)
+-------------------------------------------------
+* Exact kernels agree with brute-force quadrature to ~1e-14 (relative) from 0.1 panel sizes (0.3 widths for
+  a 30:1 blade panel) to the far field, planar, triangular and (doublet) warped panels alike.
+* Within a distance eps of a panel's surface, over its 0-2 diagonal, the doublet loses ~1e-16 / eps digits
+  (1e-7 at eps = 1e-9 D); a panel's own collocation point must be flagged through ``self_panel``.
+* The point-singularity far field beyond 5 diameters has relative errors ~ (D / r)^2: below 1/600 for the
+  source and 3/16 (D / r)^2 for the doublet of a square; closed-body sums then deviate from -1 by ~1e-4.
 """
 
 from __future__ import annotations
@@ -50,7 +59,7 @@ FOUR_PI = 4.0 * np.pi
 
 # Target number of (point, panel) pairs per block; the per-pair work arrays are a few dozen float64 values,
 # so this bounds the working memory to ~ a few hundred MB.
-_PAIRS_PER_BLOCK = 400_000
+_PAIRS_PER_BLOCK = 250_000
 # Target number of (point, segment) pairs per block of the per-ring Biot-Savart kernel (~ 10 live arrays).
 _SEGMENT_PAIRS_PER_BLOCK = 250_000
 # The summed Biot-Savart kernel is memory-bound: blocks of ~ 32 points x 1000 segments stay in cache and
@@ -150,25 +159,28 @@ def panel_set(corners: np.ndarray) -> PanelSet:
     )
 
 
-def _solid_angle(rel: np.ndarray, dist: np.ndarray) -> np.ndarray:
-    """Signed solid angle of the panels (triangles 0-1-2 and 0-2-3) from corner-minus-point vectors.
+def _solid_angle(x: np.ndarray, y: np.ndarray, z: np.ndarray, dist: np.ndarray) -> np.ndarray:
+    """Signed solid angle of panels (triangles 0-1-2 and 0-2-3, Van Oosterom-Strackee) seen from points.
 
-    rel : (K, 4, 3) vectors Q_k - P;  dist : (K, 4) their norms.  Returns (K,), in (-4 pi, 4 pi), positive
-    when the point is on the fluid side (corners then appear clockwise).
+    x, y, z : (4, K) components of the corner-minus-point vectors;  dist : (4, K) their norms.
+    Returns (K,), in (-4 pi, 4 pi), positive when the point is on the fluid side (corners appear clockwise).
     """
-    r0, r1, r2, r3 = (rel[:, k] for k in range(4))
-    d0, d1, d2, d3 = (dist[:, k] for k in range(4))
-    dot01 = np.einsum("kc,kc->k", r0, r1)
-    dot02 = np.einsum("kc,kc->k", r0, r2)
-    dot03 = np.einsum("kc,kc->k", r0, r3)
-    dot12 = np.einsum("kc,kc->k", r1, r2)
-    dot23 = np.einsum("kc,kc->k", r2, r3)
-    cross_02 = np.cross(r0, r2)
-    triple_a = -np.einsum("kc,kc->k", r1, cross_02)  # r0 . (r1 x r2)
-    triple_b = np.einsum("kc,kc->k", r3, cross_02)  # r0 . (r2 x r3)
-    den_a = d0 * d1 * d2 + dot01 * d2 + dot02 * d1 + dot12 * d0
-    den_b = d0 * d2 * d3 + dot02 * d3 + dot03 * d2 + dot23 * d0
+    x0, x1, x2, x3 = x
+    y0, y1, y2, y3 = y
+    z0, z1, z2, z3 = z
+    d0, d1, d2, d3 = dist
+    cross_x = y0 * z2 - z0 * y2
+    cross_y = z0 * x2 - x0 * z2
+    cross_z = x0 * y2 - y0 * x2
+    triple_a = -(x1 * cross_x + y1 * cross_y + z1 * cross_z)  # r0 . (r1 x r2)
+    triple_b = x3 * cross_x + y3 * cross_y + z3 * cross_z  # r0 . (r2 x r3)
+    dot02 = x0 * x2 + y0 * y2 + z0 * z2
+    den_a = d0 * d1 * d2 + (x0 * x1 + y0 * y1 + z0 * z1) * d2 + dot02 * d1 + (x1 * x2 + y1 * y2 + z1 * z2) * d0
+    den_b = d0 * d2 * d3 + dot02 * d3 + (x0 * x3 + y0 * y3 + z0 * z3) * d2 + (x2 * x3 + y2 * y3 + z2 * z3) * d0
     return 2.0 * (np.arctan2(triple_a, den_a) + np.arctan2(triple_b, den_b))
+
+
+_NEXT = np.array([1, 2, 3, 0])
 
 
 def _near_field(
@@ -180,56 +192,54 @@ def _near_field(
 ) -> tuple[np.ndarray | None, np.ndarray]:
     """Exact source and doublet potentials for K (point, panel) pairs.
 
-    panel_index : (K,) panel of each pair;  rel_points : (K, 3) point minus panel centroid (global axes);
+    panel_index : (K,) panel of each pair;  rel_points : (3, K) point minus panel centroid (global axes);
     on_panel : (K,) bool, the point is that panel's own collocation point (inner limit, z = 0).
     Returns (source (K,) or None, doublet (K,)).
     """
-    loc = np.stack(
-        [
-            np.einsum("kc,kc->k", rel_points, panels.tangents_l[panel_index]),
-            np.einsum("kc,kc->k", rel_points, panels.tangents_m[panel_index]),
-            np.einsum("kc,kc->k", rel_points, panels.normals[panel_index]),
-        ],
-        axis=-1,
-    )
-    loc[on_panel, 2] = 0.0
-    corners = panels.local_corners[panel_index]  # (K, 4, 3)
-    rel = corners - loc[:, None, :]
-    dist = np.sqrt(np.einsum("kmc,kmc->km", rel, rel))
-    doublet = _solid_angle(rel, dist) / FOUR_PI
+    rx, ry, rz = rel_points
+
+    def local(axis):
+        frame = axis[panel_index]
+        return rx * frame[:, 0] + ry * frame[:, 1] + rz * frame[:, 2]
+
+    px, py, pz = local(panels.tangents_l), local(panels.tangents_m), local(panels.normals)
+    pz[on_panel] = 0.0
+    corners_t = panels.local_corners.transpose(2, 1, 0)  # (3, 4, N)
+    x = corners_t[0][:, panel_index] - px  # (4, K): corner minus point, panel frame
+    y = corners_t[1][:, panel_index] - py
+    height = corners_t[2][:, panel_index]
+    z = height - pz
+    dist = np.sqrt(x * x + y * y + z * z)
+    doublet = _solid_angle(x, y, z, dist) / FOUR_PI
     doublet[on_panel] = -0.5
     if not with_source:
         return None, doublet
 
-    warp = corners[:, :, 2]
-    warped = np.any(warp != 0.0, axis=1)
+    warped = np.any(height != 0.0, axis=0)
     if np.any(warped):
         # Source of the projected panel: same in-plane corners, zero height.
-        rel_flat = rel[warped].copy()
-        rel_flat[:, :, 2] = -loc[warped, 2][:, None]
-        dist_flat = np.sqrt(np.einsum("kmc,kmc->km", rel_flat, rel_flat))
+        z[:, warped] = -pz[warped]
+        dist[:, warped] = np.sqrt(x[:, warped] ** 2 + y[:, warped] ** 2 + z[:, warped] ** 2)
         planar_doublet = doublet.copy()
-        planar_doublet[warped] = _solid_angle(rel_flat, dist_flat) / FOUR_PI
+        planar_doublet[warped] = _solid_angle(x[:, warped], y[:, warped], z[:, warped], dist[:, warped]) / FOUR_PI
         planar_doublet[on_panel] = -0.5
-        rel[warped] = rel_flat
-        dist[warped] = dist_flat
     else:
         planar_doublet = doublet
 
-    # Edge k runs from corner k to corner k+1; rel = corner - point, so (x - x_k, y - y_k) = -rel[..., :2].
-    rel_next = np.roll(rel, -1, axis=1)
-    dist_next = np.roll(dist, -1, axis=1)
-    edge = rel_next[:, :, :2] - rel[:, :, :2]  # (dx_k, dy_k)
-    length = np.hypot(edge[:, :, 0], edge[:, :, 1])
-    valid = length > 1e-14 * panels.diameters[panel_index][:, None]
-    safe_length = np.where(valid, length, 1.0)
+    # Edge k runs from corner k to corner k+1; (x, y) = corner - point, so (x_P - x_k, y_P - y_k) = -(x, y).
+    edge_x = x[_NEXT] - x
+    edge_y = y[_NEXT] - y
+    length = np.sqrt(edge_x * edge_x + edge_y * edge_y)
+    valid = length > 1e-14 * panels.diameters[panel_index]
     # Distance of the point's projection from the edge line, positive on the panel's interior side.
-    inward = (-rel[:, :, 0] * edge[:, :, 1] + rel[:, :, 1] * edge[:, :, 0]) / safe_length
-    sum_r = dist + dist_next
-    log_den = sum_r - length
-    log_ok = valid & (log_den > 0.0) & (inward != 0.0)
-    log_term = np.log(np.where(log_ok, (sum_r + length) / np.where(log_ok, log_den, 1.0), 1.0))
-    source = -np.einsum("km,km->k", inward, log_term) / FOUR_PI + loc[:, 2] * planar_doublet
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inward = (y * edge_x - x * edge_y) / length
+        sum_r = dist + dist[_NEXT]
+        log_den = sum_r - length
+        log_ok = valid & (log_den > 0.0) & (inward != 0.0)
+        log_term = np.log((sum_r + length) / log_den)
+    edge_sum = np.where(log_ok, inward * log_term, 0.0).sum(axis=0)
+    source = -edge_sum / FOUR_PI + pz * planar_doublet
     return source, doublet
 
 
@@ -284,7 +294,7 @@ def _influence(panels, points, self_panel, far_field_factor, block_size, with_so
                 source_block = -(panels.areas / FOUR_PI)[None, :] * inv_r
         ii, jj = np.nonzero(near)
         if ii.size:
-            rel_points = np.stack([dx[ii, jj], dy[ii, jj], dz[ii, jj]], axis=-1)
+            rel_points = np.stack([dx[ii, jj], dy[ii, jj], dz[ii, jj]])
             on_panel = self_panel[rows[ii]] == jj
             s_near, c_near = _near_field(panels, jj, rel_points, on_panel, with_source)
             doublet_block[ii, jj] = c_near
@@ -313,7 +323,7 @@ def source_doublet_influence(
         (r_k + r_k+1 - d_k)).
     far_field_factor : pairs farther than this many panel diameters from the centroid use point singularities
         -A / (4 pi r) and A n.(P - c) / (4 pi r^3); ``np.inf`` disables the approximation.
-    block_size : points per block (default: about 4e5 / N), bounding the memory to O(block_size * N).
+    block_size : points per block (default: about 2.5e5 / N), bounding the memory to O(block_size * N).
     Returns (S, C), each (M, N), dimensionless for C and in length units for S.
     """
     source, doublet = _influence(panels, points, self_panel, far_field_factor, block_size, with_source=True)
