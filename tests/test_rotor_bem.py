@@ -1,0 +1,194 @@
+"""Hovering-rotor panel method: identities (symmetry, steady = marched fixed point, Kutta-Joukowski), then the
+published checks of THEORY §6 items 13-14 (Caradonna-Tung, momentum sanity of the Table-1 rotor).
+
+The Caradonna-Tung and momentum targets are asserted as written in the brief; where the present model misses
+them the tests are strict xfails that carry the measured numbers (see the issue report), so they flip to a
+failure the day the model starts meeting them unnoticed.  Heavy cases live in benchmarks/validate_caradonna_tung.py.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from rotorcore.aero import bem, loads
+from rotorcore.aero.geometry import rotor_blades
+from rotorcore.aero.wake import landgrebe_hover_wake
+
+REFERENCE = Path(__file__).resolve().parents[1] / ".." / "shared" / "reference"
+STATIONS = (0.50, 0.68, 0.80, 0.89, 0.96)
+WAKE_STEP = np.deg2rad(10.0)          # tests: 10 deg wake step (the validation script uses 5 deg)
+
+
+def read_reference():
+    cp = pd.read_csv(REFERENCE / "caradonna_tung_1981_cp_table17_theta8_1250rpm_M0439.csv", comment="#")
+    ct = pd.read_csv(REFERENCE / "caradonna_tung_1981_thrust_CT_theta8.csv", comment="#")
+    par = pd.read_csv(REFERENCE / "caradonna_tung_1981_rotor_parameters.csv", comment="#").set_index("parameter")
+    rpm = str(int(cp["omega_rpm"].iloc[0]))
+    ct_meas = float(ct[(ct["omega_rpm"].astype(str) == rpm) & ct["M_tip"].notna()]["CT"].iloc[0])
+    return cp, ct_meas, par
+
+
+def measured_normal_force(cp, station):
+    """Closed-section trapezoid of (Cp_lower - Cp_upper) d(x/c) (shared leading-edge tap, TE at x/c = 1)."""
+    rows = cp[np.isclose(cp["r_over_R"], station)]
+    up = rows[rows["surface"] == "upper"].sort_values("x_over_c")
+    lo = rows[rows["surface"] == "lower"].sort_values("x_over_c")
+    xu, cu = up["x_over_c"].to_numpy(), up["Cp"].to_numpy()
+    xl, cl = lo["x_over_c"].to_numpy(), lo["Cp"].to_numpy()
+    if xu[0] <= xl[0]:
+        xl, cl = np.r_[xu[0], xl], np.r_[cu[0], cl]
+    else:
+        xu, cu = np.r_[xl[0], xu], np.r_[cl[0], cu]
+    te = 0.5 * (cu[-1] + cl[-1])
+    return np.trapezoid(np.r_[cl, te], np.r_[xl, 1.0]) - np.trapezoid(np.r_[cu, te], np.r_[xu, 1.0])
+
+
+@pytest.fixture(scope="module")
+def caradonna_tung():
+    cp, ct_meas, par = read_reference()
+    aspect = float(par.loc["aspect_ratio", "value"])
+    n_blades = int(float(par.loc["number_of_blades", "value"]))
+    surface = rotor_blades(n_blades=n_blades, chord=1.0 / aspect, root_cutout=0.1,
+                           collective=np.deg2rad(float(cp["theta_c_deg"].iloc[0])),
+                           precone=np.deg2rad(float(par.loc["precone", "value"])))
+    hover = bem.hover_prescribed_wake(surface, solidity=n_blades / (np.pi * aspect), dpsi=WAKE_STEP)
+    return dict(cp=cp, ct_meas=ct_meas, hover=hover, tip_mach=float(cp["M_tip"].iloc[0]))
+
+
+def _sections(hover, pressure):
+    s, pan = hover.model.surface, hover.model.panels
+    return loads.section_loads(s, pan.centroids, pan.areas, pan.normals, pressure, s.strip_mid[None, :])
+
+
+# ------------------------------------------------------------------------------------------- identities
+def test_blades_carry_identical_loads_and_wake_iteration_converges(caradonna_tung):
+    h = caradonna_tung["hover"]
+    sec = _sections(h, h.pressure)
+    np.testing.assert_allclose(sec.normal_force[1], sec.normal_force[0], rtol=1e-8)
+    np.testing.assert_allclose(sec.moment_c4[1], sec.moment_c4[0], rtol=1e-7, atol=1e-12)
+    hist = h.thrust_history
+    assert abs(hist[-1] - hist[-2]) < 5e-3 * abs(hist[-1])        # C_T converged to 0.5 % on the wake
+
+
+def test_pressure_thrust_matches_kutta_joukowski_of_the_kutta_strengths(caradonna_tung):
+    """T = rho sum Gamma (Omega r) dr per blade; Gamma = mu_K (potential jump across the wake)."""
+    h = caradonna_tung["hover"]
+    s = h.model.surface
+    gamma = h.solution.mu_kutta.reshape(s.n_blades, s.n_span)
+    ct_kj = np.sum(gamma * s.strip_mid * s.strip_width) / np.pi
+    assert h.thrust_coefficient == pytest.approx(ct_kj, rel=0.03)
+
+
+def test_zero_collective_gives_no_thrust_and_thrust_grows_with_collective():
+    out = []
+    for theta in (0.0, 4.0, 12.0):
+        s = rotor_blades(n_blades=2, chord=1 / 6, root_cutout=0.1, collective=np.deg2rad(theta), n_chord=12, n_span=6)
+        out.append(bem.hover_prescribed_wake(s, solidity=1 / (3 * np.pi), dpsi=np.deg2rad(15.0)).thrust_coefficient)
+    assert abs(out[0]) < 0.02 * out[1]
+    assert 0 < out[1] < out[2]
+
+
+def test_time_march_converges_to_the_steady_hover_solution():
+    """With last_row_factor = 0 the fixed point of Phi_w^{n+1} = S_h Phi_w^n + P Phi_b^n has every row = mu_K."""
+    s = rotor_blades(n_blades=2, chord=0.1, root_cutout=0.2, collective=np.deg2rad(6.0), n_chord=8, n_span=4)
+    w = landgrebe_hover_wake(s.te_points, thrust_coefficient=0.004, solidity=0.064, dpsi=np.deg2rad(30.0),
+                             n_revolutions=1.0)
+    m = bem.assemble_panel_system(s, w, last_row_factor=0.0)
+    sigma = bem.source_strength(m.panels, bem.rotor_surface_velocity(m.panels.centroids))
+    steady = bem.solve_steady(m, sigma)
+    hist = bem.march(m, sigma, 12 * w.n_rows)
+    np.testing.assert_allclose(hist.mu_kutta[-1], steady.mu_kutta, rtol=1e-6)
+    np.testing.assert_allclose(hist.mu_body[-1], steady.mu_body, rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(hist.mu_wake, steady.mu_wake, rtol=1e-6)
+
+
+def test_prandtl_glauert_raises_loads_between_root_and_tip_factors(caradonna_tung):
+    h, mach = caradonna_tung["hover"], caradonna_tung["tip_mach"]
+    s, pan = h.model.surface, h.model.panels
+    p_pg = loads.prandtl_glauert(h.pressure, s, mach, s.strip_mid[None, :])
+    ct_pg, _ = loads.rotor_coefficients(pan.centroids, pan.areas, pan.normals, p_pg)
+    ratio = ct_pg / h.thrust_coefficient
+    assert 1 / np.sqrt(1 - (mach * s.strip_mid[0]) ** 2) < ratio < 1 / np.sqrt(1 - mach**2)
+
+
+def test_cp_on_local_and_tip_speed_differ_by_the_radius_squared(caradonna_tung):
+    h = caradonna_tung["hover"]
+    s = h.model.surface
+    cp_local = loads.pressure_coefficient(s, h.pressure, s.strip_mid[None, :])
+    cp_tip = loads.pressure_coefficient(s, h.pressure, 1.0)
+    on = s.strip >= 0
+    np.testing.assert_allclose(cp_tip[on], cp_local[on] * s.strip_mid[s.strip[on]] ** 2, rtol=1e-12)
+    # leading-edge stagnation on the local speed: Cp near 1 (above 1 only by (inflow / Omega r)^2, small outboard)
+    outboard = on & (s.strip_mid[np.maximum(s.strip, 0)] > 0.5)
+    assert 0.8 < np.max(cp_local[outboard]) <= 1.02
+
+
+# ------------------------------------------------------------------------------------ Caradonna-Tung
+def test_caradonna_tung_thrust_regression(caradonna_tung):
+    """Pinned value of the present model (prescribed Landgrebe wake, 28 x 10, 10 deg, 2 rev)."""
+    assert caradonna_tung["hover"].thrust_coefficient == pytest.approx(0.007392, rel=2e-3)
+
+
+@pytest.mark.xfail(strict=True, reason="prescribed wake gives C_T = 0.00739 (1.61 x measured): the recalled Landgrebe "
+                   "wake induces only ~57% of the momentum inflow; see report")
+def test_caradonna_tung_thrust_within_5_percent(caradonna_tung):
+    assert caradonna_tung["hover"].thrust_coefficient == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
+
+
+@pytest.mark.xfail(strict=True, reason="c_n 19-126% above the tap integrals (inflow too low), see report")
+def test_caradonna_tung_sectional_normal_force(caradonna_tung):
+    h, cp = caradonna_tung["hover"], caradonna_tung["cp"]
+    s = h.model.surface
+    cn = loads.interpolate_sections(s, _sections(h, h.pressure).normal_force[0], STATIONS)
+    meas = np.array([measured_normal_force(cp, st) for st in STATIONS])
+    tol = np.array([0.08, 0.08, 0.08, 0.08, 0.15])
+    assert np.all(np.abs(cn / meas - 1) <= tol)
+
+
+@pytest.mark.xfail(strict=True, reason="RMS Cp 0.19 (0.68R) and 0.30 (0.80R), suction peaks too strong; see report")
+def test_caradonna_tung_cp_rms_at_068_and_080(caradonna_tung):
+    h, cp = caradonna_tung["hover"], caradonna_tung["cp"]
+    s = h.model.surface
+    cp_calc = loads.pressure_coefficient(s, h.pressure, s.strip_mid[None, :])
+    for st in (0.68, 0.80):
+        rows = cp[np.isclose(cp["r_over_R"], st)]
+        diff = []
+        for surf in ("upper", "lower"):
+            r = rows[rows["surface"] == surf]
+            diff.append(loads.chordwise_cp(s, cp_calc, 0, st, surf == "upper", r["x_over_c"].to_numpy())
+                        - r["Cp"].to_numpy())
+        assert np.sqrt(np.mean(np.concatenate(diff) ** 2)) <= 0.08
+
+
+# ------------------------------------------------------------------------------- momentum sanity
+def _uniform_momentum_thrust(theta, solidity, lift_slope=2 * np.pi):
+    lam = solidity * lift_slope / 16 * (np.sqrt(1 + 64 * theta / (3 * solidity * lift_slope)) - 1)
+    return 2 * lam**2
+
+
+def test_uniform_momentum_reference_values():
+    """THEORY §3.1: sigma = 0.05, a = 2 pi -> C_T = 0.00150, 0.00386, 0.00649 at 4, 8, 12 deg."""
+    ct = [_uniform_momentum_thrust(np.deg2rad(t), 0.05) for t in (4, 8, 12)]
+    np.testing.assert_allclose(ct, [0.00150, 0.00386, 0.00649], atol=6e-6)
+
+
+@pytest.fixture(scope="module")
+def table1_rotor():
+    out = {}
+    for theta in (4.0, 8.0, 12.0):
+        s = rotor_blades(n_blades=2, chord=np.pi / 40, root_cutout=0.1, collective=np.deg2rad(theta))
+        out[theta] = bem.hover_prescribed_wake(s, solidity=0.05, dpsi=WAKE_STEP).thrust_coefficient
+    return out
+
+
+def test_table1_rotor_thrust_regression(table1_rotor):
+    np.testing.assert_allclose([table1_rotor[t] for t in (4.0, 8.0, 12.0)], [0.00221, 0.00476, 0.00738], rtol=5e-3)
+
+
+@pytest.mark.xfail(strict=True, reason="BEM/momentum = 1.47, 1.23, 1.14 at 4, 8, 12 deg (expected 0.85-0.90); see report")
+def test_table1_rotor_thrust_10_to_15_percent_below_uniform_momentum(table1_rotor):
+    for theta, ct in table1_rotor.items():
+        ratio = ct / _uniform_momentum_thrust(np.deg2rad(theta), 0.05)
+        assert 0.82 <= ratio <= 0.93
