@@ -334,6 +334,32 @@ def test_closed_body_doublet_sums(body):
     assert np.max(deviation) > 0.0
 
 
+def test_green_identity_on_a_closed_body_fixes_source_relative_to_doublet():
+    """Green's third identity for the exterior field phi = 1 / |x - x0| (x0 inside): sum_j C_j phi_j +
+    sum_j S_j dphi/dn_j equals phi(P) outside, 0 inside and 0 at the collocation points (inner limit). This
+    pins the sign and the normalisation of the source relative to the doublet (the Dirichlet equation of
+    THEORY.md section 4.1); the constant-strength discretisation error falls at second order."""
+    x0 = np.array([0.2, -0.1, 0.3])
+    outside = np.array([[2.0, 0.3, -0.5], [0.1, 1.6, 0.9], [-1.5, -1.2, 0.2]])
+    inside = np.array([[-0.3, 0.2, -0.1], [0.4, 0.1, 0.5]])
+    exact = np.r_[1.0 / np.linalg.norm(outside - x0, axis=1), 0.0, 0.0]
+    field_err, surface_err, h = [], [], []
+    for n in (10, 14, 20):
+        panels = panel_set(sphere_corners(n, 2 * n))
+        d = panels.centroids - x0
+        r = np.linalg.norm(d, axis=1)
+        phi = 1.0 / r
+        dphi_dn = -np.einsum("nc,nc->n", d, panels.normals) / r**3
+        s_f, c_f = source_doublet_influence(panels, np.vstack([outside, inside]))
+        s_s, c_s = source_doublet_influence(panels, panels.centroids, self_panel=np.arange(panels.n_panels))
+        field_err.append(np.max(np.abs(c_f @ phi + s_f @ dphi_dn - exact)))
+        surface_err.append(np.max(np.abs(c_s @ phi + s_s @ dphi_dn)))
+        h.append(np.pi / n)
+    assert field_err[-1] < 0.01 * np.max(exact)
+    assert np.polyfit(np.log(h), np.log(field_err), 1)[0] > 1.7
+    assert np.polyfit(np.log(h), np.log(surface_err), 1)[0] > 1.7
+
+
 def test_blocking_does_not_change_results():
     panels = panel_set(sphere_corners(6, 10))
     pts = np.random.default_rng(2).standard_normal((23, 3))
