@@ -43,14 +43,19 @@ class _DoneFuture:
         return self._error
 
 
+def _reraise(exc: BaseException):
+    raise exc
+
+
 class SyncExecutor:
     """Runs every task immediately, in the caller's process."""
 
     n_workers = 1
 
     def submit(self, fn, *args, deps: Iterable[Any] = (), name: str | None = None) -> _DoneFuture:
-        for dep in deps:
-            dep.result()  # an upstream failure propagates, as it does on dask
+        failed = next((dep for dep in deps if dep.exception() is not None), None)
+        if failed is not None:  # an upstream failure propagates to the dependants, as it does on dask
+            return _DoneFuture(_reraise, (failed.exception(),))
         return _DoneFuture(fn, args)
 
     def as_completed(self, futures: Iterable[_DoneFuture]) -> Iterator[_DoneFuture]:

@@ -120,3 +120,15 @@ if __name__ == "__main__":
 
     manifest = run_study(compose_config(sys.argv[1:]), registry=REGISTRY)
     print(f"{manifest['n_computed']} computed, {manifest['n_cached']} cached")
+
+
+class FailingLinearize(Linearize):
+    """Raises for one pitch, as a stage with a bug would."""
+
+    def compute(self, config, upstream):
+        if math.isclose(float(upstream["equilibrium"].arrays["pitch"]), math.radians(4.0)):
+            raise RuntimeError("stand-in linearize failure at 4 deg")
+        return super().compute(config, upstream)
+
+
+FAILING_REGISTRY = {**REGISTRY, "linearize": FailingLinearize("linearize")}

@@ -35,3 +35,18 @@ def test_local_cluster_runs_sweep_on_two_single_threaded_workers(compose, output
             continue  # timings differ between runs
         local_csv = (outputs / "studies" / "smoke" / f"{name}.csv").read_bytes()
         assert local_csv == (sync_out / "studies" / "smoke" / f"{name}.csv").read_bytes(), name
+
+
+def test_cluster_address_connects_to_an_existing_scheduler(compose):
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as running:
+        cfg = compose("+study=smoke", "cluster=address", f"cluster.address={running.scheduler_address}",
+                      "sweep.pitch_deg=[0,5]", "sweep.response_pitch_deg=[]", "sweep.flutter_modes=[]")
+        executor = make_executor(cfg.cluster)
+        try:
+            assert executor.n_workers == 1
+            manifest = run_study(cfg, registry=REGISTRY, executor=executor)
+        finally:
+            executor.close()
+    assert statuses(manifest)["eigen"] == ["computed", "computed"]

@@ -140,3 +140,18 @@ def test_manifest_lists_every_key_with_status_and_cpu(compose, outputs):
         assert entry["status"] in ("computed", "cached") and len(entry["key"]) == 64
         assert entry["cpu_s"] >= 0
     assert len({e["key"] for e in manifest["stages"]}) == len(manifest["stages"])
+
+
+def test_a_failing_task_keeps_every_other_result_and_the_rerun_resumes(compose, outputs):
+    from pipeline_standin import FAILING_REGISTRY
+
+    cfg = compose("+study=smoke", "sweep.pitch_deg=[0,4,8]", "sweep.response_pitch_deg=[]",
+                  "sweep.flutter_modes=[]")
+    with pytest.raises(RuntimeError, match="stand-in linearize failure"):
+        run_study(cfg, registry=FAILING_REGISTRY)
+    assert not (outputs / "studies" / "smoke" / "manifest.json").exists()
+    done = {stage.name: len(list(stage.glob("*.h5"))) for stage in (outputs / "cache").iterdir()}
+    assert done == {"equilibrium": 3, "linearize": 2, "eigen": 2}  # only the 4-deg chain is missing
+    manifest = run_study(cfg, registry=REGISTRY)
+    assert [e["stage"] for e in manifest["stages"] if e["status"] == "computed"] == ["linearize", "eigen",
+                                                                                     "report"]
