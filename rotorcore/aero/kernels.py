@@ -391,13 +391,14 @@ def _segment_velocity(
     dist2_sq = dist1_sq - 2.0 * along_1 + seg_len_sq
     # Round-off of the expanded squares is ~ eps (|P|^2 + |start|^2); below that the point is on an end node.
     noise = 1e-13 * (np.max(augmented[:, 4]) + np.max(table[3, :n_seg]))
-    at_node = (dist1_sq <= noise) | (dist2_sq <= noise)
     with np.errstate(divide="ignore", invalid="ignore"):
         factor = along_1 / np.sqrt(np.maximum(dist1_sq, noise))
         along_1 -= seg_len_sq
         along_1 /= np.sqrt(np.maximum(dist2_sq, noise))
     factor -= along_1
-    factor[at_node] = 0.0
+    if core_radius == 0.0:
+        # With a core the round-off at a node is damped by 1 / r_c^2; without one it must be removed.
+        factor[(dist1_sq <= noise) | (dist2_sq <= noise)] = 0.0
     cross_sq = cx * cx
     cross_sq += cy * cy
     cross_sq += cz * cz
