@@ -258,6 +258,18 @@ def test_vortex_ring_core_matches_segment_reference():
     )
 
 
+def test_vortex_velocity_is_translation_invariant():
+    """The Biot-Savart products are expanded about the geometry, so far-away coordinates cost no accuracy."""
+    corners = placed([[0, 0, 0], [0, 0.05, 0], [0.01, 0.05, 0], [0.01, 0, 0]])
+    pts = corners[0] + np.array([[0.003, 0.02, 0.002], [0.0, 0.0, 1e-3], [0.2, -0.1, 0.05]])
+    shift = np.array([1e3, -2e3, 5e2])
+    ref = vortex_ring_velocity(corners[None], pts, core_radius=1e-3)
+    moved = vortex_ring_velocity(corners[None] + shift, pts + shift, core_radius=1e-3)
+    summed = induced_velocity(corners[None] + shift, np.ones(1), pts + shift, core_radius=1e-3)
+    assert np.allclose(moved, ref, rtol=1e-9, atol=0)
+    assert np.allclose(summed, ref[:, 0], rtol=1e-9, atol=0)
+
+
 @pytest.mark.parametrize("core", [0.0, 0.02])
 def test_induced_velocity_equals_sum_of_rings_on_a_structured_sheet(core):
     # 6 x 5 wavy sheet: interior edges are shared, so the merged-edge path is exercised.

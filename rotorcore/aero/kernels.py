@@ -377,9 +377,11 @@ def _segment_velocity(
         c = r1 x r2 = r0 x r1,   factor = r0 . (r1/|r1| - r2/|r2|) / (4 pi sqrt(|c|^4 + r_c^4 |r0|^4)),
 
     i.e. the exact segment formula times the Vatistas n = 2 factor h^2 / sqrt(r_c^4 + h^4), h = |c| / |r0|
-    the distance from the segment's line. A point within round-off of a segment end lies on that segment's
-    line, where the velocity is zero, so such pairs are set to zero (without a core, a point within ~1e-6
-    relative distance of a segment's interior remains singular).
+    the distance from the segment's line. The squared distances come from expanded products, with round-off
+    ~ 1e-16 x (coordinates)^2, so callers shift the origin into the geometry. A point within that round-off
+    of a segment end lies on the segment's line, where the velocity is zero: with a core the round-off is
+    damped by 1 / r_c^2, without one such pairs are set to zero (a point within ~1e-7 relative distance of a
+    segment's interior stays singular without a core, as it physically is).
     """
     n_seg = seg_len_sq.size
     augmented = np.empty((points.shape[0], 5))
@@ -415,6 +417,12 @@ def _segment_velocity(
     return cx, cy, cz, factor
 
 
+def _reference_point(corners: np.ndarray) -> np.ndarray:
+    """Centre of the corners' bounding box: the origin for the expanded Biot-Savart products."""
+    flat = corners.reshape(-1, 3)
+    return 0.5 * (flat.min(axis=0) + flat.max(axis=0)) if flat.size else np.zeros(3)
+
+
 def _check_corners_points(corners, points):
     corners = np.asarray(corners, dtype=float)
     if corners.ndim == 2:
@@ -442,6 +450,8 @@ def vortex_ring_velocity(
     every edge. Units: velocity per unit circulation, 1 / length. block_size: points per block.
     """
     corners, points = _check_corners_points(corners, points)
+    origin = _reference_point(corners)
+    corners, points = corners - origin, points - origin
     n_panels = corners.shape[0]
     table, seg_len_sq = _segment_table(corners.reshape(-1, 3), np.roll(corners, -1, axis=1).reshape(-1, 3))
     velocity = np.empty((points.shape[0], n_panels, 3))
@@ -503,6 +513,8 @@ def induced_velocity(
     if strengths.shape != (corners.shape[0],):
         raise ValueError(f"strengths must have shape ({corners.shape[0]},), got {strengths.shape}")
     start, end, gamma = _merge_ring_segments(corners, strengths)
+    origin = _reference_point(corners)
+    start, end, points = start - origin, end - origin, points - origin
     velocity = np.zeros((points.shape[0], 3))
     n_seg = gamma.size
     if n_seg == 0:
