@@ -7,7 +7,7 @@ Systems: synthetic rotor-like panel systems (tests/test_mrom.py::synthetic_rotor
 discretisation, 2 blades x 10 strips x 28 chordwise panels, two revolutions of wake:
     default  dpsi = 5 deg,    n_wake = 2 x 10 x 144  = 2,880
     fine     dpsi = 0.25 deg, n_wake = 2 x 10 x 2880 = 57,600  (--fine)
---real adds the real BEM rotor (rotorcore.aero.bem, Landgrebe wake, 8 deg collective) at 5 deg.
+--real adds the real BEM rotor (rotorcore.aero.bem, Landgrebe wake, 8 deg collective, last row 1 - 1e-3) at 5 deg.
 --lm also times the which="LM" Arnoldi basis (slow on long wakes; capped by --lm-maxiter).
 
 One "step" is what a time march of each model does per azimuth step, given u^n = A11^{-1} w_b^n:
@@ -155,7 +155,9 @@ def real_rotor_panel(dpsi_deg: float):
     surface = rotor_blades(n_blades=2, n_chord=28, n_span=10, collective=np.deg2rad(8.0))
     wake = landgrebe_hover_wake(surface.te_points, thrust_coefficient=0.004, solidity=0.05,
                                 dpsi=np.deg2rad(dpsi_deg), n_revolutions=2.0)
-    return assemble_panel_system(surface, wake).system
+    # 1 - 1e-3, not the shared default 1 - 1e-4: with 1e-4 this rotor's accumulated last row has |z| = 1.00006
+    # (rotorcore.mrom.WakeOnlySystem.last_row_multipliers; tests/test_mrom.py::real_rotor)
+    return assemble_panel_system(surface, wake, last_row_factor=1.0 - 1e-3).system
 
 
 def main(argv=None):
