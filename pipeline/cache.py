@@ -1,7 +1,7 @@
 """Stage keys: sha256 of the canonical JSON of what a stage result depends on.
 
 A key is computed from {stage name, stage version, the stage's own config subset, the keys of its upstream
-stages}. Canonical JSON means sorted keys, no whitespace, floats written with ``repr`` (shortest round-trip
+stages} and, for physics stages, the fingerprint of the source code that computes them. Canonical JSON means sorted keys, no whitespace, floats written with ``repr`` (shortest round-trip
 form) and numpy scalars/arrays converted to Python numbers and lists, so the same inputs give the same key on
 every machine and every run. Python's ``hash()`` (salted per process) and pickle bytes are never used.
 """
@@ -52,7 +52,7 @@ def canonical_json(value: Any) -> str:
 
 
 def stage_key(name: str, version: int | str, config: Mapping[str, Any],
-              upstream: Mapping[str, str] | None = None) -> str:
+              upstream: Mapping[str, str] | None = None, code: str | None = None) -> str:
     """Hex sha256 key of a stage result.
 
     Parameters
@@ -61,6 +61,9 @@ def stage_key(name: str, version: int | str, config: Mapping[str, Any],
     version : stage version; bump it when the stage's code changes what it returns.
     config : the stage's own config subset (only what the stage reads).
     upstream : mapping upstream-stage role -> upstream key.
+    code : fingerprint of the source code that computes the stage (``pipeline.fingerprint``), if any.
     """
     payload = {"stage": name, "version": version, "config": config, "upstream": dict(upstream or {})}
+    if code is not None:
+        payload["code"] = code
     return hashlib.sha256(canonical_json(payload).encode("ascii")).hexdigest()

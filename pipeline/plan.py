@@ -1,7 +1,7 @@
 """Expansion of a study config into a deduplicated graph of stage tasks with content keys.
 
 The sweep is the cross product configurations x omega_v x pitch_deg x methods x n_modes. Each task's key is
-``cache.stage_key(stage, version, config subset, upstream keys)``, and tasks are deduplicated by key, so a
+``cache.stage_key(stage, version, config subset, upstream keys, code fingerprint)``, and tasks are deduplicated by key, so a
 point shared by two sweep entries (e.g. the strip model for several n_modes) is computed once. What each
 stage's subset contains decides what a config change recomputes:
 
@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .cache import stage_key, to_plain
+from .fingerprint import code_fingerprint
 from .config import AeroModel, Config, Method, RotorConfig, RotorVariant
 from .stages import STAGE_ORDER, Stage, StageUnavailable
 
@@ -33,6 +34,7 @@ class Task:
 
     upstream : role -> (stage name, key) of the artifacts this task reads.
     labels : sweep coordinates of the (first) point that needs this task, used by the report.
+    code : fingerprint of the source code that computes the stage (part of the key).
     """
 
     stage: str
@@ -40,6 +42,7 @@ class Task:
     config: dict[str, Any]
     upstream: dict[str, tuple[str, str]]
     labels: dict[str, Any] = field(default_factory=dict)
+    code: str = ""
 
 
 @dataclass
@@ -114,10 +117,14 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                 f"aero={aero_model.value} is not available yet (stage '{name}' has no implementation in "
                 "this version)")
 
+    code = {name: code_fingerprint(getattr(registry[name], "code_modules", ())) for name in needed}
+
     def task(stage: str, config: dict[str, Any], upstream: dict[str, tuple[str, str]],
              labels: dict[str, Any]) -> Task:
-        key = stage_key(stage, registry[stage].version, config, {r: k for r, (_, k) in upstream.items()})
-        return plan.add(Task(stage=stage, key=key, config=config, upstream=upstream, labels=labels))
+        key = stage_key(stage, registry[stage].version, config, {r: k for r, (_, k) in upstream.items()},
+                        code=code[stage])
+        return plan.add(Task(stage=stage, key=key, config=config, upstream=upstream, labels=labels,
+                             code=code[stage]))
 
     for label, rotor in rotor_variants(cfg):
         point = {"aero_model": aero_model.value, "configuration": label, "omega_v": rotor["omega_v"],

@@ -127,10 +127,12 @@ class ArtifactStore:
 
     def write(self, stage: str, key: str, arrays: Mapping[str, Any], *, config: Mapping[str, Any],
               stage_version: int | str, units: Mapping[str, str] | None = None,
-              meta: Mapping[str, Any] | None = None, timing: Mapping[str, Any] | None = None) -> Path:
+              meta: Mapping[str, Any] | None = None, timing: Mapping[str, Any] | None = None,
+              code: str = "") -> Path:
         """Write an artifact atomically and its timing sidecar; return the artifact path.
 
         ``arrays`` values are converted with ``numpy.asarray`` and must be numeric (or bool).
+        ``code`` is the fingerprint of the source that computed the result (provenance; it is in the key).
         ``timing`` (cpu_s, wall_s, ...) goes to the JSON sidecar, not into the HDF5 file, so the HDF5
         bytes depend only on the inputs.
         """
@@ -155,6 +157,7 @@ class ArtifactStore:
                 h5.attrs["units"] = canonical_json(dict(units or {}))
                 h5.attrs["meta"] = meta_json
                 h5.attrs["versions"] = canonical_json(_package_versions())
+                h5.attrs["code_fingerprint"] = code
                 h5.attrs["content_sha256"] = _content_digest(plain, meta_json)
             _fsync_file(Path(tmp))
             os.chmod(tmp, FILE_MODE)

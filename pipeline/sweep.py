@@ -52,7 +52,7 @@ def execute_task(task: Task, store_root: str, stage: Stage) -> TaskRecord:
     output = stage.compute(task.config, upstream)
     cpu_s, wall_s = time.process_time() - cpu0, time.perf_counter() - wall0
     store.write(task.stage, task.key, output.arrays, config=task.config, stage_version=stage.version,
-                units=stage.units, meta=output.meta,
+                units=stage.units, meta=output.meta, code=task.code,
                 timing={"cpu_s": cpu_s, "wall_s": wall_s, "host": socket.gethostname(), "pid": os.getpid(),
                         "finished_unix": time.time()})
     return TaskRecord(task.stage, task.key, "computed", cpu_s, wall_s)

@@ -13,6 +13,10 @@ from typing import Any
 
 from ..cache import canonical_json
 
+# Source files behind blade_and_aero (for the code fingerprint of every stage that uses it).
+MODEL_MODULES = ("pipeline.stages._models", "pipeline.codec", "rotorcore.params", "rotorcore.structure.beam",
+                 "rotorcore.aero.strip")
+
 
 def rotor_parameters(rotor: Mapping[str, Any]):
     from rotorcore.params import RotorParameters

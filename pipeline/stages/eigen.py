@@ -9,12 +9,13 @@ from __future__ import annotations
 
 from .. import codec
 from . import StageOutput, is_available, unavailable_output
-from ._models import blade_and_aero
+from ._models import MODEL_MODULES, blade_and_aero
 
 
 class EigenStage:
     name = "eigen"
     version = 1
+    code_modules = ("pipeline.stages.eigen", "rotorcore.stability", "rotorcore.linear", *MODEL_MODULES)
     units = {"s": "per rev (s/Omega)", "order": "-", "damping_ratio": "-"}
 
     def available(self) -> bool:

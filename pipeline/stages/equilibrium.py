@@ -15,12 +15,13 @@ import math
 
 from .. import codec
 from . import StageOutput, unavailable_output
-from ._models import blade_and_aero, deg
+from ._models import MODEL_MODULES, blade_and_aero, deg
 
 
 class EquilibriumStage:
     name = "equilibrium"
     version = 1
+    code_modules = ("pipeline.stages.equilibrium", "rotorcore.equilibrium", *MODEL_MODULES)
     units = {"pitch": "rad", "q": "generalised coordinates (tip-normalised modes, /R and rad)",
              "tip_lag": "R, lead +", "tip_flap": "R, up +", "tip_torsion": "rad, nose-up +",
              "thrust_coefficient": "-", "inflow_ratio": "-", "iterations": "-", "residual_norm": "-"}

@@ -12,12 +12,13 @@ import math
 import numpy as np
 
 from . import StageOutput
-from ._models import blade_and_aero, deg
+from ._models import MODEL_MODULES, blade_and_aero, deg
 
 
 class FlutterStage:
     name = "flutter"
     version = 1
+    code_modules = ("pipeline.stages.flutter", "rotorcore.stability", *MODEL_MODULES)
     units = {"critical_pitch": "rad"}
 
     def available(self) -> bool:

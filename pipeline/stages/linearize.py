@@ -8,12 +8,13 @@ from __future__ import annotations
 
 from .. import codec
 from . import StageOutput, is_available, unavailable_output
-from ._models import blade_and_aero
+from ._models import MODEL_MODULES, blade_and_aero
 
 
 class LinearizeStage:
     name = "linearize"
     version = 1
+    code_modules = ("pipeline.stages.linearize", "rotorcore.linear", "rotorcore.equilibrium", *MODEL_MODULES)
     units = {"M": "-", "C": "per rev", "K": "per rev^2"}
 
     def available(self) -> bool:

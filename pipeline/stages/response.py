@@ -10,12 +10,14 @@ from __future__ import annotations
 
 from .. import codec
 from . import StageOutput, is_available, unavailable_output
-from ._models import blade_and_aero, deg
+from ._models import MODEL_MODULES, blade_and_aero, deg
 
 
 class ResponseStage:
     name = "response"
     version = 1
+    code_modules = ("pipeline.stages.response", "rotorcore.response", "rotorcore.linear", "rotorcore.equilibrium",
+                    *MODEL_MODULES)
     units = {"psi": "rad", "tip_lag": "R, lead +", "tip_flap": "R, up +", "tip_torsion": "rad, nose-up +"}
 
     def available(self) -> bool:

@@ -1,0 +1,44 @@
+"""Code fingerprints: editing the physics a stage uses changes its key; unrelated modules do not."""
+
+import sys
+
+import pytest
+
+from pipeline.fingerprint import code_fingerprint, module_closure
+
+
+@pytest.fixture
+def demo_package(tmp_path, monkeypatch):
+    pkg = tmp_path / "fpdemo"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text('"""demo"""\n')
+    (pkg / "solver.py").write_text("from .kernels import kernel\n\ndef solve():\n    return kernel()\n")
+    (pkg / "kernels.py").write_text("def kernel():\n    from fpdemo import constants\n    return constants.C\n")
+    (pkg / "constants.py").write_text("C = 1.0\n")
+    (pkg / "unrelated.py").write_text("X = 2\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    yield pkg
+    for name in [m for m in sys.modules if m.startswith("fpdemo")]:
+        del sys.modules[name]
+
+
+def test_closure_follows_relative_absolute_and_function_level_imports(demo_package):
+    closure = module_closure(["fpdemo.solver"], followed=("fpdemo",))
+    assert set(closure) == {"fpdemo", "fpdemo.solver", "fpdemo.kernels", "fpdemo.constants"}
+
+
+def test_fingerprint_changes_with_a_dependency_only(demo_package):
+    before = code_fingerprint(["fpdemo.solver"], followed=("fpdemo",))
+    (demo_package / "unrelated.py").write_text("X = 3\n")
+    assert code_fingerprint(["fpdemo.solver"], followed=("fpdemo",)) == before
+    (demo_package / "constants.py").write_text("C = 1.5\n")
+    assert code_fingerprint(["fpdemo.solver"], followed=("fpdemo",)) != before
+
+
+def test_physics_stage_fingerprint_covers_the_modules_it_calls():
+    from pipeline.stages import default_registry
+
+    registry = default_registry()
+    closure = module_closure(registry["eigen"].code_modules)
+    assert {"rotorcore.stability", "rotorcore.aero.strip", "rotorcore.structure.beam",
+            "pipeline.stages.eigen"} <= set(closure)
