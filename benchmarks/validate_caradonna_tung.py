@@ -108,9 +108,10 @@ def evaluate(hover: bem.HoverSolution, rotor, cp_ref: pd.DataFrame | None):
     return out
 
 
-def prescribed(rotor, *, n_chord=28, n_span=10, dpsi_deg=5.0, n_rev=2.0, collective_deg=None):
+def prescribed(rotor, *, n_chord=28, n_span=10, dpsi_deg=5.0, n_rev=2.0, collective_deg=None, rollup=True):
     s = blades(rotor, collective_deg, n_chord, n_span)
-    return bem.hover_prescribed_wake(s, solidity=solidity(rotor), dpsi=np.deg2rad(dpsi_deg), n_revolutions=n_rev)
+    return bem.hover_prescribed_wake(s, solidity=solidity(rotor), dpsi=np.deg2rad(dpsi_deg), n_revolutions=n_rev,
+                                     rollup=rollup)
 
 
 def main(argv=None):
@@ -132,37 +133,43 @@ def main(argv=None):
           + ", ".join(f"{st:.2f}: {v:.4f}" for st, v in zip(STATIONS, cn_open)))
 
     cases = {}
-    t0 = time.perf_counter()
-    hp = prescribed(rotor, dpsi_deg=dpsi)
-    cases["prescribed (Landgrebe)"] = (hp, time.perf_counter() - t0)
+    for label, kw in (("Landgrebe sheet, 2 rev", dict(rollup=False, n_rev=2.0)),
+                      ("Landgrebe roll-up, 2 rev", dict(n_rev=2.0)),
+                      ("Landgrebe roll-up, 4 rev", dict(n_rev=4.0)),
+                      ("Landgrebe roll-up, 8 rev", dict(n_rev=8.0, dpsi_deg=10.0))):
+        t0 = time.perf_counter()
+        cases[label] = (prescribed(rotor, dpsi_deg=kw.pop("dpsi_deg", dpsi), **kw), time.perf_counter() - t0)
+    hp = cases["Landgrebe roll-up, 2 rev"][0]
     if not args.no_free:
         t0 = time.perf_counter()
         hf = bem.hover_free_wake(hp.model.surface, solidity=solidity(rotor), dpsi=np.deg2rad(dpsi), initial=hp,
-                                 max_iterations=args.free_iterations, relaxation=0.3, core_radius=0.1 / rotor["aspect_ratio"])
-        cases["free"] = (hf, time.perf_counter() - t0)
+                                 max_iterations=args.free_iterations, relaxation=0.3,
+                                 core_radius=0.1 / rotor["aspect_ratio"], tolerance=1e-12)
+        cases["free (from roll-up), 2 rev"] = (hf, time.perf_counter() - t0)
 
-    print("\nC_T and sectional normal force, 28 x 10 panels per blade, wake step %.1f deg, 2 revolutions" % dpsi)
-    print(f"{'wake':24s} {'model':7s} {'C_T':>8s} {'C_T/meas':>8s} " + " ".join(f"cn{st:.2f} err%".rjust(13) for st in STATIONS)
+    print("\nC_T and sectional normal force, 28 x 10 panels per blade, wake step %.1f deg (8 rev: 10 deg)" % dpsi)
+    print(f"{'wake':28s} {'model':7s} {'C_T':>8s} {'C_T/meas':>8s} " + " ".join(f"cn{st:.2f} err%".rjust(13) for st in STATIONS)
           + "  rms0.68 rms0.80")
     for name, (h, wall) in cases.items():
         res = evaluate(h, rotor, cp_ref)
         for label, r in res.items():
             errs = 100 * (r["cn"] / cn_meas - 1)
-            print(f"{name:24s} {label:7s} {r['CT']:8.5f} {r['CT'] / ct_meas:8.3f} "
+            print(f"{name:28s} {label:7s} {r['CT']:8.5f} {r['CT'] / ct_meas:8.3f} "
                   + " ".join(f"{c:6.4f} {e:+6.1f}" for c, e in zip(r["cn"], errs))
                   + f"  {r['rms'][0.68]:.3f}   {r['rms'][0.80]:.3f}")
-        print(f"{'':24s} C_T per wake iteration: " + ", ".join(f"{c:.5f}" for c in h.thrust_history)
+        print(f"{'':28s} C_T per wake iteration: " + ", ".join(f"{c:.5f}" for c in h.thrust_history)
               + f"   ({len(h.thrust_history)} solves, {wall:.1f} s)")
-    if "free" in cases:
-        hist = np.array(cases["free"][0].thrust_history)
+    if "free (from roll-up), 2 rev" in cases:
+        hist = np.array(cases["free (from roll-up), 2 rev"][0].thrust_history)
         tail = hist[len(hist) // 2:]
         print(f"free wake, second half of the iterations: median C_T {np.median(tail):.5f}, "
               f"min {tail.min():.5f}, max {tail.max():.5f}; last relative change "
               f"{abs(hist[-1] - hist[-2]) / abs(hist[-1]):.3%}")
 
-    print("\nCp (local section speed) at the taps, prescribed wake, incompressible")
-    s, pan = hp.model.surface, hp.model.panels
-    cp_calc = loads.pressure_coefficient(s, hp.pressure, s.strip_mid[None, :])
+    hl = cases["Landgrebe roll-up, 8 rev"][0]
+    print("\nCp (local section speed) at the taps, prescribed roll-up wake 8 rev, incompressible")
+    s, pan = hl.model.surface, hl.model.panels
+    cp_calc = loads.pressure_coefficient(s, hl.pressure, s.strip_mid[None, :])
     for st in (0.68, 0.80):
         rows = cp_ref[np.isclose(cp_ref["r_over_R"], st)]
         for surf in ("upper", "lower"):
@@ -172,17 +179,19 @@ def main(argv=None):
             print(f"  {'':15s}meas: " + " ".join(f"{v:5.2f}" for v in r["Cp"]))
             print(f"  {'':15s}calc: " + " ".join(f"{v:5.2f}" for v in calc))
 
-    print("\nCollective sweep (prescribed wake, 10 deg step): the same study at any collective")
-    print(f"{'theta deg':>9s} {'C_T':>9s} {'C_Q':>9s} {'iterations':>10s}")
+    print("\nCollective sweep (prescribed roll-up wake, 10 deg step, 2 and 8 rev): the same study at any collective")
+    print(f"{'theta deg':>9s} {'C_T 2rev':>9s} {'C_T 8rev':>9s} {'C_Q 8rev':>9s} {'iterations':>10s}")
     for th in (0.0, 2.0, 4.0, 8.0, 12.0):
-        h = prescribed(rotor, dpsi_deg=10.0, collective_deg=th)
-        print(f"{th:9.1f} {h.thrust_coefficient:9.5f} {h.torque_coefficient:9.6f} {len(h.thrust_history):10d}")
+        h2 = prescribed(rotor, dpsi_deg=10.0, collective_deg=th)
+        h = prescribed(rotor, dpsi_deg=10.0, collective_deg=th, n_rev=8.0)
+        print(f"{th:9.1f} {h2.thrust_coefficient:9.5f} {h.thrust_coefficient:9.5f} {h.torque_coefficient:9.6f} "
+              f"{len(h.thrust_history):10d}")
 
     if not args.no_convergence:
-        print("\nConvergence of C_T (prescribed wake, incompressible); base 28 x 10, %.1f deg, 2 rev" % dpsi)
+        print("\nConvergence of C_T (prescribed roll-up wake, incompressible); base 28 x 10, %.1f deg, 2 rev" % dpsi)
         base = dict(n_chord=28, n_span=10, dpsi_deg=dpsi, n_rev=2.0)
         sweeps = [("n_chord", (20, 28, 36)), ("n_span", (6, 10, 14)),
-                  ("dpsi_deg", (10.0, 5.0) if args.quick else (10.0, 5.0, 2.5)), ("n_rev", (1.0, 2.0, 4.0))]
+                  ("dpsi_deg", (10.0, 5.0) if args.quick else (10.0, 5.0, 2.5)), ("n_rev", (1.0, 2.0, 4.0, 8.0))]
         for key, values in sweeps:
             for v in values:
                 kw = dict(base, **{key: v})

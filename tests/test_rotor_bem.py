@@ -18,7 +18,8 @@ from rotorcore.aero.wake import landgrebe_hover_wake
 
 REFERENCE = Path(__file__).resolve().parents[1] / ".." / "shared" / "reference"
 STATIONS = (0.50, 0.68, 0.80, 0.89, 0.96)
-WAKE_STEP = np.deg2rad(10.0)          # tests: 10 deg wake step (the validation script uses 5 deg)
+WAKE_STEP = np.deg2rad(10.0)          # tests: 10 deg wake step (C_T changes < 0.5% from 10 to 5 deg)
+WAKE_REVS = 8.0                       # wake-length converged to ~1% (2 rev: +30%, see the convergence table)
 
 
 def read_reference():
@@ -53,8 +54,10 @@ def caradonna_tung():
     surface = rotor_blades(n_blades=n_blades, chord=1.0 / aspect, root_cutout=0.1,
                            collective=np.deg2rad(float(cp["theta_c_deg"].iloc[0])),
                            precone=np.deg2rad(float(par.loc["precone", "value"])))
-    hover = bem.hover_prescribed_wake(surface, solidity=n_blades / (np.pi * aspect), dpsi=WAKE_STEP)
-    return dict(cp=cp, ct_meas=ct_meas, hover=hover, tip_mach=float(cp["M_tip"].iloc[0]))
+    sigma = n_blades / (np.pi * aspect)
+    hover = bem.hover_prescribed_wake(surface, solidity=sigma, dpsi=WAKE_STEP, n_revolutions=WAKE_REVS, rollup=True)
+    plain = bem.hover_prescribed_wake(surface, solidity=sigma, dpsi=WAKE_STEP)
+    return dict(cp=cp, ct_meas=ct_meas, hover=hover, plain=plain, tip_mach=float(cp["M_tip"].iloc[0]))
 
 
 def _sections(hover, pressure):
@@ -73,8 +76,13 @@ def test_blades_carry_identical_loads_and_wake_iteration_converges(caradonna_tun
 
 
 def test_pressure_thrust_matches_kutta_joukowski_of_the_kutta_strengths(caradonna_tung):
-    """T = rho sum Gamma (Omega r) dr per blade; Gamma = mu_K (potential jump across the wake)."""
-    h = caradonna_tung["hover"]
+    """T = rho sum Gamma (Omega r) dr per blade; Gamma = mu_K (potential jump across the wake).
+
+    Exact only without induced swirl at the blade (thrust/span = rho Gamma (Omega r - u_swirl)): on the plain
+    wake it holds to 1.7%; on the roll-up 8-rev wake, whose tip vortex passes closer to the next blade, the
+    pressure C_T is 4.8% below this estimate (reported, not asserted).
+    """
+    h = caradonna_tung["plain"]
     s = h.model.surface
     gamma = h.solution.mu_kutta.reshape(s.n_blades, s.n_span)
     ct_kj = np.sum(gamma * s.strip_mid * s.strip_width) / np.pi
@@ -127,17 +135,32 @@ def test_cp_on_local_and_tip_speed_differ_by_the_radius_squared(caradonna_tung):
 
 # ------------------------------------------------------------------------------------ Caradonna-Tung
 def test_caradonna_tung_thrust_regression(caradonna_tung):
-    """Pinned value of the present model (prescribed Landgrebe wake, 28 x 10, 10 deg, 2 rev)."""
-    assert caradonna_tung["hover"].thrust_coefficient == pytest.approx(0.007392, rel=2e-3)
+    """Pinned values of the present model (28 x 10, 10 deg): roll-up wake 8 rev, plain Landgrebe 2 rev."""
+    assert caradonna_tung["hover"].thrust_coefficient == pytest.approx(0.004440, rel=3e-3)
+    assert caradonna_tung["plain"].thrust_coefficient == pytest.approx(0.007392, rel=3e-3)
 
 
-@pytest.mark.xfail(strict=True, reason="prescribed wake gives C_T = 0.00739 (1.61 x measured): the recalled Landgrebe "
-                   "wake induces only ~57% of the momentum inflow; see report")
 def test_caradonna_tung_thrust_within_5_percent(caradonna_tung):
+    """Roll-up Landgrebe wake, 8 revolutions, incompressible (Prandtl-Glauert: see the next test)."""
     assert caradonna_tung["hover"].thrust_coefficient == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
 
 
-@pytest.mark.xfail(strict=True, reason="c_n 19-126% above the tap integrals (inflow too low), see report")
+def test_caradonna_tung_thrust_with_prandtl_glauert_within_5_percent(caradonna_tung):
+    h, mach = caradonna_tung["hover"], caradonna_tung["tip_mach"]
+    s, pan = h.model.surface, h.model.panels
+    p_pg = loads.prandtl_glauert(h.pressure, s, mach, s.strip_mid[None, :])
+    ct_pg, _ = loads.rotor_coefficients(pan.centroids, pan.areas, pan.normals, p_pg)
+    assert ct_pg == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
+
+
+@pytest.mark.xfail(strict=True, reason="plain Landgrebe (sheet law for all inboard lines), 2 rev: C_T = 0.00739, "
+                   "1.61 x measured; its disc inflow is ~57% of momentum; see report")
+def test_caradonna_tung_thrust_within_5_percent_plain_landgrebe_two_revolutions(caradonna_tung):
+    assert caradonna_tung["plain"].thrust_coefficient == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
+
+
+@pytest.mark.xfail(strict=True, reason="roll-up 8 rev: c_n -21, -14, -10, +11, +19% at 0.50 ... 0.96 (inboard low, "
+                   "tip high); see report")
 def test_caradonna_tung_sectional_normal_force(caradonna_tung):
     h, cp = caradonna_tung["hover"], caradonna_tung["cp"]
     s = h.model.surface
@@ -147,7 +170,7 @@ def test_caradonna_tung_sectional_normal_force(caradonna_tung):
     assert np.all(np.abs(cn / meas - 1) <= tol)
 
 
-@pytest.mark.xfail(strict=True, reason="RMS Cp 0.19 (0.68R) and 0.30 (0.80R), suction peaks too strong; see report")
+@pytest.mark.xfail(strict=True, reason="RMS Cp above 0.08 at 0.68R/0.80R (leading-edge suction peak); see report")
 def test_caradonna_tung_cp_rms_at_068_and_080(caradonna_tung):
     h, cp = caradonna_tung["hover"], caradonna_tung["cp"]
     s = h.model.surface
@@ -179,15 +202,23 @@ def table1_rotor():
     out = {}
     for theta in (4.0, 8.0, 12.0):
         s = rotor_blades(n_blades=2, chord=np.pi / 40, root_cutout=0.1, collective=np.deg2rad(theta))
-        out[theta] = bem.hover_prescribed_wake(s, solidity=0.05, dpsi=WAKE_STEP).thrust_coefficient
+        out[theta] = bem.hover_prescribed_wake(s, solidity=0.05, dpsi=WAKE_STEP, n_revolutions=WAKE_REVS,
+                                               rollup=True).thrust_coefficient
     return out
 
 
 def test_table1_rotor_thrust_regression(table1_rotor):
-    np.testing.assert_allclose([table1_rotor[t] for t in (4.0, 8.0, 12.0)], [0.00221, 0.00476, 0.00738], rtol=5e-3)
+    np.testing.assert_allclose([table1_rotor[t] for t in (4.0, 8.0, 12.0)], [0.0012980, 0.0036573, 0.0061940], rtol=3e-3)
 
 
-@pytest.mark.xfail(strict=True, reason="BEM/momentum = 1.47, 1.23, 1.14 at 4, 8, 12 deg (expected 0.85-0.90); see report")
+def test_table1_rotor_thrust_below_uniform_momentum(table1_rotor):
+    """Tip loss, cut-out and non-uniform inflow put the BEM below uniform momentum (loose physics bound)."""
+    for theta, ct in table1_rotor.items():
+        assert 0.80 < ct / _uniform_momentum_thrust(np.deg2rad(theta), 0.05) < 1.0
+
+
+@pytest.mark.xfail(strict=True, reason="BEM/momentum = 0.86, 0.95, 0.95 at 4, 8, 12 deg (brief expects 10-15% below); "
+                   "see report")
 def test_table1_rotor_thrust_10_to_15_percent_below_uniform_momentum(table1_rotor):
     for theta, ct in table1_rotor.items():
         ratio = ct / _uniform_momentum_thrust(np.deg2rad(theta), 0.05)

@@ -110,12 +110,14 @@ def landgrebe_descent(wake_age: np.ndarray, eta: np.ndarray, *, thrust_coefficie
 
 def landgrebe_hover_wake(te_points: np.ndarray, *, thrust_coefficient: float, solidity: float, dpsi: float,
                          n_revolutions: float = 2.0, twist_deg: float = 0.0,
-                         constants: LandgrebeConstants = LandgrebeConstants()) -> WakeGeometry:
+                         constants: LandgrebeConstants = LandgrebeConstants(),
+                         first_tip_station: int | None = None) -> WakeGeometry:
     """Prescribed hover wake trailed from the trailing-edge stations te_points (n_blades, n_span + 1, 3).
 
     The blades turn towards +y (about +z), so in the rotating frame a marker of age psi_w sits at the azimuth of
-    its trailing-edge point minus psi_w.  The outermost station carries the tip vortex law, the others the
-    inboard sheet law; contraction is applied to each station's radius.  n_rows = round(2 pi n_rev / dpsi).
+    its trailing-edge point minus psi_w.  Stations j >= first_tip_station (default: only the outermost one)
+    follow the tip-vortex descent law, the others the inboard-sheet law; contraction is applied to each
+    station's radius.  n_rows = round(2 pi n_rev / dpsi).
     """
     te = np.asarray(te_points, dtype=float)
     n_blades = te.shape[0]
@@ -127,7 +129,8 @@ def landgrebe_hover_wake(te_points: np.ndarray, *, thrust_coefficient: float, so
     markers = np.empty((n_blades, ages.size, te.shape[1], 3))
     for j in range(te.shape[1]):
         eta = radius0[0, j] / tip_radius
-        ratio, z = landgrebe_descent(ages, 1.0 if j == te.shape[1] - 1 else eta,
+        tip_law = j >= (te.shape[1] - 1 if first_tip_station is None else first_tip_station)
+        ratio, z = landgrebe_descent(ages, 1.0 if tip_law else min(eta, 1.0 - 1e-9),
                                      thrust_coefficient=thrust_coefficient, solidity=solidity,
                                      n_blades=n_blades, twist_deg=twist_deg, constants=constants)
         for k in range(n_blades):
