@@ -43,9 +43,10 @@ TABLES = {"equilibrium": EQUILIBRIUM_COLUMNS, "eigenvalues": EIGEN_COLUMNS,
 _POINT = ["aero_model", "configuration", "omega_v", "omega_w", "omega_phi"]
 
 
-def report_key(plan: Plan, study_name: str) -> str:
+def report_key(plan: Plan, study_name: str, summary: dict[str, Any] | None = None) -> str:
+    """Key of the report: every task key of the study plus what ``report.md`` prints of the config."""
     upstream = {f"{t.stage}:{t.key}": t.key for t in plan.tasks.values()}
-    return stage_key("report", REPORT_VERSION, {"study_name": study_name}, upstream)
+    return stage_key("report", REPORT_VERSION, {"study_name": study_name, "summary": summary or {}}, upstream)
 
 
 def _frame(rows: list[dict[str, Any]], columns: list[str]) -> pd.DataFrame:
@@ -182,6 +183,28 @@ def _md_table(frame: pd.DataFrame, columns: Iterable[str]) -> str:
     return "\n".join(lines)
 
 
+def _key_results(tables: dict[str, pd.DataFrame]) -> pd.DataFrame:
+    """Per configuration: deflections at the highest converged pitch and first-lag-mode damping range."""
+    eq, eig = tables["equilibrium"], tables["eigenvalues"]
+    rows = []
+    if not len(eq):
+        return pd.DataFrame(rows)
+    for _, group in eq[eq["converged"].astype(bool)].groupby(_POINT, sort=False):
+        top = group.loc[group["pitch_deg"].idxmax()]
+        row = {name: top[name] for name in ("configuration", "omega_v", "omega_w", "omega_phi")}
+        row.update({"pitch_deg": top["pitch_deg"], "tip_flap": top["tip_flap"], "tip_lag": top["tip_lag"],
+                    "tip_torsion_deg": top["tip_torsion_deg"], "thrust_coefficient": top["thrust_coefficient"]})
+        if len(eig):
+            lag = eig[(eig["mode"] == "lag") & (eig["order"] == 1) & (eig["method"] == "direct")]
+            for name in ("configuration", "omega_v", "omega_w", "omega_phi"):
+                lag = lag[lag[name] == top[name]]
+            if len(lag):
+                row["min_lag_damping"] = float((-lag["real_per_rev"]).min())
+                row["at_pitch_deg"] = float(lag.loc[(-lag["real_per_rev"]).idxmin(), "pitch_deg"])
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
 def _markdown(study_name: str, tables: dict[str, pd.DataFrame], figure_files: list[Path],
               summary: dict[str, Any]) -> str:
     eq = tables["equilibrium"]
@@ -193,6 +216,19 @@ def _markdown(study_name: str, tables: dict[str, pd.DataFrame], figure_files: li
              "per rev; lag damping = -Re(s)/Omega (positive = stable).", "",
              "Tables (CSV, read with `pipeline.analysis.load_results`): " +
              ", ".join(f"`{name}.csv`" for name in TABLES) + ".", ""]
+    config = summary.get("config", {})
+    if config:
+        parts += ["## Configuration", ""]
+        for group, values in config.items():
+            text = ", ".join(f"{k}={v}" for k, v in values.items()) if isinstance(values, dict) else str(values)
+            parts.append(f"- **{group}**: {text}")
+        parts.append("")
+    key_results = _key_results(tables)
+    if len(key_results):
+        parts += ["## Key results", "",
+                  "Deflections at the highest converged pitch; least damping of the first lag mode "
+                  "(-Re s, per rev) over the sweep and the pitch where it occurs.", "",
+                  _md_table(key_results, list(key_results.columns)), ""]
     flutter = tables["flutter_boundary"]
     if len(flutter):
         parts += ["## Flutter boundary", "",

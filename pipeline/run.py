@@ -6,7 +6,9 @@ it directly with ``cluster=sync`` and stand-in registries.
 
 from __future__ import annotations
 
+import dataclasses
 import json
+from enum import Enum
 import logging
 import time
 from collections.abc import Mapping
@@ -15,6 +17,7 @@ from typing import Any
 
 from . import __version__
 from .cluster import make_executor
+from .cache import to_plain
 from .config import Config
 from .plan import build_plan
 from .report import report_is_current, report_key, write_report
@@ -49,12 +52,13 @@ def run_study(cfg: Config, registry: Mapping[str, Stage] | None = None, executor
             executor.close()
 
     out = study_dir(cfg)
-    key = report_key(plan, cfg.study_name)
+    summary = {"n_tasks": len(records), "config": report_summary(cfg)}
+    key = report_key(plan, cfg.study_name, summary)
     if report_is_current(out, key):
         report_record = {"stage": "report", "key": key, "status": "cached", "cpu_s": 0.0, "wall_s": 0.0}
     else:
         cpu0, t0 = time.process_time(), time.perf_counter()
-        write_report(plan, store, out, cfg.study_name, key, {"n_tasks": len(records)})
+        write_report(plan, store, out, cfg.study_name, key, summary)
         report_record = {"stage": "report", "key": key, "status": "computed",
                          "cpu_s": time.process_time() - cpu0, "wall_s": time.perf_counter() - t0}
     stages = [r.as_dict() for r in records] + [report_record]
@@ -69,6 +73,27 @@ def run_study(cfg: Config, registry: Mapping[str, Stage] | None = None, executor
     log.info("study %s: %d computed, %d cached -> %s", cfg.study_name, manifest["n_computed"],
              manifest["n_cached"], out)
     return manifest
+
+
+def report_summary(cfg: Config) -> dict[str, Any]:
+    """The config groups that shape the results, as plain data (printed in report.md)."""
+    groups = {"rotor": cfg.rotor, "aero": cfg.aero, "structure": cfg.structure, "solver": cfg.solver,
+              "sweep": cfg.sweep}
+    if cfg.aero.model.value == "panel3d":
+        groups.update(wake=cfg.wake, mrom=cfg.mrom)
+    plain = {name: to_plain(_as_dict(value)) for name, value in groups.items()}
+    plain["aero"] = {k: v for k, v in plain["aero"].items() if v is not None}
+    return plain
+
+
+def _as_dict(value: Any) -> Any:
+    if dataclasses.is_dataclass(value):
+        return {f.name: _as_dict(getattr(value, f.name)) for f in dataclasses.fields(value)}
+    if isinstance(value, (list, tuple)):
+        return [_as_dict(v) for v in value]
+    if isinstance(value, Enum):
+        return value.value
+    return value
 
 
 def _write_json(path: Path, data: Any) -> None:
