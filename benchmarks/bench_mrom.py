@@ -10,9 +10,9 @@ discretisation, 2 blades x 10 strips x 28 chordwise panels, two revolutions of w
 --real adds the real BEM rotor (rotorcore.aero.bem, Landgrebe wake, 8 deg collective, last row 1 - 1e-3) at 5 deg.
 --lm also times the which="LM" Arnoldi basis (slow on long wakes; capped by --lm-maxiter).
 
-One "step" is what a time march of each model does per azimuth step, given u^n = A11^{-1} w_b^n:
-    direct : Phi_b = u - A11^{-1} A12 Phi_w (dense (n_b, n_wake) product + LU solve), Phi_w <- T Phi_w + P u
-    MROM   : Phi_b = u + C_b chat + D_b u_K, chat <- Z_r chat + B u_K        (precomputed small maps)
+One "step" is ``advance``: what a time march of each model does per azimuth step, given u^n = A11^{-1} w_b^n:
+    direct : Phi_b = u - A11^{-1} A12 Phi_w (dense (n_b, n_wake) product + LU solve), Phi_w <- S_h Phi_w + P Phi_b
+    MROM   : [Phi_b - u; chat] <- [[C_b, D_b], [Z_r, B]] [chat; u_K]         (one small precomputed product)
 The LU solve u = A11^{-1} w_b is common to both and reported separately (in the coupled aeroelastic
 system it is folded into precomputed input maps).
 """
@@ -103,8 +103,7 @@ def bench_system(label: str, panel, n_direct_steps: int, lm: bool, lm_maxiter: i
         state[r] = model.state_from_wake(state["direct"], u)
 
     def direct_step():
-        direct.body_potential(state["direct"], u)
-        state["direct"] = direct.step(state["direct"], u)
+        _, state["direct"] = direct.advance(state["direct"], u)
 
     def direct_wake_only():
         state["direct"] = direct.step(state["direct"], u)
@@ -118,8 +117,7 @@ def bench_system(label: str, panel, n_direct_steps: int, lm: bool, lm_maxiter: i
     result["ratios"] = {}
     for r, model in models.items():
         def modal_step(model=model, r=r):
-            model.body_potential(state[r], u)
-            state[r] = model.step(state[r], u)
+            _, state[r] = model.advance(state[r], u)
 
         def modal_wake_only(model=model, r=r):
             state[r] = model.step(state[r], u)
@@ -132,17 +130,16 @@ def bench_system(label: str, panel, n_direct_steps: int, lm: bool, lm_maxiter: i
               f"{(t_direct + t_solve) / (t_modal + t_solve):18.1f} {t_direct_wake / t_modal_wake:17.1f}")
     if accuracy:
         dpsi = np.deg2rad(dpsi_deg)
-        n_steps = int(round(4 * 2.0 * np.pi / dpsi))
-        tail = slice(n_steps // 2, None)
-        print(f"accuracy (not timing): max |Phi_b - Phi_b,direct| / max |Phi_b,direct| over revs 3-4 of "
-              f"u^n = cos(omega n dpsi) u, static correction, shift-invert basis")
+        print("accuracy (not timing): periodic response to u^n = cos(omega n dpsi) u, max |Phi_b - Phi_b,direct| / "
+              "max |Phi_b,direct| from the transfer functions, static correction, shift-invert basis")
+        orthogonal = {r: ModalWake(wake, basis, r, static=static, projection="orthogonal") for r in MODE_COUNTS}
         for omega in (0.5, 1.0, 2.0):
-            history = np.cos(omega * dpsi * np.arange(n_steps))[:, None] * u[None, :]
-            body_direct, _ = direct.march(history)
-            errors = []
-            for r, model in models.items():
-                body_modal, _ = model.march(history)
-                errors.append(f"MROM-{model.n_modes} {np.abs(body_modal[tail] - body_direct[tail]).max() / np.abs(body_direct[tail]).max():.3f}")
+            z = np.exp(1j * omega * dpsi)
+            reference = direct.frequency_response(z, u)
+            scale = np.abs(reference).max()
+            errors = [f"MROM-{model.n_modes} {np.abs(model.frequency_response(z, u) - reference).max() / scale:.3f} "
+                      f"(orthogonal {np.abs(orthogonal[r].frequency_response(z, u) - reference).max() / scale:.3f})"
+                      for r, model in models.items()]
             print(f"  omega = {omega}/rev: " + ", ".join(errors))
     return result
 
@@ -180,7 +177,7 @@ def main(argv=None):
         results["fine"] = bench_system("synthetic, dpsi = 0.25 deg",
                                        synthetic_rotor_system(n_span=10, n_chord=28, n_rows=2880, dpsi_deg=0.25),
                                        n_direct_steps=20, lm=args.lm, lm_maxiter=args.lm_maxiter, dpsi_deg=0.25,
-                                       accuracy=False)
+                                       accuracy=True)
     print("\ntargets: MROM-20 >= 50x per step at 5 deg, >= 1000x at 57,600; 40-mode basis of 57,600 < 300 s, < 4 GB")
     for name, res in results.items():
         print(f"  {name}: MROM-20 {res['ratios'][20]:.0f}x per step; basis {res['basis_s']:.1f} s, "

@@ -203,6 +203,29 @@ class WakeOnlySystem:
         capacitance = np.eye(self.n_kutta) + self.kutta_injection.T @ k_g    # (I + G K P_K)^T
         return k_rhs - k_g @ np.linalg.solve(capacitance, self.kutta_injection.T @ k_rhs)
 
+    def harmonic_wake(self, z: complex, u_kutta: np.ndarray) -> np.ndarray:
+        """(z I - T)^{-1} P_K u_K (complex (n_wake,) or (n_wake, k)): the wake's response to u^n = u z^n.
+
+        Woodbury on z I - T = (z I - S_h) + P_K G; (z I - S_h)^{-1} is a per-strip forward recurrence over rows
+        (x_0 = b_0/z, x_r = (b_r + x_{r-1})/z, last row divided by z - f), vectorised across strips.
+        """
+        lay = self.panel.layout
+        f = lay.last_row_factor
+
+        def resolvent(b):
+            b = b.reshape((lay.n_strips, lay.n_rows) + b.shape[1:]).astype(complex)
+            x = np.empty_like(b)
+            previous = 0.0
+            for r in range(lay.n_rows):
+                pivot = (z - f) if r == lay.n_rows - 1 else z
+                previous = (b[:, r] + previous) / pivot
+                x[:, r] = previous
+            return x.reshape((self.n_wake,) + b.shape[2:])
+
+        r_p = resolvent(self.kutta_injection.toarray())                      # (n_wake, n_kutta)
+        capacitance = np.eye(self.n_kutta) + self.kutta_feedback @ r_p
+        return r_p @ np.linalg.solve(capacitance, u_kutta)
+
     def static_correction(self) -> np.ndarray:
         """H_K = (I - T)^{-1} P_K (n_wake, n_kutta); the full H = (I - T)^{-1} P of THEORY §5.2 is H_K E_K^T.
 
@@ -514,9 +537,12 @@ class _WakeModel:
         state = self.initial(u_history[0]) if state is None else state
         body = np.empty_like(u_history)
         for n, u in enumerate(u_history):
-            body[n] = self.body_potential(state, u)
-            state = self.step(state, u)
+            body[n], state = self.advance(state, u)
         return body, state
+
+    def advance(self, state: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """One time step: (Phi_b^n, state^{n+1}) from (state^n, u^n); same as body_potential then step."""
+        return self.body_potential(state, u), self.step(state, u)
 
 
 class DirectWake(_WakeModel):
@@ -542,6 +568,11 @@ class DirectWake(_WakeModel):
     def wake_potential(self, state, u=None):
         return state
 
+    def advance(self, state, u):
+        """Body solve then shedding (the original recursion): Phi_w^{n+1} = S_h Phi_w^n + P_K mu_K^n."""
+        body = self.body_potential(state, u)
+        return body, self.wake.shift @ state + self.wake.kutta_injection @ body[self.wake.kutta_index]
+
     def body_potential(self, state, u):
         """Phi_b = u - A11^{-1} A12 Phi_w: one (n_b, n_wake) product and one LU solve per step."""
         return self.wake.body_potential(state, u)
@@ -552,6 +583,11 @@ class DirectWake(_WakeModel):
 
     def state_from_wake(self, phi_w, u=None):
         return np.array(phi_w, dtype=float, copy=True)
+
+    def frequency_response(self, z: complex, u: np.ndarray) -> np.ndarray:
+        """Complex Phi_b (n_b,) for the harmonic input u^n = u z^n, z = exp(i omega dpsi), after transients."""
+        phi_w = self.wake.harmonic_wake(z, self.wake.kutta_input(u))
+        return u - la.lu_solve(self.wake.a11_lu, self.wake.panel.A12 @ phi_w)
 
     def state_space(self, dense: bool | None = None) -> WakeStateSpace:
         """Blocks A = T, B = P_K, C_wake = I, D_wake = 0, C_body = -A11^{-1} A12, D_body = 0.
@@ -581,15 +617,29 @@ class ModalWake(_WakeModel):
     static_correction : use Phi_w = H u + X_r c (default, THEORY §7.15) instead of Phi_w = X_r c.
     The state is chat = c + Y_r^T H u (correction) or c (none), shape (r,); see the module docstring.
     static : precomputed H_K (n_wake, n_kutta) to share between models of one wake (computed if None).
+    projection : "oblique" (the paper: eigenvectors X_r, left vectors Y_r, diagonal Z_r in real block form) or
+        "orthogonal" (an orthonormal basis Q of the same right-invariant subspace, R = Q^T T Q, projection Q^T:
+        a Galerkin model with the same retained multipliers).  The oblique projector X_r Y_r^T of the real
+        rotor has norm 1e4-1e6 and its truncations can be far off at small r; the orthogonal one is more
+        robust there (tests/test_mrom.py::test_real_rotor_orthogonal_projection).  Both are exact with all
+        modes and at steady state with the static correction.
     Attributes: right X_r, left Y_r (n_wake, r), multipliers Z_r (r, r) real block-diagonal, input_map B
     (r, n_kutta), feedthrough D_w (n_wake, n_kutta), body_state_map C_b (n_b, r), body_feedthrough D_b.
     """
 
     def __init__(self, wake: WakeOnlySystem, basis: WakeEigenbasis, n_modes: int, static_correction: bool = True,
-                 static: np.ndarray | None = None):
+                 static: np.ndarray | None = None, projection: str = "oblique"):
         self.wake = wake
         self.static_correction = bool(static_correction)
+        self.projection = projection
         x_r, y_r, z_r = basis.real_form(n_modes)
+        if projection == "orthogonal":
+            # same invariant subspace, orthonormal basis: T Q = Q R exactly, projection Q^T instead of Y_r^T
+            x_r, _ = np.linalg.qr(x_r)
+            y_r = x_r
+            z_r = x_r.T @ wake.apply(x_r)
+        elif projection != "oblique":
+            raise ValueError(f"projection must be 'oblique' or 'orthogonal', got {projection!r}")
         self.right, self.left, self.multipliers = x_r, y_r, z_r
         self.n_modes = z_r.shape[0]
         eye_r = np.eye(self.n_modes)
@@ -607,6 +657,8 @@ class ModalWake(_WakeModel):
             self._y_h = np.zeros((self.n_modes, wake.n_kutta))
         self.body_state_map = -wake.body_from_wake(x_r)               # (n_b, r)
         self.body_feedthrough = -wake.body_from_wake(self.feedthrough)  # (n_b, n_kutta)
+        # [Phi_b - u; chat^{n+1}] = [[C_b, D_b], [Z_r, B]] [chat; u_K]: one product per step in ``advance``
+        self._stacked = np.block([[self.body_state_map, self.body_feedthrough], [self.multipliers, self.input_map]])
 
     @property
     def n_state(self) -> int:
@@ -628,6 +680,12 @@ class ModalWake(_WakeModel):
         """Phi_b = u - A11^{-1} A12 Phi_w from precomputed (n_b, r) and (n_b, n_kutta) maps."""
         return u + self.body_state_map @ state + self.body_feedthrough @ self.wake.kutta_input(u)
 
+    def advance(self, state, u):
+        """(Phi_b^n, chat^{n+1}) with a single (n_b + r, r + n_kutta) product."""
+        out = self._stacked @ np.concatenate((state, u[self.wake.kutta_index]))
+        n_b = self.wake.n_b
+        return u + out[:n_b], out[n_b:]
+
     def modal_coordinates(self, state, u):
         """The paper's c = chat - Y_r^T H u (correction) or chat (none)."""
         return state - self._y_h @ self.wake.kutta_input(u)
@@ -641,6 +699,12 @@ class ModalWake(_WakeModel):
     def state_from_wake(self, phi_w, u=None):
         """Oblique projection chat = Y_r^T Phi_w (Y_r^T D_w = 0, so this holds with and without correction)."""
         return self.left.T @ phi_w
+
+    def frequency_response(self, z: complex, u: np.ndarray) -> np.ndarray:
+        """Complex Phi_b (n_b,) for the harmonic input u^n = u z^n, z = exp(i omega dpsi), after transients."""
+        u_k = self.wake.kutta_input(u)
+        state = np.linalg.solve(z * np.eye(self.n_modes) - self.multipliers, self.input_map @ u_k)
+        return u + self.body_state_map @ state + self.body_feedthrough @ u_k
 
     def state_space(self) -> WakeStateSpace:
         """Blocks A = Z_r, B, C_wake = X_r, D_wake, C_body, D_body (dense, real)."""

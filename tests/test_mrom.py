@@ -261,8 +261,9 @@ def test_shift_invert_basis_equals_dense_nearest_one(small):
 # ---------------------------------------------------------------------------------------------------------
 # Tier 2: model identities (THEORY §5.2, verification ladder item 10)
 # ---------------------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("projection", ["oblique", "orthogonal"])
 @pytest.mark.parametrize("static_correction", [True, False])
-def test_all_modes_reproduce_direct_march(small, static_correction):
+def test_all_modes_reproduce_direct_march(small, static_correction, projection):
     panel, wake, basis = small
     rng = np.random.default_rng(5)
     u = body_input(panel)
@@ -270,7 +271,7 @@ def test_all_modes_reproduce_direct_march(small, static_correction):
     history = (np.cos(0.7 * np.deg2rad(10.0) * np.arange(n_steps))[:, None] * u[None, :]
                + 0.3 * rng.standard_normal((n_steps, wake.n_b)))
     direct = DirectWake(wake)
-    modal = ModalWake(wake, basis, basis.n_available, static_correction=static_correction)
+    modal = ModalWake(wake, basis, basis.n_available, static_correction=static_correction, projection=projection)
     assert modal.n_modes == wake.n_wake
     phi0 = rng.standard_normal(wake.n_wake)                    # arbitrary initial wake
     body_d, phi_end = direct.march(history, state=phi0)
@@ -279,22 +280,23 @@ def test_all_modes_reproduce_direct_march(small, static_correction):
     assert relative_error(modal.wake_potential(state_end, history[-1]), phi_end) < 1e-10
 
 
+@pytest.mark.parametrize("projection", ["oblique", "orthogonal"])
 @pytest.mark.parametrize("n_modes", [2, 4, 20])
-def test_static_correction_exact_at_steady_state(small, n_modes):
+def test_static_correction_exact_at_steady_state(small, n_modes, projection):
     panel, wake, basis = small
     u = body_input(panel)
     t_ref = dense_transition(panel)
     p = panel.layout.kutta_injection_matrix(panel.n_body).toarray()
     phi_w_steady = np.linalg.solve(np.eye(wake.n_wake) - t_ref, p @ u)
     phi_b_steady = np.linalg.solve(panel.A11, panel.A11 @ u - panel.A12 @ phi_w_steady)
-    corrected = ModalWake(wake, basis, n_modes, static_correction=True)
+    corrected = ModalWake(wake, basis, n_modes, static_correction=True, projection=projection)
     state = corrected.initial(u)
     assert np.abs(corrected.modal_coordinates(state, u)).max() == 0.0   # c = 0 at steady state
     assert relative_error(corrected.step(state, u), state) < 1e-12      # a fixed point of the recursion
     assert relative_error(corrected.wake_potential(state, u), phi_w_steady) < 1e-10
     assert relative_error(corrected.body_potential(state, u), phi_b_steady) < 1e-10
     # without the correction a truncated basis misses the steady wake
-    uncorrected = ModalWake(wake, basis, n_modes, static_correction=False)
+    uncorrected = ModalWake(wake, basis, n_modes, static_correction=False, projection=projection)
     steady_error = relative_error(uncorrected.body_potential(uncorrected.initial(u), u), phi_b_steady)
     assert steady_error > 1e-3
 
@@ -343,6 +345,9 @@ def test_state_space_blocks_reproduce_the_steppers(small):
             u_k = u[ss.kutta_index]
             assert relative_error(ss.C_wake @ x_ss + ss.D_wake @ u_k, model.wake_potential(x_step, u)) < 1e-12
             assert relative_error(u + ss.C_body @ x_ss + ss.D_body @ u_k, model.body_potential(x_step, u)) < 1e-12
+            body_adv, next_adv = model.advance(x_step, u)
+            assert relative_error(body_adv, model.body_potential(x_step, u)) < 1e-12
+            assert relative_error(next_adv, model.step(x_step, u)) < 1e-12
             x_step = model.step(x_step, u)
             x_ss = ss.A @ x_ss + ss.B @ u_k
         assert relative_error(x_ss, x_step) < 1e-12
@@ -358,6 +363,34 @@ def test_direct_state_space_as_operators_matches_dense(small):
     v = np.random.default_rng(7).standard_normal(wake.n_wake)
     assert np.abs(ss_op.A @ v - ss_dense.A @ v).max() < 1e-13
     assert np.abs(ss_op.C_body @ v - ss_dense.C_body @ v).max() < 1e-12
+
+
+def test_frequency_response(small):
+    """Transfer functions: direct (Woodbury resolvent) = dense solve; all modes = direct; z = 1 exact for any r."""
+    panel, wake, basis = small
+    t_ref = dense_transition(panel)
+    u = body_input(panel)
+    p = panel.layout.kutta_injection_matrix(panel.n_body).toarray()
+    direct = DirectWake(wake)
+    for omega in (0.0, 0.5, 2.0):
+        z = np.exp(1j * omega * np.deg2rad(10.0))
+        phi_w = np.linalg.solve(z * np.eye(wake.n_wake) - t_ref, p @ u)
+        reference = u - np.linalg.solve(panel.A11, panel.A12 @ phi_w)
+        assert relative_error(direct.frequency_response(z, u), reference) < 1e-10
+        assert relative_error(ModalWake(wake, basis, basis.n_available).frequency_response(z, u), reference) < 1e-9
+        for r in (2, 20):
+            error = relative_error(ModalWake(wake, basis, r).frequency_response(z, u), reference)
+            assert (error < 1e-10) if omega == 0.0 else (error > 1e-6)
+    # started on the periodic orbit, a time march follows Re(transfer function z^n) exactly
+    z = np.exp(0.5j * np.deg2rad(10.0))
+    n = np.arange(100)
+    history = np.real(z ** n)[:, None] * u[None, :]
+    modal = ModalWake(wake, basis, 20)
+    orbit = np.linalg.solve(z * np.eye(modal.n_modes) - modal.multipliers, modal.input_map @ u[wake.kutta_index])
+    body, _ = modal.march(history, state=orbit.real)
+    assert relative_error(body, np.real(modal.frequency_response(z, u)[None, :] * (z ** n)[:, None])) < 1e-10
+    body, _ = direct.march(history, state=wake.harmonic_wake(z, u[wake.kutta_index]).real)
+    assert relative_error(body, np.real(direct.frequency_response(z, u)[None, :] * (z ** n)[:, None])) < 1e-10
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -500,3 +533,39 @@ def test_real_rotor_mode_selection_convergence(real_rotor):
         assert np.polyfit(np.log(counts[1:]), np.log(modulus[i, 1:]), 1)[0] > 0.0
     assert np.all(nearest[:, -1] < 0.1 * nearest[:, 0])
     assert np.all(nearest[:, -3:] < 0.3 * modulus[:, -3:])
+
+
+def test_real_rotor_orthogonal_projection(real_rotor):
+    """Same invariant subspace, orthonormal basis: the retained multipliers are kept, small-r errors shrink.
+
+    Measured (dpsi = 10 deg, nearest-to-1 modes, static correction, errors as in harmonic_errors):
+    r = 40: oblique 0.98 / 2.7, orthogonal 0.19 / 0.14 at 0.5 / 2 per rev (||X_r Y_r^T|| = 2e5).
+    """
+    panel, wake, _ = real_rotor
+    basis = wake_eigenbasis(wake, method="dense", selection="nearest_one")
+    orthogonal = ModalWake(wake, basis, 40, projection="orthogonal")
+    assert np.allclose(np.sort_complex(np.linalg.eigvals(orthogonal.multipliers)),
+                       np.sort_complex(basis.multipliers[: basis.n_kept(40)]), atol=1e-10)
+    t_ref = dense_transition(panel)
+    q = orthogonal.right
+    assert np.abs(q.T @ q - np.eye(q.shape[1])).max() < 1e-12
+    assert np.abs(t_ref @ q - q @ orthogonal.multipliers).max() < 1e-10
+    counts = (20, 40, 80)
+    errors = {}
+    for projection in ("oblique", "orthogonal"):
+        errors[projection] = np.array([[harmonic_errors_single(panel, wake, ModalWake(wake, basis, r, projection=projection), omega)
+                                        for r in counts] for omega in (0.5, 2.0)])
+    assert np.all(errors["orthogonal"] < 0.3)
+    assert np.all(errors["orthogonal"][:, 1] < 0.5 * errors["oblique"][:, 1])
+
+
+def harmonic_errors_single(panel, wake, model, omega, dpsi_deg=10.0):
+    """harmonic_errors for one model and one frequency (per rev)."""
+    dpsi = np.deg2rad(dpsi_deg)
+    u = body_input(panel)
+    n_steps = int(round(6 * 360.0 / dpsi_deg))
+    history = np.cos(omega * dpsi * np.arange(n_steps))[:, None] * u[None, :]
+    body_d, _ = DirectWake(wake).march(history)
+    body_m, _ = model.march(history)
+    tail = slice(n_steps // 2, None)
+    return relative_error(body_m[tail], body_d[tail])
