@@ -50,6 +50,7 @@ class Plan:
     """Tasks in dependency order (upstream first), keyed by stage key."""
 
     tasks: dict[str, Task] = field(default_factory=dict)
+    skipped: dict[str, str] = field(default_factory=dict)  # stage -> why it is not part of this study
 
     def add(self, task: Task) -> Task:
         return self.tasks.setdefault(task.key, task)
@@ -111,6 +112,12 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
         needed.append("response")
     if cfg.sweep.flutter_modes:
         needed.append("flutter")
+    reasons = {"geometry": f"aero={aero_model.value} has no panel geometry or wake",
+               "influence": f"aero={aero_model.value} has no influence matrices",
+               "mrom": f"aero={aero_model.value} has no wake eigenmodes",
+               "response": "sweep.response_pitch_deg is empty",
+               "flutter": "sweep.flutter_modes is empty"}
+    plan.skipped = {name: why for name, why in reasons.items() if name not in needed}
     for name in needed:
         if name not in registry or not registry[name].available():
             raise StageUnavailable(

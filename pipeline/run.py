@@ -68,6 +68,7 @@ def run_study(cfg: Config, registry: Mapping[str, Stage] | None = None, executor
         "n_cached": sum(s["status"] == "cached" for s in stages),
         "wall_s": time.perf_counter() - wall0,
         "stages": stages,
+        "skipped_stages": plan.skipped,
     }
     _write_json(out / "manifest.json", manifest)
     log.info("study %s: %d computed, %d cached -> %s", cfg.study_name, manifest["n_computed"],

@@ -140,6 +140,16 @@ def test_manifest_lists_every_key_with_status_and_cpu(compose, outputs):
         assert entry["status"] in ("computed", "cached") and len(entry["key"]) == 64
         assert entry["cpu_s"] >= 0
     assert len({e["key"] for e in manifest["stages"]}) == len(manifest["stages"])
+    # the strip model skips the panel stages, and says so
+    assert set(manifest["skipped_stages"]) == {"geometry", "influence", "mrom"}
+    assert not {"geometry", "influence", "mrom"} & {e["stage"] for e in manifest["stages"]}
+
+
+def test_studies_share_the_cache(compose, outputs):
+    run_study(compose(*SMALL), registry=REGISTRY)
+    other = run_study(compose(*SMALL, "study_name=smoke_copy"), registry=REGISTRY)
+    assert [e["stage"] for e in other["stages"] if e["status"] == "computed"] == ["report"]
+    assert _csv_bytes(outputs, "smoke_copy")["equilibrium"] == _csv_bytes(outputs)["equilibrium"]
 
 
 def test_a_failing_task_keeps_every_other_result_and_the_rerun_resumes(compose, outputs):
