@@ -108,10 +108,12 @@ def evaluate(hover: bem.HoverSolution, rotor, cp_ref: pd.DataFrame | None):
     return out
 
 
-def prescribed(rotor, *, n_chord=28, n_span=10, dpsi_deg=5.0, n_rev=2.0, collective_deg=None, rollup=True):
+def prescribed(rotor, *, n_chord=28, n_span=10, dpsi_deg=5.0, n_rev=2.0, collective_deg=None, rollup=True,
+               clearance=0.15):
+    """Landgrebe wake; roll-up variant with the 0.15-chord blade clearance safeguard, plain variant without."""
     s = blades(rotor, collective_deg, n_chord, n_span)
     return bem.hover_prescribed_wake(s, solidity=solidity(rotor), dpsi=np.deg2rad(dpsi_deg), n_revolutions=n_rev,
-                                     rollup=rollup)
+                                     rollup=rollup, clearance=clearance if rollup else None)
 
 
 def main(argv=None):
@@ -179,13 +181,16 @@ def main(argv=None):
             print(f"  {'':15s}meas: " + " ".join(f"{v:5.2f}" for v in r["Cp"]))
             print(f"  {'':15s}calc: " + " ".join(f"{v:5.2f}" for v in calc))
 
-    print("\nCollective sweep (prescribed roll-up wake, 10 deg step, 2 and 8 rev): the same study at any collective")
-    print(f"{'theta deg':>9s} {'C_T 2rev':>9s} {'C_T 8rev':>9s} {'C_Q 8rev':>9s} {'iterations':>10s}")
+    print("\nCollective sweep (10 deg step; roll-up with 0.15 c clearance): the same study at any collective")
+    print(f"{'theta deg':>9s} {'plain 2rev':>10s} {'roll 2rev':>9s} {'roll 4rev':>9s} {'roll 8rev':>9s} "
+          f"{'C_Q 8rev':>9s} {'uniform mom.':>12s}")
     for th in (0.0, 2.0, 4.0, 8.0, 12.0):
-        h2 = prescribed(rotor, dpsi_deg=10.0, collective_deg=th)
-        h = prescribed(rotor, dpsi_deg=10.0, collective_deg=th, n_rev=8.0)
-        print(f"{th:9.1f} {h2.thrust_coefficient:9.5f} {h.thrust_coefficient:9.5f} {h.torque_coefficient:9.6f} "
-              f"{len(h.thrust_history):10d}")
+        hp2 = prescribed(rotor, dpsi_deg=10.0, collective_deg=th, rollup=False)
+        hr = {n: prescribed(rotor, dpsi_deg=10.0, collective_deg=th, n_rev=n) for n in (2.0, 4.0, 8.0)}
+        sig, a, t = solidity(rotor), 2 * np.pi, np.deg2rad(th)
+        mom = 2 * (sig * a / 16 * (np.sqrt(1 + 64 * t / (3 * sig * a)) - 1)) ** 2
+        print(f"{th:9.1f} {hp2.thrust_coefficient:10.5f} " + " ".join(f"{hr[n].thrust_coefficient:9.5f}" for n in hr)
+              + f" {hr[8.0].torque_coefficient:9.6f} {mom:12.5f}")
 
     if not args.no_convergence:
         print("\nConvergence of C_T (prescribed roll-up wake, incompressible); base 28 x 10, %.1f deg, 2 rev" % dpsi)

@@ -20,6 +20,7 @@ REFERENCE = Path(__file__).resolve().parents[1] / ".." / "shared" / "reference"
 STATIONS = (0.50, 0.68, 0.80, 0.89, 0.96)
 WAKE_STEP = np.deg2rad(10.0)          # tests: 10 deg wake step (C_T changes < 0.5% from 10 to 5 deg)
 WAKE_REVS = 8.0                       # wake-length converged to ~1% (2 rev: +30%, see the convergence table)
+CLEARANCE = 0.15                      # chords: roll-up wake kept off the next blade (needed below ~4 deg)
 
 
 def read_reference():
@@ -55,7 +56,8 @@ def caradonna_tung():
                            collective=np.deg2rad(float(cp["theta_c_deg"].iloc[0])),
                            precone=np.deg2rad(float(par.loc["precone", "value"])))
     sigma = n_blades / (np.pi * aspect)
-    hover = bem.hover_prescribed_wake(surface, solidity=sigma, dpsi=WAKE_STEP, n_revolutions=WAKE_REVS, rollup=True)
+    hover = bem.hover_prescribed_wake(surface, solidity=sigma, dpsi=WAKE_STEP, n_revolutions=WAKE_REVS, rollup=True,
+                                      clearance=CLEARANCE)
     plain = bem.hover_prescribed_wake(surface, solidity=sigma, dpsi=WAKE_STEP)
     return dict(cp=cp, ct_meas=ct_meas, hover=hover, plain=plain, tip_mach=float(cp["M_tip"].iloc[0]))
 
@@ -89,13 +91,17 @@ def test_pressure_thrust_matches_kutta_joukowski_of_the_kutta_strengths(caradonn
     assert h.thrust_coefficient == pytest.approx(ct_kj, rel=0.03)
 
 
-def test_zero_collective_gives_no_thrust_and_thrust_grows_with_collective():
+def test_same_study_works_at_any_collective_from_0_to_12_deg():
+    """Roll-up wake with clearance, 8 rev, coarse: C_T = 0 at zero pitch (symmetric section), rising with pitch."""
     out = []
-    for theta in (0.0, 4.0, 12.0):
+    for theta in (0.0, 2.0, 4.0, 8.0, 12.0):
         s = rotor_blades(n_blades=2, chord=1 / 6, root_cutout=0.1, collective=np.deg2rad(theta), n_chord=12, n_span=6)
-        out.append(bem.hover_prescribed_wake(s, solidity=1 / (3 * np.pi), dpsi=np.deg2rad(15.0)).thrust_coefficient)
-    assert abs(out[0]) < 0.02 * out[1]
-    assert 0 < out[1] < out[2]
+        h = bem.hover_prescribed_wake(s, solidity=1 / (3 * np.pi), dpsi=np.deg2rad(15.0), n_revolutions=WAKE_REVS,
+                                      rollup=True, clearance=CLEARANCE)
+        assert abs(h.thrust_history[-1] - h.thrust_history[-2]) < 5e-3 * abs(h.thrust_history[-1]) + 1e-12
+        out.append(h.thrust_coefficient)
+    assert abs(out[0]) < 1e-10
+    assert np.all(np.diff(out) > 0)
 
 
 def test_time_march_converges_to_the_steady_hover_solution():
@@ -203,7 +209,7 @@ def table1_rotor():
     for theta in (4.0, 8.0, 12.0):
         s = rotor_blades(n_blades=2, chord=np.pi / 40, root_cutout=0.1, collective=np.deg2rad(theta))
         out[theta] = bem.hover_prescribed_wake(s, solidity=0.05, dpsi=WAKE_STEP, n_revolutions=WAKE_REVS,
-                                               rollup=True).thrust_coefficient
+                                               rollup=True, clearance=CLEARANCE).thrust_coefficient
     return out
 
 

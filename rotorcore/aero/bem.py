@@ -234,15 +234,17 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
                           n_revolutions: float = 2.0, thrust_guess: float = 0.004, tolerance: float = 5e-3,
                           max_iterations: int = 20, relaxation: float = 0.7,
                           last_row_factor: float = 1.0 - 1e-4, wake_constants=None,
-                          rollup: bool = False) -> HoverSolution:
+                          rollup: bool = False, clearance: float | None = None) -> HoverSolution:
     """Steady hover with the Landgrebe prescribed wake, iterated on C_T (fixed point, under-relaxed).
 
     rollup=True (Betz roll-up): the trailed lines outboard of the peak of the bound circulation mu_K follow the
     tip-vortex law, so the tip vortex carries the peak circulation; rollup=False: only the tip station does and
     the rest of the trailed vorticity follows the (faster) inboard-sheet law.
+    clearance (chords, default None = off): markers are kept that far from the blade chord surfaces
+    (``wake.keep_clear_of_blades``), which prevents a prescribed tip vortex from cutting the next blade.
     Stops when |C_T^(k) - C_T^(k-1)| < tolerance |C_T^(k)|.  Angles in rad, C_T = T / (rho pi R^2 (Omega R)^2).
     """
-    from .wake import LandgrebeConstants, landgrebe_hover_wake
+    from .wake import LandgrebeConstants, keep_clear_of_blades, landgrebe_hover_wake
     cst = LandgrebeConstants() if wake_constants is None else wake_constants
     ct_wake = thrust_guess
     first_tip = None
@@ -250,6 +252,8 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
     for _ in range(max_iterations):
         wake = landgrebe_hover_wake(surface.te_points, thrust_coefficient=ct_wake, solidity=solidity, dpsi=dpsi,
                                     n_revolutions=n_revolutions, constants=cst, first_tip_station=first_tip)
+        if clearance is not None:
+            wake = keep_clear_of_blades(wake, surface, clearance * surface.chord)
         model, sol, sigma, vb, p, ct, cq = _steady_hover_on(surface, wake, last_row_factor)
         history.append(ct)
         new_tip = int(np.argmax(sol.mu_kutta[:surface.n_span])) + 1 if rollup else None
