@@ -63,3 +63,19 @@ def test_sigkill_mid_sweep_then_resume(tmp_path):
     n_tasks = len(manifest["stages"]) - 1
     assert manifest["n_cached"] == n_before and n_tasks == 36  # 12 x (equilibrium, linearize, eigen)
     assert not list(cache.glob("*/.*.tmp"))  # the killed writer's temporary file was cleaned up
+
+
+def test_two_runs_computing_the_same_keys_at_once_leave_valid_artifacts(tmp_path):
+    outputs = tmp_path / "outputs"
+    runs = [_start(outputs, sleep="0.05") for _ in range(2)]
+    for run in runs:
+        out, err = run.communicate(timeout=300)
+        assert run.returncode == 0, err
+    store = ArtifactStore(outputs / "cache")
+    files = list((outputs / "cache").glob("*/*.h5"))
+    assert len(files) == 36
+    for path in files:
+        assert store.probe(path.parent.name, path.stem) == ("ok", "")
+    assert not list((outputs / "cache").glob("*/.*.tmp"))
+    manifest = read_manifest(outputs, "smoke")
+    assert {e["status"] for e in manifest["stages"]} <= {"computed", "cached"}

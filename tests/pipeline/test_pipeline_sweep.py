@@ -99,6 +99,14 @@ def test_adding_one_pitch_computes_only_the_new_point(compose):
     assert computed == ["equilibrium", "linearize", "eigen", "report"]
 
 
+def test_omega_v_axis_multiplies_the_points(compose, outputs):
+    run_study(compose(*SMALL, "sweep.omega_v=[0.7,1.5]"), registry=REGISTRY)
+    eq = pd.read_csv(outputs / "studies" / "smoke" / "equilibrium.csv")
+    assert list(zip(eq["omega_v"], eq["pitch_deg"])) == [(w, p) for w in (0.7, 1.5) for p in (0, 4, 8, 12)]
+    # stand-in equilibrium: tip_lag = -0.01 theta / omega_v
+    assert eq["tip_lag"].iloc[7] == pytest.approx(-0.01 * 12 * 3.141592653589793 / 180 / 1.5)
+
+
 def test_duplicate_sweep_points_are_computed_once(compose):
     # the strip model ignores n_modes: three n_modes values give one eigen task per pitch
     manifest = run_study(compose(*SMALL, "sweep.n_modes=[0,4,20]", "sweep.pitch_deg=[4,4,8]"),
