@@ -268,32 +268,45 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
                     n_revolutions: float = 2.0, core_radius: float | None = None, relaxation: float = 0.5,
                     tolerance: float = 5e-3, max_iterations: int = 12, free_fraction: float = 0.75,
                     initial: HoverSolution | None = None, last_row_factor: float = 1.0 - 1e-4,
-                    clearance: float = 0.15) -> HoverSolution:
+                    clearance: float = 0.15, max_jump: float = 0.25, max_halvings: int = 3) -> HoverSolution:
     """Steady hover with a free wake relaxed in the rotating frame (THEORY §4.3), started from Landgrebe.
 
     Each iteration: solve the steady panel system on the current wake, evaluate the induced velocity at all
     markers, re-integrate the trailed lines (``wake.convect_markers``) with under-relaxation.  core_radius
     defaults to 0.05 chord; markers older than free_fraction of the wake keep the last free velocity.
     After each sweep, markers are kept ``clearance`` chords away from the blade chord surfaces
-    (``wake.keep_clear_of_blades``).  Stops when the C_T change between iterations is below ``tolerance``
-    relative (or at max_iterations).
+    (``wake.keep_clear_of_blades``).  A sweep whose C_T differs from the previous one by more than max_jump
+    (relative) is rejected and retried with half the relaxation, up to max_halvings times (backtracking;
+    such jumps come from a wake sheet grazing a blade).  Stops when the C_T change between accepted iterations
+    is below ``tolerance`` relative, or at max_iterations.  ``thrust_history`` holds the accepted iterations.
     """
     from .wake import convect_markers, keep_clear_of_blades
     start = initial if initial is not None else hover_prescribed_wake(
         surface, solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions, last_row_factor=last_row_factor)
     core = 0.05 * surface.chord if core_radius is None else core_radius
     wake = start.model.wake
-    model, sol, sigma, vb = start.model, start.solution, start.sigma, start.surface_velocity
+    state = (start.model, start.solution, start.sigma, start.surface_velocity, start.pressure,
+             start.thrust_coefficient, start.torque_coefficient)
     history = [start.thrust_coefficient]
     free_ages = max(2, int(round(free_fraction * (wake.n_rows + 2))))
     for _ in range(max_iterations):
+        model, sol, sigma = state[0], state[1], state[2]
         pts = wake.markers.reshape(-1, 3)
         vel = induced_velocity_field(model, sol, sigma, pts, core_radius=core,
                                      body="lifting_line").reshape(wake.markers.shape)
-        moved = convect_markers(wake, vel, relaxation=relaxation, free_ages=free_ages)
-        wake = keep_clear_of_blades(moved, surface, clearance * surface.chord, previous=wake)
-        model, sol, sigma, vb, p, ct, cq = _steady_hover_on(surface, wake, last_row_factor)
-        history.append(ct)
-        if abs(history[-1] - history[-2]) < tolerance * abs(ct):
+        omega = relaxation
+        for _attempt in range(max_halvings + 1):
+            moved = convect_markers(wake, vel, relaxation=omega, free_ages=free_ages)
+            trial_wake = keep_clear_of_blades(moved, surface, clearance * surface.chord, previous=wake)
+            trial = _steady_hover_on(surface, trial_wake, last_row_factor)
+            if abs(trial[5] - history[-1]) <= max_jump * abs(history[-1]):
+                break
+            omega *= 0.5
+        else:
+            break                                   # no acceptable step: keep the last accepted wake
+        wake, state = trial_wake, trial
+        history.append(state[5])
+        if abs(history[-1] - history[-2]) < tolerance * abs(history[-1]):
             break
+    model, sol, sigma, vb, p, ct, cq = state
     return HoverSolution(model, sol, sigma, vb, p, ct, cq, tuple(history))
