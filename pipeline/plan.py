@@ -120,9 +120,10 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
     plan.skipped = {name: why for name, why in reasons.items() if name not in needed}
     for name in needed:
         if name not in registry or not registry[name].available():
-            raise StageUnavailable(
-                f"aero={aero_model.value} is not available yet (stage '{name}' has no implementation in "
-                "this version)")
+            if name in ("geometry", "influence", "mrom"):
+                raise StageUnavailable(f"aero={aero_model.value} is not available yet (stage '{name}' has no "
+                                       "implementation in this version)")
+            raise StageUnavailable(f"stage '{name}' is not available: its rotorcore module cannot be imported")
 
     code = {name: code_fingerprint(getattr(registry[name], "code_modules", ())) for name in needed}
 
