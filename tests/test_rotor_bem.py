@@ -229,3 +229,18 @@ def test_table1_rotor_thrust_10_to_15_percent_below_uniform_momentum(table1_roto
     for theta, ct in table1_rotor.items():
         ratio = ct / _uniform_momentum_thrust(np.deg2rad(theta), 0.05)
         assert 0.82 <= ratio <= 0.93
+
+
+def test_free_wake_relaxation_converges_on_the_table1_rotor():
+    """Free wake (2 rev, 10 deg, coarse 12 x 6) from the roll-up prescribed start: C_T change < 0.5% per sweep.
+
+    The relaxed wake descends more slowly than Landgrebe's, so it induces more inflow and less thrust.
+    """
+    s = rotor_blades(n_blades=2, chord=np.pi / 40, root_cutout=0.1, collective=np.deg2rad(8.0), n_chord=12, n_span=6)
+    start = bem.hover_prescribed_wake(s, solidity=0.05, dpsi=WAKE_STEP, rollup=True, clearance=CLEARANCE)
+    free = bem.hover_free_wake(s, solidity=0.05, dpsi=WAKE_STEP, initial=start, relaxation=0.3,
+                               core_radius=0.1 * s.chord, max_iterations=15)
+    hist = free.thrust_history
+    assert len(hist) < 16 and abs(hist[-1] - hist[-2]) < 5e-3 * abs(hist[-1])
+    assert free.thrust_coefficient < start.thrust_coefficient
+    assert free.thrust_coefficient == pytest.approx(0.0044976, rel=3e-3)       # pinned regression
