@@ -169,3 +169,155 @@ def assemble_coupled(structure, aero: PanelLoadLinearization | None, wake_space,
 def continuous_roots(z: np.ndarray, dpsi: float) -> np.ndarray:
     """s = ln z / dpsi (principal branch), per rev; valid for |Im s| < pi / dpsi."""
     return np.log(z.astype(complex)) / dpsi
+
+
+# ------------------------------------------------------------------------------------------------------
+# Structural roots without a full eigen-decomposition: the wake eliminated exactly (Schur complement)
+# ------------------------------------------------------------------------------------------------------
+def dense_resolvent(a: np.ndarray):
+    """(z, rhs) -> (z I - A)^{-1} rhs for a small dense A (modal wake)."""
+    a = np.asarray(a)
+    eye = np.eye(a.shape[0])
+    return lambda z, rhs: np.linalg.solve(z * eye - a, rhs)
+
+
+def shifted_wake_resolvent(wake):
+    """(z, rhs) -> (z I - T)^{-1} rhs for the direct wake T = S_h - P_K G (``mrom.WakeOnlySystem``).
+
+    z I - S_h is lower bidiagonal within each strip (row r is fed by row r-1, the last row also keeps
+    ``last_row_factor`` of itself), solved by a forward sweep over the rows; the rank-n_kutta Kutta
+    feedback is added back by the Woodbury identity.  Cost O(n_wake (k + n_kutta)) per call.
+    """
+    layout = wake.panel.layout
+    ns, nr, f = layout.n_strips, layout.n_rows, layout.last_row_factor
+    inj = wake.kutta_injection.toarray()                  # (n_wake, n_kutta)
+    g = wake.kutta_feedback                               # (n_kutta, n_wake)
+
+    def shift_solve(z, b):
+        b = b.reshape(ns, nr, -1)
+        x = np.empty(b.shape, dtype=np.result_type(b, complex))
+        x[:, 0] = b[:, 0] / z
+        for r in range(1, nr - 1):
+            x[:, r] = (b[:, r] + x[:, r - 1]) / z
+        if nr > 1:
+            x[:, nr - 1] = (b[:, nr - 1] + x[:, nr - 2]) / (z - f)
+        return x.reshape(ns * nr, -1)
+
+    def solve(z, rhs):
+        rhs2 = rhs.reshape(rhs.shape[0], -1)
+        y = shift_solve(z, rhs2)
+        zp = shift_solve(z, inj)
+        small = np.eye(g.shape[0]) + g @ zp
+        out = y - zp @ np.linalg.solve(small, g @ y)
+        return out.reshape(rhs.shape)
+
+    return solve
+
+
+@dataclass(frozen=True)
+class StructuralRoot:
+    """One structural root of the coupled system: multiplier z, s = ln z / dpsi, label and eigenvector."""
+
+    z: complex
+    s: complex
+    mode: str
+    order: int
+    vector: np.ndarray     # (2 n_dof,) [q, y] part
+    iterations: int
+
+
+def _schur_parts(system: CoupledSystem):
+    n = system.n_dof
+    nx = system.n_wake_state
+    left_s = system.struct_left.copy()
+    right_s = system.struct_right.copy()
+    left_s[n:, :n] -= system.g_plus @ system.body_q
+    left_s[n:, n:] -= system.g_plus @ system.body_y
+    right_s[n:, :n] += system.g_minus @ system.body_q
+    right_s[n:, n:] += system.g_minus @ system.body_y
+    w_in = np.hstack([system.wake_in_q, system.wake_in_y])               # (nx, 2n)
+    ps = system.body_x
+    ps_dense = ps if isinstance(ps, np.ndarray) else None
+    return left_s, right_s, w_in, ps_dense, nx
+
+
+def schur_complement(system: CoupledSystem, resolvent, z: complex, derivative: bool = False):
+    """S(z) (2n x 2n) with det S(z) = 0 at the multipliers of the coupled system that involve the structure:
+
+        S(z) = z L_s - R_s - (z G+ - G-) P_s (z I - A)^{-1} W
+    (and dS/dz if ``derivative``).  P_s is the wake-to-body map, W the structural input into the wake."""
+    left_s, right_s, w_in, ps, _ = _schur_parts(system)
+    n = system.n_dof
+    apply_ps = (lambda v: ps @ v) if ps is not None else (lambda v: system.body_x @ v)
+    r1 = resolvent(z, w_in)
+    coup = np.zeros((2 * n, w_in.shape[1]), dtype=complex)
+    mix = z * system.g_plus - system.g_minus                       # (n, n_b)
+    coup[n:] = mix @ apply_ps(r1)
+    s = z * left_s - right_s - coup
+    if not derivative:
+        return s
+    r2 = resolvent(z, r1)
+    dcoup = np.zeros_like(coup)
+    dcoup[n:] = system.g_plus @ apply_ps(r1) - mix @ apply_ps(r2)
+    return s, left_s - dcoup
+
+
+def refine_root(system: CoupledSystem, resolvent, z0: complex, tol: float = 1e-12, max_iter: int = 40):
+    """Newton for the nonlinear eigenproblem S(z) v = 0 from z0: z <- z - mu with mu the eigenvalue of
+    S(z) v = mu S'(z) v nearest zero.  Returns (z, v, iterations); raises RuntimeError if it stalls."""
+    z = complex(z0)
+    for it in range(1, max_iter + 1):
+        s, ds = schur_complement(system, resolvent, z, derivative=True)
+        mu, vec = sla.eig(s, ds)
+        finite = np.isfinite(mu)
+        k = int(np.argmin(np.where(finite, np.abs(mu), np.inf)))
+        z = z - mu[k]
+        if abs(mu[k]) < tol * max(1.0, abs(z)):
+            return z, vec[:, k], it
+    raise RuntimeError(f"root refinement from z0 = {z0:.6f} did not converge (last step {abs(mu[k]):.2e})")
+
+
+def track_structural_roots(build, resolvent_of, structure_roots, dpsi: float, n_steps: int = 10,
+                           tol: float = 1e-12):
+    """Structural roots of the coupled system, identified by continuation in the aerodynamic coupling.
+
+    build(alpha) -> CoupledSystem with every panel-load term scaled by alpha; resolvent_of(system) -> the
+    wake resolvent.  structure_roots : ``stability.Roots`` of the structure alone (M, C, K incl. profile
+    drag) at the same equilibrium; at alpha = 0 their Crank-Nicolson images are exact multipliers of the
+    coupled pencil (block-triangular), and each is followed to alpha = 1 with ``refine_root``; a step that
+    does not converge, or jumps too far, is halved.  Returns a list of StructuralRoot, in the order of
+    ``structure_roots``.
+    """
+    h = dpsi
+    out = []
+    cache = {}
+
+    def system_at(a):
+        if a not in cache:
+            sys_ = build(a)
+            cache[a] = (sys_, resolvent_of(sys_))
+        return cache[a]
+
+    for s0, mode, order in zip(structure_roots.s, structure_roots.mode, structure_roots.order):
+        z = (1 + s0 * h / 2) / (1 - s0 * h / 2)
+        alpha, step, total_it = 0.0, 1.0 / n_steps, 0
+        sys_, res = system_at(0.0)
+        z, vec, it = refine_root(sys_, res, z, tol)
+        while alpha < 1.0 - 1e-12:
+            a_next = min(1.0, round(alpha + step, 12))
+            sys_, res = system_at(a_next)
+            try:
+                z_new, vec_new, it = refine_root(sys_, res, z, tol)
+                ok = abs(z_new - z) < max(0.05, 0.5 * abs(1 - abs(z)) + 0.02)
+            except RuntimeError:
+                ok = False
+            if ok:
+                alpha, z, vec = a_next, z_new, vec_new
+                total_it += it
+            else:
+                step *= 0.5
+                if step < 1e-4:
+                    raise RuntimeError(f"lost the {mode} #{order} root at coupling {alpha:.4f}")
+        out.append(StructuralRoot(z=complex(z), s=complex(np.log(z) / h), mode=mode, order=int(order),
+                                  vector=vec, iterations=total_it))
+    return out

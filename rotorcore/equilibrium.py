@@ -108,3 +108,70 @@ def solve_equilibrium(blade, aero, pitch: float, initial: np.ndarray | None = No
                        tip_torsion=float(tors), thrust_coefficient=aero.thrust_coefficient(blade, pitch, q),
                        inflow_ratio=float(aero.inflow(pitch)), iterations=iterations,
                        residual_norm=float(np.max(np.abs(r))))
+
+
+@dataclass(frozen=True)
+class FrozenLoads:
+    """Aerodynamic-model interface for a fixed generalised-load vector plus a q-dependent strip model
+    (the inner structural Newton of the 3-D equilibrium, THEORY.md §4.5)."""
+
+    loads: np.ndarray
+    base: object
+    thrust: float = 0.0
+
+    name = "frozen"
+
+    def inflow(self, pitch: float) -> float:
+        return 0.0
+
+    def generalized_forces(self, blade, pitch, q, q_dot=None):
+        return self.loads + self.base.generalized_forces(blade, pitch, q, q_dot)
+
+    def thrust_coefficient(self, blade, pitch, q) -> float:
+        return self.thrust
+
+
+@dataclass(frozen=True)
+class LoadIteration:
+    """Convergence record of the outer load/geometry loop: max |dq| and C_T per outer iteration."""
+
+    step_norms: tuple
+    thrust_history: tuple
+
+
+def solve_loads_equilibrium(blade, load_fn, base_aero, pitch: float, initial: np.ndarray | None = None,
+                            tol: float = 1e-6, relaxation: float = 0.5, max_outer: int = 60):
+    """Equilibrium with loads from an expensive model, by the paper's outer fixed point (THEORY.md §4.5):
+
+    loads Q(q_k) from ``load_fn(q) -> (Q, thrust_coefficient)`` (3-D panel solution on the deflected blade),
+    then Newton on the structure with those loads frozen (plus ``base_aero``, e.g. profile drag), then
+    q_{k+1} = q_k + relaxation (q_newton - q_k), until max |q_newton - q_k| < tol.  The relaxation is
+    adapted by Aitken's delta-squared rule.  Returns (Equilibrium, LoadIteration); raises EquilibriumError
+    (naming the pitch, the last step and the iteration count) if it does not converge.
+    """
+    q = np.zeros(blade.n_dof) if initial is None else np.asarray(initial, dtype=float).copy()
+    steps, thrusts = [], []
+    omega = relaxation
+    prev_res = None
+    for it in range(1, max_outer + 1):
+        loads, ct = load_fn(q)
+        thrusts.append(float(ct))
+        inner = solve_equilibrium(blade, FrozenLoads(np.asarray(loads, float), base_aero, ct), pitch, initial=q)
+        res = inner.q - q
+        steps.append(float(np.max(np.abs(res))))
+        if steps[-1] < tol:
+            lag, flap, tors = blade.tip_deflections(inner.q)
+            eq = Equilibrium(pitch=float(pitch), q=inner.q, tip_lag=float(lag), tip_flap=float(flap),
+                             tip_torsion=float(tors), thrust_coefficient=float(ct), inflow_ratio=float("nan"),
+                             iterations=it, residual_norm=steps[-1])
+            return eq, LoadIteration(tuple(steps), tuple(thrusts))
+        if prev_res is not None:
+            d = res - prev_res
+            dd = float(d @ d)
+            if dd > 0:
+                omega = float(np.clip(-omega * (prev_res @ d) / dd, 0.05, 1.0))
+        q = q + omega * res
+        prev_res = res
+    raise EquilibriumError(
+        f"3-D equilibrium at pitch {math.degrees(pitch):.4g} deg did not converge: outer step "
+        f"{steps[-1]:.3e} after {max_outer} load iterations (tolerance {tol:.1e})")

@@ -1,0 +1,270 @@
+"""3-D panel aerodynamics of the elastic blade: steady generalised loads, equilibrium loads, linearisation.
+
+Joins the Morino panel method (``bem``, ``loads``) and the Galerkin blade (``structure.beam``):
+
+* the blade surface follows the structural deflection (section translated by v, w and rotated by
+  theta + phi about the quarter chord, ``geometry.rotor_blades``); the near wake follows the deflected
+  trailing edge over ``blend_age`` of wake age, the far wake is the one computed for the undeformed blade
+  at this collective (paper §5, Kwon et al. 1991) and is frozen;
+* generalised aerodynamic forces are the virtual work of the panel pressure forces,
+      Q_i = (rho R^2/m) sum_k -(p_k - p_inf) A_k n_k . delta r_i(r_k)
+  with delta r_i = psi^v_i y + psi^w_i z + psi^phi_i x cross (r - r_EA) (THEORY.md §4.4), on blade 0
+  (all blades move alike in the equilibrium; blade phasing enters the perturbation only);
+* the perturbation model freezes the influence matrices at the equilibrium geometry (paper §5): the
+  deflection enters through the source strengths sigma = n . V_b (E2 q + E3 q', with the blade-velocity
+  term the paper's Eq. 10 omits) and through Bernoulli (F_A1 geometry/kinematics, F_A2 surface velocity,
+  F_A3 d mu/dt, F_A4 blade velocity).
+
+Units: lengths / R, velocities / (Omega R), pressure / (rho (Omega R)^2), generalised forces in the units of
+``BladeModel.structural_residual``.  Profile drag is not here: add ``strip.ProfileDrag``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from ..params import RotorParameters
+from . import bem, geometry, kernels, loads, wake as wake_mod
+from .discrete import DiscretePanelSystem
+
+
+@dataclass(frozen=True)
+class PanelSettings:
+    """Discretisation and wake of the 3-D model (THEORY.md §7 items 6, 8, 9).
+
+    n_chord, n_span : panels around a section (even) and spanwise strips per blade
+    root_cutout : inner end of the lifting surface / R
+    dpsi : wake shedding step = time step [rad];  n_revolutions : wake length
+    wake_model : "free" (relaxed, started from Landgrebe) or "prescribed" (Landgrebe, C_T-iterated)
+    last_row_factor : strength kept by the oldest wake row per step (1 - eps)
+    blend_age : wake age over which the near wake follows the deflected trailing edge [rad]
+    thickness_ratio : NACA 00xx thickness / chord
+    """
+
+    n_chord: int = 28
+    n_span: int = 10
+    root_cutout: float = 0.1
+    dpsi: float = math.radians(5.0)
+    n_revolutions: float = 2.0
+    wake_model: str = "free"
+    last_row_factor: float = 1.0 - 1e-4
+    blend_age: float = math.radians(30.0)
+    thickness_ratio: float = 0.12
+    free_wake_iterations: int = 12
+
+    def __post_init__(self):
+        if self.wake_model not in ("free", "prescribed"):
+            raise ValueError(f"PanelSettings.wake_model must be 'free' or 'prescribed', got {self.wake_model!r}")
+        if not (self.n_chord >= 4 and self.n_chord % 2 == 0):
+            raise ValueError(f"PanelSettings.n_chord must be an even number >= 4, got {self.n_chord!r}")
+        if self.n_span < 2:
+            raise ValueError(f"PanelSettings.n_span must be >= 2, got {self.n_span!r}")
+        if not 0.0 <= self.root_cutout < 0.9:
+            raise ValueError(f"PanelSettings.root_cutout must lie in [0, 0.9), got {self.root_cutout!r}")
+        if not 0.0 < self.dpsi <= math.radians(30.0):
+            raise ValueError(f"PanelSettings.dpsi must lie in (0, 30 deg], got {math.degrees(self.dpsi)} deg")
+        if self.n_revolutions <= 0:
+            raise ValueError(f"PanelSettings.n_revolutions must be positive, got {self.n_revolutions!r}")
+
+
+def rigid_surface(params: RotorParameters, settings: PanelSettings, pitch: float) -> geometry.LiftingSurface:
+    """Undeformed pitched blades (all N_b)."""
+    return geometry.rotor_blades(n_blades=params.n_blades, chord=params.chord_over_R,
+                                 root_cutout=settings.root_cutout, collective=pitch, n_chord=settings.n_chord,
+                                 n_span=settings.n_span, thickness_ratio=settings.thickness_ratio)
+
+
+def hover_wake(params: RotorParameters, settings: PanelSettings, pitch: float) -> bem.HoverSolution:
+    """Steady hover of the rigid pitched rotor with the configured wake (the wake the aeroelastic model freezes)."""
+    surf = rigid_surface(params, settings, pitch)
+    if settings.wake_model == "prescribed":
+        return bem.hover_prescribed_wake(surf, solidity=params.solidity, dpsi=settings.dpsi,
+                                         n_revolutions=settings.n_revolutions,
+                                         last_row_factor=settings.last_row_factor)
+    return bem.hover_free_wake(surf, solidity=params.solidity, dpsi=settings.dpsi,
+                               n_revolutions=settings.n_revolutions, last_row_factor=settings.last_row_factor,
+                               max_iterations=settings.free_wake_iterations)
+
+
+@dataclass(frozen=True)
+class SteadyPanelLoads:
+    """Steady panel solution on a deflected blade: generalised forces and what produced them."""
+
+    generalized_forces: np.ndarray     # (n_dof,)
+    thrust_coefficient: float
+    torque_coefficient: float
+    model: bem.PanelModel
+    solution: bem.PanelSolution
+    sigma: np.ndarray
+    pressure: np.ndarray
+
+
+class PanelAerodynamics:
+    """The 3-D aerodynamic model of one blade configuration at one collective, with its frozen far wake.
+
+    ``wake`` is the rotating-frame wake geometry (``bem.HoverSolution.model.wake``) computed for the rigid
+    blade at ``pitch``; build it with :func:`hover_wake`.
+    """
+
+    name = "panel3d"
+
+    def __init__(self, params: RotorParameters, settings: PanelSettings, pitch: float, wake: wake_mod.WakeGeometry):
+        self.params = params
+        self.settings = settings
+        self.pitch = float(pitch)
+        self.wake = wake
+
+    # ---------------------------------------------------------------- geometry
+    def surface(self, blade, q) -> geometry.LiftingSurface:
+        q = np.asarray(q, dtype=float)
+        V, W, P = q[blade.lag_slice], q[blade.flap_slice], q[blade.torsion_slice]
+        return geometry.rotor_blades(
+            n_blades=self.params.n_blades, chord=self.params.chord_over_R, root_cutout=self.settings.root_cutout,
+            collective=self.pitch, n_chord=self.settings.n_chord, n_span=self.settings.n_span,
+            thickness_ratio=self.settings.thickness_ratio,
+            lead=lambda x: V @ blade.lag_modes.evaluate(x), flap=lambda x: W @ blade.flap_modes.evaluate(x),
+            twist=lambda x: P @ blade.torsion_modes.evaluate(x))
+
+    def near_wake(self, surface) -> wake_mod.WakeGeometry:
+        return wake_mod.follow_trailing_edge(self.wake, surface.te_points, blend_age=self.settings.blend_age)
+
+    def panel_model(self, blade, q) -> bem.PanelModel:
+        surf = self.surface(blade, q)
+        return bem.assemble_panel_system(surf, self.near_wake(surf), last_row_factor=self.settings.last_row_factor)
+
+    @staticmethod
+    def _blade_frame(surface, k):
+        """Rotation taking blade-k coordinates to the rotating frame (azimuth offset about z)."""
+        angle = 2.0 * math.pi * k / surface.n_blades
+        c, s = math.cos(angle), math.sin(angle)
+        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+    def modal_displacements(self, blade, q, surface, centroids) -> np.ndarray:
+        """delta r_i at the centroids of every panel, (n_dof, N, 3), for a unit change of coordinate i on
+        the blade the panel belongs to (rotating-frame components).  Torsion about the deflected elastic axis."""
+        q = np.asarray(q, dtype=float)
+        n = blade.n_dof
+        out = np.zeros((n, surface.n_panels, 3))
+        V, W = q[blade.lag_slice], q[blade.flap_slice]
+        for k in range(surface.n_blades):
+            sel = surface.blade == k
+            rot = self._blade_frame(surface, k)
+            local = centroids[sel] @ rot                       # blade-k frame coordinates
+            x = np.clip(local[:, 0], 0.0, 1.0)
+            pv = blade.lag_modes.evaluate(x)
+            pw = blade.flap_modes.evaluate(x)
+            pt = blade.torsion_modes.evaluate(x)
+            v0, w0 = V @ pv, W @ pw
+            arm = np.stack([np.zeros_like(x), local[:, 1] - v0, local[:, 2] - w0], axis=-1)
+            twist_dir = np.cross(np.array([1.0, 0.0, 0.0]), arm)           # x cross (r - r_EA)
+            d = np.zeros((n, sel.sum(), 3))
+            d[blade.lag_slice, :, 1] = pv
+            d[blade.flap_slice, :, 2] = pw
+            d[blade.torsion_slice] = pt[:, :, None] * twist_dir[None]
+            out[:, sel] = d @ rot.T
+        return out
+
+    def _project(self, disp, panels, pressure, surface) -> np.ndarray:
+        forces = loads.panel_forces(panels.areas, panels.normals, pressure)          # (N, 3)
+        on_blade0 = surface.blade == 0
+        return self.params.density_ratio * np.einsum("ink,nk->i", disp[:, on_blade0], forces[on_blade0])
+
+    # ---------------------------------------------------------------- steady loads
+    def steady_loads(self, blade, q) -> SteadyPanelLoads:
+        """Steady hover panel solution on the blade deflected by q, and the generalised forces on blade 0."""
+        model = self.panel_model(blade, q)
+        panels = model.panels
+        vb = bem.rotor_surface_velocity(panels.centroids)
+        sigma = bem.source_strength(panels, vb)
+        sol = bem.solve_steady(model, sigma)
+        p = loads.surface_pressure(model.surface, panels.centroids, panels.normals, sol.mu_body, vb)
+        ct, cq = loads.rotor_coefficients(panels.centroids, panels.areas, panels.normals, p)
+        disp = self.modal_displacements(blade, q, model.surface, panels.centroids)
+        gen = self._project(disp, panels, p, model.surface)
+        return SteadyPanelLoads(gen, ct, cq, model, sol, sigma, p)
+
+    # ---------------------------------------------------------------- perturbation model
+    def _kinematics(self, blade, q, q_dot, surface, panels):
+        """Surface velocity V_b = Omega x r + r_dot (N, 3) at the centroids."""
+        disp = self.modal_displacements(blade, q, surface, panels.centroids)
+        elastic = np.einsum("i,ink->nk", np.asarray(q_dot, dtype=float), disp)
+        return bem.rotor_surface_velocity(panels.centroids, elastic), disp
+
+    def linearize(self, blade, q0, mu_body0: np.ndarray, model0: bem.PanelModel, phasing: str = "collective",
+                  step: float = 1e-6):
+        """Panel-load sensitivities about the equilibrium (q0, mu0) on the frozen equilibrium matrices.
+
+        phasing : "collective" (all blades move alike) or "differential" (two blades, blade 1 moves -q).
+        Returns a ``rotorcore.coupled.PanelLoadLinearization``.  Derivatives in q by central differences
+        (step relative to 1), in q' and mu exact (the loads are linear in q' at q' = 0 up to the
+        quadratic Bernoulli term, which central differences reproduce exactly).
+        """
+        from ..coupled import PanelLoadLinearization
+        if phasing not in ("collective", "differential"):
+            raise ValueError(f"phasing must be 'collective' or 'differential', got {phasing!r}")
+        if phasing == "differential" and self.params.n_blades != 2:
+            raise ValueError("differential phasing is defined for two blades")
+        sys0 = model0.system
+        n, n_body = blade.n_dof, sys0.n_body
+        q0 = np.asarray(q0, dtype=float)
+        zero = np.zeros(n)
+        sign = np.ones(n_body)
+        if phasing == "differential":
+            sign[model0.surface.blade == 1] = -1.0
+
+        def geometry_at(q):
+            surf = self.surface(blade, q)
+            return surf, kernels.panel_set(bem.oriented(surf.corners))
+
+        def sigma_of(q, qd):
+            surf, panels = geometry_at(q)
+            vb, _ = self._kinematics(blade, q, qd, surf, panels)
+            return bem.source_strength(panels, vb)
+
+        def load_of(q, qd, mu, mudot):
+            surf, panels = geometry_at(q)
+            vb, disp = self._kinematics(blade, q, qd, surf, panels)
+            p = loads.surface_pressure(surf, panels.centroids, panels.normals, mu, vb, mudot)
+            return self._project(disp, panels, p, surf)
+
+        mudot0 = np.zeros(n_body)
+        dsig_q = np.zeros((n_body, n))
+        dsig_y = np.zeros((n_body, n))
+        f_q = np.zeros((n, n))
+        f_y = np.zeros((n, n))
+        for j in range(n):
+            e = np.zeros(n)
+            e[j] = step
+            dsig_q[:, j] = (sigma_of(q0 + e, zero) - sigma_of(q0 - e, zero)) / (2 * step)
+            dsig_y[:, j] = (sigma_of(q0, e) - sigma_of(q0, -e)) / (2 * step)
+            f_q[:, j] = (load_of(q0 + e, zero, mu_body0, mudot0) - load_of(q0 - e, zero, mu_body0, mudot0)) / (2 * step)
+            f_y[:, j] = (load_of(q0, e, mu_body0, mudot0) - load_of(q0, -e, mu_body0, mudot0)) / (2 * step)
+        # d/dmu: Bernoulli is quadratic in mu, so a central difference of any size is exact
+        surf0, panels0 = geometry_at(q0)
+        vb0, disp0 = self._kinematics(blade, q0, zero, surf0, panels0)
+        scale = max(1.0, float(np.max(np.abs(mu_body0))))
+        f_mu = np.zeros((n, sys0.A11.shape[0]))
+        eps = 1e-3 * scale
+        for k in range(n_body):
+            dm = np.zeros(n_body)
+            dm[k] = eps
+            pp = loads.surface_pressure(surf0, panels0.centroids, panels0.normals, mu_body0 + dm, vb0)
+            pm = loads.surface_pressure(surf0, panels0.centroids, panels0.normals, mu_body0 - dm, vb0)
+            f_mu[:, k] = self._project(disp0, panels0, (pp - pm) / (2 * eps), surf0)
+        # d/dmu_dot: p contains -dmu/dpsi on strip panels (caps carry no pressure), force -p A n on blade 0
+        loaded = ((surf0.strip >= 0) & (surf0.blade == 0)).astype(float)
+        f_mudot = np.zeros_like(f_mu)
+        f_mudot[:, :n_body] = self.params.density_ratio * loaded * panels0.areas * np.einsum(
+            "ink,nk->in", disp0, panels0.normals)
+        # phasing: blade-1 perturbations carry the opposite sign
+        dsig_q *= sign[:, None]
+        dsig_y *= sign[:, None]
+        rhs_q = -np.vstack([sys0.source_influence @ dsig_q, np.zeros((sys0.n_kutta, n))])
+        rhs_y = -np.vstack([sys0.source_influence @ dsig_y, np.zeros((sys0.n_kutta, n))])
+        lu = sla.lu_factor(sys0.A11)
+        return PanelLoadLinearization(rhs_q=rhs_q, rhs_y=rhs_y, force_q=f_q, force_y=f_y, force_phi=f_mu,
+                                      force_phi_rate=f_mudot, a11_solve=lambda b: sla.lu_solve(lu, b))

@@ -1,0 +1,112 @@
+"""3-D panel loads on the elastic blade: generalised forces and their linearisation (OpenMDAO-style FD checks).
+
+Coarse panels (16 x 6, 10 deg wake step, prescribed wake) keep it fast; the checks are of consistency, not of
+discretisation accuracy.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from rotorcore.aero import bem, kernels, loads
+from rotorcore.aero.panel_aero import PanelAerodynamics, PanelSettings, hover_wake
+from rotorcore.aero.strip import ProfileDrag, StripTheory
+from rotorcore.equilibrium import solve_equilibrium, solve_loads_equilibrium
+from rotorcore.params import RotorParameters
+from rotorcore.structure.beam import BladeModel
+
+
+@pytest.fixture(scope="module")
+def case():
+    params = RotorParameters(omega_v=1.2, omega_w=1.15, omega_phi=2.5)
+    blade = BladeModel(params, n_lag=2, n_flap=2, n_torsion=2)
+    settings = PanelSettings(wake_model="prescribed", n_chord=16, n_span=6, dpsi=math.radians(10),
+                             last_row_factor=1 - 1e-3)
+    pitch = math.radians(8)
+    hw = hover_wake(params, settings, pitch)
+    aero = PanelAerodynamics(params, settings, pitch, hw.model.wake)
+    q0 = solve_equilibrium(blade, StripTheory(params), pitch).q
+    return params, blade, aero, q0
+
+
+def test_generalized_forces_are_the_virtual_work_of_the_panel_forces(case):
+    params, blade, aero, q0 = case
+    sl = aero.steady_loads(blade, q0)
+    panels = sl.model.panels
+    f = loads.panel_forces(panels.areas, panels.normals, sl.pressure)
+    on0 = sl.model.surface.blade == 0
+    x = panels.centroids[on0, 0]
+    flap = params.density_ratio * blade.flap_modes.evaluate(x) @ f[on0, 2]
+    lag = params.density_ratio * blade.lag_modes.evaluate(x) @ f[on0, 1]
+    np.testing.assert_allclose(sl.generalized_forces[blade.flap_slice], flap, rtol=1e-10)
+    np.testing.assert_allclose(sl.generalized_forces[blade.lag_slice], lag, rtol=1e-10)
+    # the thrust of blade 0 is the flap virtual work of a unit vertical translation
+    assert params.density_ratio * f[on0, 2].sum() == pytest.approx(
+        params.density_ratio * np.pi * sl.thrust_coefficient / params.n_blades, rel=1e-10)
+
+
+def test_linearisation_matches_the_frozen_matrix_model(case):
+    """F_q + F_Phi dPhi/dq (steady wake, frozen influence matrices) against central differences of the same
+    frozen-matrix steady model: exact consistency of rhs_q, force_q and force_phi."""
+    params, blade, aero, q0 = case
+    sl = aero.steady_loads(blade, q0)
+    lin = aero.linearize(blade, q0, sl.solution.mu_body, sl.model)
+    sys0 = sl.model.system
+    a_steady = sys0.A11.copy()
+    a_steady[:, sys0.n_body:] += sl.model.kutta_sum
+    jac = lin.force_q + lin.force_phi @ np.linalg.solve(a_steady, lin.rhs_q)
+
+    def frozen_loads(q):
+        surf = aero.surface(blade, q)
+        panels = kernels.panel_set(bem.oriented(surf.corners))
+        vb, disp = aero._kinematics(blade, q, np.zeros(blade.n_dof), surf, panels)
+        sigma = bem.source_strength(panels, vb)
+        phi = np.linalg.solve(a_steady, sys0.body_rhs(sigma))
+        p = loads.surface_pressure(surf, panels.centroids, panels.normals, phi[:sys0.n_body], vb)
+        return aero._project(disp, panels, p, surf)
+
+    h = 1e-5
+    fd = np.column_stack([(frozen_loads(q0 + h * e) - frozen_loads(q0 - h * e)) / (2 * h)
+                          for e in np.eye(blade.n_dof)])
+    assert np.linalg.norm(jac - fd) < 1e-5 * np.linalg.norm(fd)
+
+    # and the frozen-matrix model is close to re-assembling the panels at every deflection (paper §5)
+    full = np.column_stack([(aero.steady_loads(blade, q0 + h * e).generalized_forces
+                             - aero.steady_loads(blade, q0 - h * e).generalized_forces) / (2 * h)
+                            for e in np.eye(blade.n_dof)])
+    assert np.linalg.norm(jac - full) < 0.1 * np.linalg.norm(full)
+
+
+def test_velocity_terms_are_linear_and_match_difference_quotients(case):
+    params, blade, aero, q0 = case
+    sl = aero.steady_loads(blade, q0)
+    lin = aero.linearize(blade, q0, sl.solution.mu_body, sl.model)
+    # flap rate lowers the angle of attack: negative flap damping force (positive damping), quasi-steady
+    sys0 = sl.model.system
+    a_steady = sys0.A11.copy()
+    a_steady[:, sys0.n_body:] += sl.model.kutta_sum
+    damping = lin.force_y + lin.force_phi @ np.linalg.solve(a_steady, lin.rhs_y)
+    fl = blade.flap_slice
+    assert np.all(np.diag(damping[fl, fl]) < 0)
+    # the unsteady Bernoulli term: d Q / d mu_dot = rho R^2/m * A n . delta r on blade-0 strip panels
+    k = int(np.flatnonzero((sl.model.surface.blade == 0) & (sl.model.surface.strip == 3))[5])
+    disp = aero.modal_displacements(blade, q0, sl.model.surface, sl.model.panels.centroids)
+    expected = params.density_ratio * sl.model.panels.areas[k] * disp[:, k] @ sl.model.panels.normals[k]
+    np.testing.assert_allclose(lin.force_phi_rate[:, k], expected, rtol=1e-12)
+
+
+def test_three_dimensional_equilibrium_converges(case):
+    params, blade, aero, q0 = case
+
+    def load_fn(q):
+        r = aero.steady_loads(blade, q)
+        return r.generalized_forces, r.thrust_coefficient
+
+    eq, hist = solve_loads_equilibrium(blade, load_fn, ProfileDrag(params), aero.pitch, initial=q0, tol=1e-7)
+    assert hist.step_norms[-1] < 1e-7 and len(hist.step_norms) < 20
+    # at the converged state the structural residual balances panel loads + drag
+    r = blade.structural_residual(aero.pitch, eq.q) - load_fn(eq.q)[0] \
+        - ProfileDrag(params).generalized_forces(blade, aero.pitch, eq.q)
+    assert np.max(np.abs(r)) < 1e-6
+    assert eq.tip_flap > 0 and eq.tip_lag < 0 and eq.tip_torsion < 0
