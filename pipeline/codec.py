@@ -16,6 +16,7 @@ from .store import Artifact
 
 
 def from_dataclass(obj: Any, extra_meta: dict[str, Any] | None = None) -> StageOutput:
+    """StageOutput holding every field of the frozen dataclass ``obj`` (plus ``extra_meta``)."""
     arrays: dict[str, np.ndarray] = {}
     meta: dict[str, Any] = {}
     kinds: dict[str, str] = {}
@@ -44,6 +45,7 @@ def from_dataclass(obj: Any, extra_meta: dict[str, Any] | None = None) -> StageO
 
 
 def to_dataclass(cls: type, artifact: Artifact) -> Any:
+    """Rebuild an instance of ``cls`` from an artifact written with ``from_dataclass``."""
     kinds = artifact.meta["fields"]
     values: dict[str, Any] = {}
     for name, kind in kinds.items():

@@ -3,7 +3,8 @@
 A stage is an object with ``name``, ``version`` (bump when what it returns changes), ``units`` (dataset ->
 unit) and ``compute(config, upstream) -> StageOutput``, where ``config`` is the stage's own plain-dict config
 subset (the one its key is computed from) and ``upstream`` maps role -> ``Artifact`` of the upstream stages.
-``available()`` is False for stages whose physics is not implemented yet; selecting such a stage fails at
+``code_modules`` (optional) lists the modules that compute the result; their source fingerprint is part of
+the key (``pipeline.fingerprint``). ``available()`` is False for stages whose physics is not implemented yet; selecting such a stage fails at
 start with a clear message, never with a fake result.
 
 Stage order (the plan follows it): geometry (+ free wake), influence, mrom (eigenbasis), equilibrium (per
@@ -45,6 +46,7 @@ class Stage(Protocol):
     name: str
     version: int
     units: Mapping[str, str]
+    code_modules: tuple[str, ...]
 
     def available(self) -> bool: ...
 
