@@ -75,3 +75,17 @@ def test_malformed_override_exits_nonzero_in_one_line_and_writes_nothing(tmp_pat
     assert len(lines) == 1 and lines[0].startswith("error: ") and fragment in lines[0], result.stderr
     assert not (tmp_path / "out").exists()
     assert not list(tmp_path.iterdir())  # not even a Hydra log folder
+
+
+@pytest.mark.parametrize("study, counts", [
+    ("flutter_boundary", {"equilibrium": 96, "linearize": 96, "eigen": 96, "flutter": 18}),
+    ("hodges_ormiston_2d", {"equilibrium": 48, "linearize": 48, "eigen": 48, "response": 6, "flutter": 9}),
+    ("smoke", {"equilibrium": 3, "linearize": 3, "eigen": 3, "response": 1, "flutter": 1}),
+])
+def test_study_plans_cover_the_sweep(compose, study, counts):
+    from pipeline.plan import build_plan
+    from pipeline.stages import default_registry
+
+    plan = build_plan(compose(f"+study={study}"), default_registry())
+    assert {stage: len(plan.by_stage(stage)) for stage in counts} == counts
+    assert set(plan.skipped) >= {"geometry", "influence", "mrom"}
