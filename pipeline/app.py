@@ -29,6 +29,9 @@ def compose_config(overrides: Sequence[str] = ()) -> Config:
     """Compose ``conf/config.yaml`` with ``overrides`` (Hydra syntax), validate, return a ``Config``."""
     from hydra import compose, initialize_config_dir
 
+    if not Path(CONFIG_DIR, "config.yaml").is_file():
+        raise FileNotFoundError(f"config folder {CONFIG_DIR} not found: run from a source checkout installed "
+                                "with `pip install -e .` (the YAML configs live in the repository's conf/)")
     register_schema()
     with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3", job_name="pipeline"):
         cfg = compose(config_name="config", overrides=list(overrides))
