@@ -48,9 +48,11 @@ def test_lift_is_odd_in_alpha_and_zero_at_zero_incidence():
     assert abs(c_zero[2]) < 1e-10
 
 
-def _impulsive_start(aspect_ratio=20.0, alpha=np.deg2rad(5.0), dt=0.1, n_steps=100):
+def _impulsive_start(aspect_ratio=20.0, alpha=np.deg2rad(5.0), dt=0.1, n_steps=100, kutta_fraction=0.25):
+    """CL(s) / CL_inf of an impulsively started wing; the newest shed vortex sits kutta_fraction U dt behind the
+    trailing edge (Katz & Plotkin §13: 0.2-0.3), so at step n the starting vortex is (n + f) U dt downstream."""
     coeff_inf, s, _, sig = steady_wing_lift(aspect_ratio, alpha, n_chord=16, n_span=12)
-    w = flat_wake(s.te_points, direction=DOWNSTREAM, row_length=dt, n_rows=n_steps)
+    w = flat_wake(s.te_points, direction=DOWNSTREAM, row_length=dt, n_rows=n_steps, kutta_fraction=kutta_fraction)
     m = bem.assemble_panel_system(s, w, last_row_factor=0.0)
     vb = np.tile([0.0, 1.0, 0.0], (s.n_panels, 1))
     hist = bem.march(m, sig, n_steps)
@@ -61,7 +63,7 @@ def _impulsive_start(aspect_ratio=20.0, alpha=np.deg2rad(5.0), dt=0.1, n_steps=1
                                    (hist.mu_body[n] - previous) / dt)
         ratio[n] = loads.panel_forces(m.panels.areas, m.panels.normals, p).sum(axis=0)[2] / (0.5 * aspect_ratio)
     ratio /= coeff_inf[2]
-    s_chords = 2 * dt * (np.arange(n_steps) + 1)         # shed vortex of step n lies (n + 1) U dt behind the TE
+    s_chords = 2 * dt * (np.arange(n_steps) + kutta_fraction)
     return s_chords, ratio
 
 
@@ -73,7 +75,7 @@ def impulsive():
 def test_impulsive_start_rises_monotonically_to_steady_state(impulsive):
     s, ratio = impulsive
     assert ratio[0] > 2.0                                 # the added-mass impulse of the first step
-    assert np.all(np.diff(ratio[3:]) > 0)                 # circulatory build-up after the start
+    assert np.all(np.diff(ratio[1:]) > 0)                 # circulatory build-up after the start
     assert 0.95 < ratio[-1] < 1.0                         # s = 20: close to, and below, steady state
 
 
@@ -86,10 +88,16 @@ def test_impulsive_start_of_finite_wing_is_faster_than_wagner(impulsive):
     assert ratio[np.argmin(np.abs(s - 10.0))] == pytest.approx(wagner(10.0), abs=0.08)
 
 
-@pytest.mark.xfail(strict=True, reason="measured CL(s~0.5)/CL_inf = 0.76 (dt = 0.1 c/U), 0.71 (dt = 0.025): above "
-                   "the 2-D Wagner value 0.5 times CL_2D/CL_AR20 (about 0.58); the shed vortex sits a full U dt behind "
-                   "the trailing edge, see the report")
+@pytest.mark.xfail(strict=True, reason="CL/CL_inf = 0.668 at s = 0.65 (0.647 at the first sample s = 0.25); the 2-D "
+                   "expectation for AR 20 is Wagner x CL_2D/CL_AR20 = 0.53-0.56 x 1.15, about 0.61-0.65; see report")
 def test_impulsive_start_initial_lift_ratio_near_one_half(impulsive):
     s, ratio = impulsive
     early = ratio[np.argmin(np.abs(s - 0.6))]
     assert 0.45 < early < 0.65
+
+
+@pytest.mark.xfail(strict=True, reason="plain lattice (newest shed vortex a full U dt behind the TE): "
+                   "CL(s = 0.6)/CL_inf = 0.765; the lag of the shed wake overshoots the early lift")
+def test_impulsive_start_initial_lift_ratio_plain_lattice():
+    s, ratio = _impulsive_start(n_steps=10, kutta_fraction=1.0)
+    assert 0.45 < ratio[np.argmin(np.abs(s - 0.6))] < 0.65

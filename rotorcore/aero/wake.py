@@ -188,15 +188,18 @@ def follow_trailing_edge(wake: WakeGeometry, te_points: np.ndarray, *, blend_age
     return WakeGeometry(markers=wake.markers + weight[None, :, None, None] * shift[:, None], dpsi=wake.dpsi)
 
 
-def flat_wake(te_points: np.ndarray, *, direction: np.ndarray, row_length: float, n_rows: int) -> WakeGeometry:
-    """Planar wake for a translating wing: markers at te + a * row_length * direction, a = 0..n_rows+1.
+def flat_wake(te_points: np.ndarray, *, direction: np.ndarray, row_length: float, n_rows: int,
+              kutta_fraction: float = 1.0) -> WakeGeometry:
+    """Planar wake for a translating wing: markers at te + age * direction with ages 0, f, 1 + f, 2 + f, ...
+    (times row_length), i.e. a Kutta panel of length f U dt followed by rows of length U dt.
 
     te_points : (n_blades, n_span + 1, 3); direction : (3,) unit vector (downstream); row_length = U dt.
-    ``dpsi`` of the result is the row length (time step with U = 1).
+    kutta_fraction f: Katz & Plotkin (§13) put the newest shed vortex 0.2-0.3 U dt behind the trailing edge;
+    f = 1 is the plain lattice.  ``dpsi`` of the result is the row length (time step with U = 1).
     """
     te = np.asarray(te_points, dtype=float)
     d = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
-    ages = row_length * np.arange(n_rows + 2)
+    ages = row_length * np.r_[0.0, kutta_fraction + np.arange(n_rows + 1)]
     markers = te[:, None, :, :] + ages[None, :, None, None] * d
     return WakeGeometry(markers=markers, dpsi=float(row_length))
 
