@@ -1,6 +1,6 @@
 """Benchmark: cost per time step of the direct wake vs MROM-4/20/40 (static correction), and cost of the basis.
 
-Run from the repository root:  python benchmarks/bench_mrom.py [--fine] [--real] [--lm]
+Run from the repository root:  python benchmarks/bench_mrom.py [--fine] [--real] [--lm] [--convergence]
 
 BLAS is capped at one thread before numpy is imported, and every ratio is measured within this one run.
 Systems: synthetic rotor-like panel systems (tests/test_mrom.py::synthetic_rotor_system) of the paper's
@@ -144,7 +144,7 @@ def bench_system(label: str, panel, n_direct_steps: int, lm: bool, lm_maxiter: i
     return result
 
 
-def real_rotor_panel(dpsi_deg: float):
+def real_rotor_model(dpsi_deg: float):
     from rotorcore.aero.bem import assemble_panel_system
     from rotorcore.aero.geometry import rotor_blades
     from rotorcore.aero.wake import landgrebe_hover_wake
@@ -154,7 +154,42 @@ def real_rotor_panel(dpsi_deg: float):
                                 dpsi=np.deg2rad(dpsi_deg), n_revolutions=2.0)
     # 1 - 1e-3, not the shared default 1 - 1e-4: with 1e-4 this rotor's accumulated last row has |z| = 1.00006
     # (rotorcore.mrom.WakeOnlySystem.last_row_multipliers; tests/test_mrom.py::real_rotor)
-    return assemble_panel_system(surface, wake, last_row_factor=1.0 - 1e-3).system
+    return assemble_panel_system(surface, wake, last_row_factor=1.0 - 1e-3)
+
+
+def real_rotor_panel(dpsi_deg: float):
+    return real_rotor_model(dpsi_deg).system
+
+
+def convergence_table(counts=(4, 20, 40, 80, 160, 320, 640, 1280, 2880)):
+    """Accuracy only: transfer-function error vs r on the real rotor at 5 deg, both selection rules and projections.
+
+    Dense eigendecomposition of the 2,880-unknown T (about a minute on one thread).  Inputs: a random source
+    distribution and a flap-like one, sigma = n_z r.
+    """
+    model = real_rotor_model(5.0)
+    panel = model.system
+    wake = wake_only_system(panel)
+    radius = np.hypot(model.panels.centroids[:, 0], model.panels.centroids[:, 1])
+    inputs = {"flap-like sigma = n_z r": model.panels.normals[:, 2] * radius,
+              "random sigma": np.random.default_rng(0).standard_normal(panel.n_body)}
+    print(f"\n=== convergence with r, real rotor at 5 deg (n_wake = {wake.n_wake}): transfer-function error of Phi_b")
+    static = wake.static_correction()
+    direct = DirectWake(wake)
+    dpsi = np.deg2rad(5.0)
+    bases = {rule: wake_eigenbasis(wake, method="dense", selection=rule) for rule in ("modulus", "nearest_one")}
+    for name, sigma in inputs.items():
+        u = wake.body_input(panel.body_rhs(sigma))
+        for rule, basis in bases.items():
+            for projection in ("oblique", "orthogonal"):
+                print(f"{name}, selection {rule}, projection {projection}; r = {counts}")
+                for omega in (0.5, 1.0, 2.0):
+                    z = np.exp(1j * omega * dpsi)
+                    reference = direct.frequency_response(z, u)
+                    scale = np.abs(reference).max()
+                    errors = [np.abs(ModalWake(wake, basis, r, static=static, projection=projection)
+                                     .frequency_response(z, u) - reference).max() / scale for r in counts]
+                    print(f"   {omega:.1f}/rev " + " ".join(f"{e:.3g}" for e in errors), flush=True)
 
 
 def main(argv=None):
@@ -163,6 +198,8 @@ def main(argv=None):
     parser.add_argument("--real", action="store_true", help="also run the real BEM rotor at dpsi = 5 deg")
     parser.add_argument("--lm", action="store_true", help="also time the which='LM' Arnoldi basis")
     parser.add_argument("--lm-maxiter", type=int, default=3000, help="ARPACK restarts cap for --lm")
+    parser.add_argument("--convergence", action="store_true",
+                        help="also print the accuracy-vs-r table of the real rotor (dense eig, ~1-5 min)")
     args = parser.parse_args(argv)
     print("BLAS threads capped at 1 (OPENBLAS/OMP/MKL_NUM_THREADS=1); synthetic systems from tests/test_mrom.py")
     results = {"default": bench_system("synthetic, dpsi = 5 deg",
@@ -178,6 +215,8 @@ def main(argv=None):
                                        synthetic_rotor_system(n_span=10, n_chord=28, n_rows=2880, dpsi_deg=0.25),
                                        n_direct_steps=20, lm=args.lm, lm_maxiter=args.lm_maxiter, dpsi_deg=0.25,
                                        accuracy=True)
+    if args.convergence:
+        convergence_table()
     print("\ntargets: MROM-20 >= 50x per step at 5 deg, >= 1000x at 57,600; 40-mode basis of 57,600 < 300 s, < 4 GB")
     for name, res in results.items():
         print(f"  {name}: MROM-20 {res['ratios'][20]:.0f}x per step; basis {res['basis_s']:.1f} s, "
