@@ -269,7 +269,8 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
                     tolerance: float = 5e-3, max_iterations: int = 12, free_fraction: float = 0.75,
                     initial: HoverSolution | None = None, last_row_factor: float = 1.0 - 1e-4,
                     clearance: float = 0.15, max_jump: float = 0.25, max_halvings: int = 3) -> HoverSolution:
-    """Steady hover with a free wake relaxed in the rotating frame (THEORY §4.3), started from Landgrebe.
+    """Steady hover with a free wake relaxed in the rotating frame (THEORY §4.3), started (unless ``initial``
+    is given) from the roll-up Landgrebe wake with the same clearance.
 
     Each iteration: solve the steady panel system on the current wake, evaluate the induced velocity at all
     markers, re-integrate the trailed lines (``wake.convect_markers``) with under-relaxation.  core_radius
@@ -282,7 +283,8 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
     """
     from .wake import convect_markers, keep_clear_of_blades
     start = initial if initial is not None else hover_prescribed_wake(
-        surface, solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions, last_row_factor=last_row_factor)
+        surface, solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions, last_row_factor=last_row_factor,
+        rollup=True, clearance=clearance)
     core = 0.05 * surface.chord if core_radius is None else core_radius
     wake = start.model.wake
     state = (start.model, start.solution, start.sigma, start.surface_velocity, start.pressure,
