@@ -67,6 +67,9 @@ def test_tables_have_the_issue_columns_and_stand_in_values(compose, outputs):
     assert set(response["pitch_deg"]) == {8} and response["psi_deg"].iloc[-1] == pytest.approx(3600.0)
     cpu = tables["cpu_time"]
     assert set(cpu["stage"]) == {"equilibrium", "linearize", "eigen", "response", "flutter"}
+    assert load_results("smoke", "equilibrium", root=outputs).equals(eq)
+    with pytest.raises(FileNotFoundError, match="no_such_study"):
+        load_results("no_such_study", root=outputs)
 
 
 def test_changing_omega_v_recomputes_equilibrium_and_later_only(compose):
