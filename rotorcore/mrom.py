@@ -42,7 +42,11 @@ cheaply for long wakes.  Measured in tests/test_mrom.py: on the real BEM rotor t
 does not converge with r for harmonic input up to 2/rev, the nearest-to-1 truncation does.  T is strongly
 non-normal (eigenvalue condition numbers ||x|| ||y|| up to ~1e6), and the slowest-decaying modes include
 high-frequency ones (at dpsi = 10 deg and r = 200 the largest-|z| set reaches |arg z|/dpsi = 17/rev, median
-5/rev; the nearest-to-1 set stays below 6.3/rev).
+5/rev; the nearest-to-1 set stays below 6.3/rev).  At the paper's panelling (28 x 10 per blade, dpsi = 5 deg,
+n_wake = 2,880) the dense eigenvector basis is so ill-conditioned that the oblique model with *all* modes
+matches the direct transfer function only to ~3e-4, and oblique truncations are erratic (errors of order
+1-1e3 for some r); ``ModalWake(projection="orthogonal")`` stays at 1e-13 with all modes and degrades smoothly
+(benchmarks/bench_mrom.py --convergence).
 
 Modes are stored in real block-diagonal form: a conjugate pair z = a +- ib with right vector x and left
 vector y (y^T x = 1) becomes the columns [Re x, Im x] of X_r, [2 Re y, -2 Im y] of Y_r and the block
