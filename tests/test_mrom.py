@@ -198,6 +198,7 @@ def test_mode_order_ties_and_conjugate_pairs():
     z = np.array([0.5, 0.8 * np.exp(0.3j), 0.8 * np.exp(-0.3j), 0.8, -0.8, 0.9 * np.exp(-0.1j), 0.9 * np.exp(0.1j)])
     order = mode_order(z)
     assert list(order) == [6, 5, 3, 1, 2, 4, 0]
+    assert list(mode_order(z, rule="nearest_one")) == [6, 5, 3, 1, 2, 0, 4]   # |z - 1| = .14, .2, .33, .5, 1.8
     sorted_z = z[order]
     basis = WakeEigenbasis(multipliers=sorted_z, right=np.zeros((3, 7)), left=np.zeros((3, 7)), method="test")
     assert [basis.n_kept(n) for n in (1, 2, 3, 4, 5, 6, 7)] == [2, 2, 3, 5, 5, 6, 7]
