@@ -280,11 +280,11 @@ def validate(cfg: DictConfig | Config) -> Config:
         from rotorcore.params import RotorParameters
     except ImportError:  # physics package not importable: the stages will say so when they run
         return obj
-    for i, rotor in enumerate(_rotor_variants(obj)):
+    for label, rotor in rotor_variants(obj):
         try:
             RotorParameters(**rotor)
         except (TypeError, ValueError) as exc:
-            where = "rotor" if not obj.sweep.configurations else f"sweep.configurations[{i}]"
+            where = "rotor" if not obj.sweep.configurations else f"sweep.configurations[{label}]"
             message = str(exc).removeprefix("RotorParameters.")
             name = message.split(" ", 1)[0]
             if name in RotorConfig.__dataclass_fields__:
@@ -296,15 +296,17 @@ def validate(cfg: DictConfig | Config) -> Config:
     return obj
 
 
-def _rotor_variants(obj: Config) -> list[dict[str, Any]]:
-    base = {name: getattr(obj.rotor, name) for name in RotorConfig.__dataclass_fields__}
-    variants = obj.sweep.configurations or [RotorVariant()]
+def rotor_variants(cfg: Config) -> list[tuple[str, dict[str, Any]]]:
+    """(configuration label, RotorParameters keyword dict) for every configuration x omega_v of the sweep."""
+    base = {name: getattr(cfg.rotor, name) for name in RotorConfig.__dataclass_fields__}
+    variants = cfg.sweep.configurations or [RotorVariant()]
     out = []
-    for variant in variants:
+    for i, variant in enumerate(variants):
         rotor = dict(base)
         for name in ("omega_v", "omega_w", "omega_phi"):
             if getattr(variant, name) is not None:
-                rotor[name] = getattr(variant, name)
-        for omega_v in (obj.sweep.omega_v or [rotor["omega_v"]]):
-            out.append({**rotor, "omega_v": omega_v})
+                rotor[name] = float(getattr(variant, name))
+        label = variant.label or (f"config{i}" if cfg.sweep.configurations else "rotor")
+        for omega_v in (cfg.sweep.omega_v or [rotor["omega_v"]]):
+            out.append((label, {**rotor, "omega_v": float(omega_v)}))
     return out

@@ -23,8 +23,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .cache import stage_key, to_plain
+from .config import AeroModel, Config, Method, rotor_variants
 from .fingerprint import code_fingerprint
-from .config import AeroModel, Config, Method, RotorConfig, RotorVariant
 from .stages import STAGE_ORDER, Stage, StageUnavailable
 
 
@@ -64,22 +64,6 @@ class Plan:
 
 
 _GEOMETRY_ROTOR_FIELDS = ("chord_over_R", "n_blades")
-
-
-def rotor_variants(cfg: Config) -> list[tuple[str, dict[str, Any]]]:
-    """(configuration label, rotor dict) for every configuration x omega_v of the sweep."""
-    base = {name: getattr(cfg.rotor, name) for name in RotorConfig.__dataclass_fields__}
-    variants = cfg.sweep.configurations or [RotorVariant()]
-    out = []
-    for i, variant in enumerate(variants):
-        rotor = dict(base)
-        for name in ("omega_v", "omega_w", "omega_phi"):
-            if getattr(variant, name) is not None:
-                rotor[name] = float(getattr(variant, name))
-        label = variant.label or (f"config{i}" if cfg.sweep.configurations else "rotor")
-        for omega_v in (cfg.sweep.omega_v or [rotor["omega_v"]]):
-            out.append((label, to_plain({**rotor, "omega_v": float(omega_v)})))
-    return out
 
 
 def _unique_floats(values) -> list[float]:
@@ -135,6 +119,7 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                              code=code[stage]))
 
     for label, rotor in rotor_variants(cfg):
+        rotor = to_plain(rotor)
         point = {"aero_model": aero_model.value, "configuration": label, "omega_v": rotor["omega_v"],
                  "omega_w": rotor["omega_w"], "omega_phi": rotor["omega_phi"]}
         physics = {"rotor": rotor, "structure": structure, "aero": aero}
