@@ -244,14 +244,14 @@ def _schur_parts(system: CoupledSystem):
 def schur_complement(system: CoupledSystem, resolvent, z: complex, derivative: bool = False):
     """S(z) (2n x 2n) with det S(z) = 0 at the multipliers of the coupled system that involve the structure:
 
-        S(z) = z L_s - R_s - (z G+ - G-) P_s (z I - A)^{-1} W
+        S(z) = z L_s - R_s - (z G+ + G-) P_s (z I - A)^{-1} W
     (and dS/dz if ``derivative``).  P_s is the wake-to-body map, W the structural input into the wake."""
     left_s, right_s, w_in, ps, _ = _schur_parts(system)
     n = system.n_dof
     apply_ps = (lambda v: ps @ v) if ps is not None else (lambda v: system.body_x @ v)
     r1 = resolvent(z, w_in)
     coup = np.zeros((2 * n, w_in.shape[1]), dtype=complex)
-    mix = z * system.g_plus - system.g_minus                       # (n, n_b)
+    mix = z * system.g_plus + system.g_minus                       # (n, n_b)
     coup[n:] = mix @ apply_ps(r1)
     s = z * left_s - right_s - coup
     if not derivative:

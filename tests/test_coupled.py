@@ -123,3 +123,40 @@ def test_continuous_roots():
     h = 0.1
     s = np.array([-0.1 + 1.0j, -0.01 + 2.0j])
     np.testing.assert_allclose(continuous_roots(np.exp(s * h), h), s, rtol=1e-13)
+
+
+def test_schur_complement_roots_are_pencil_eigenvalues(setup):
+    """Structural roots found by continuation on S(z) (wake eliminated exactly) are eigenvalues of the full
+    pencil, for the direct wake (structured resolvent) and a modal wake (dense resolvent); S' matches a
+    central difference."""
+    from rotorcore.coupled import (dense_resolvent, schur_complement, shifted_wake_resolvent,
+                                   track_structural_roots)
+    from rotorcore.stability import eigenanalysis
+    blade, structure, wake, aero = setup
+    h = math.radians(5)
+    roots0 = eigenanalysis(structure, blade)
+    space = DirectWake(wake).state_space()
+    res = shifted_wake_resolvent(wake)
+    np.testing.assert_allclose(res(0.9 + 0.1j, np.eye(wake.n_wake)[:, :4]),
+                               dense_resolvent(wake.transition_matrix())(0.9 + 0.1j, np.eye(wake.n_wake)[:, :4]),
+                               atol=1e-12)
+    system = assemble_coupled(structure, aero, space, h)
+    z0 = 0.95 + 0.2j
+    s, ds = schur_complement(system, res, z0, derivative=True)
+    eps = 1e-6
+    fd = (schur_complement(system, res, z0 + eps) - schur_complement(system, res, z0 - eps)) / (2 * eps)
+    assert np.max(np.abs(fd - ds)) < 1e-7 * np.max(np.abs(ds))
+    z_all = system.multipliers()[0]
+    tracked = track_structural_roots(lambda a: assemble_coupled(structure, aero, space, h, coupling=a),
+                                     lambda sys_: res, roots0, h)
+    assert len(tracked) == len(roots0.s)
+    for r in tracked:
+        assert np.min(np.abs(z_all - r.z)) < 1e-9
+    basis = wake_eigenbasis(wake, method="dense")
+    modal = ModalWake(wake, basis, 10, static_correction=True).state_space()
+    sys_m = assemble_coupled(structure, aero, modal, h)
+    tracked_m = track_structural_roots(lambda a: assemble_coupled(structure, aero, modal, h, coupling=a),
+                                       lambda sys_: dense_resolvent(modal.A), roots0, h)
+    zm = sys_m.multipliers()[0]
+    for r in tracked_m:
+        assert np.min(np.abs(zm - r.z)) < 1e-9
