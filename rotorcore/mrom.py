@@ -560,7 +560,7 @@ class DirectWake(_WakeModel):
     def n_state(self) -> int:
         return self.wake.n_wake
 
-    def static_correction(self) -> np.ndarray:
+    def _static_map(self) -> np.ndarray:
         if self._static is None:
             self._static = self.wake.static_correction()
         return self._static
@@ -583,7 +583,7 @@ class DirectWake(_WakeModel):
 
     def initial(self, u0):
         """Steady wake for a constant input: Phi_w = H u0 = H_K u0_K."""
-        return self.static_correction() @ self.wake.kutta_input(u0)
+        return self._static_map() @ self.wake.kutta_input(u0)
 
     def state_from_wake(self, phi_w, u=None):
         return np.array(phi_w, dtype=float, copy=True)
