@@ -55,17 +55,20 @@ def run_study(cfg: Config, registry: Mapping[str, Stage] | None = None, executor
     summary = {"n_tasks": len(records), "config": report_summary(cfg)}
     key = report_key(plan, cfg.study_name, summary)
     if report_is_current(out, key):
-        report_record = {"stage": "report", "key": key, "status": "cached", "cpu_s": 0.0, "wall_s": 0.0}
+        report_record = {"stage": "report", "key": key, "status": "cached", "cpu_s": 0.0, "wall_s": 0.0,
+                         "artifact_cpu_s": None}
     else:
         cpu0, t0 = time.process_time(), time.perf_counter()
         write_report(plan, store, out, cfg.study_name, key, summary)
         report_record = {"stage": "report", "key": key, "status": "computed",
                          "cpu_s": time.process_time() - cpu0, "wall_s": time.perf_counter() - t0}
+        report_record["artifact_cpu_s"] = report_record["cpu_s"]
     stages = [r.as_dict() for r in records] + [report_record]
     manifest = {
         "study": cfg.study_name, "package_version": __version__,
         "n_computed": sum(s["status"] == "computed" for s in stages),
         "n_cached": sum(s["status"] == "cached" for s in stages),
+        "cpu_s": sum(s["cpu_s"] for s in stages),
         "wall_s": time.perf_counter() - wall0,
         "stages": stages,
         "skipped_stages": plan.skipped,

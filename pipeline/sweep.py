@@ -27,18 +27,25 @@ log = logging.getLogger(__name__)
 
 @dataclass(frozen=True)
 class TaskRecord:
-    """What happened to one task in this run (``status``: computed | cached)."""
+    """What happened to one task in this run.
+
+    status : computed | cached.
+    cpu_s, wall_s : spent in this run (0 for a cached task).
+    artifact_cpu_s : CPU time the stored result took when it was computed (from its sidecar).
+    """
 
     stage: str
     key: str
     status: str
     cpu_s: float
     wall_s: float
+    artifact_cpu_s: float | None  # None if the sidecar is missing
     note: str = ""
 
     def as_dict(self) -> dict[str, Any]:
         return {"stage": self.stage, "key": self.key, "status": self.status, "cpu_s": self.cpu_s,
-                "wall_s": self.wall_s, **({"note": self.note} if self.note else {})}
+                "wall_s": self.wall_s, "artifact_cpu_s": self.artifact_cpu_s,
+                **({"note": self.note} if self.note else {})}
 
 
 def execute_task(task: Task, store_root: str, stage: Stage) -> TaskRecord:
@@ -46,7 +53,8 @@ def execute_task(task: Task, store_root: str, stage: Stage) -> TaskRecord:
     store = ArtifactStore(store_root)
     status, _ = store.probe(task.stage, task.key)
     if status == "ok":
-        return TaskRecord(task.stage, task.key, "cached", 0.0, 0.0, "finished by another worker")
+        artifact_cpu_s = store.timing(task.stage, task.key).get("cpu_s")
+        return TaskRecord(task.stage, task.key, "cached", 0.0, 0.0, artifact_cpu_s, "finished by another worker")
     upstream = {role: store.read(name, key) for role, (name, key) in task.upstream.items()}
     wall0, cpu0 = time.perf_counter(), time.process_time()
     output = stage.compute(task.config, upstream)
@@ -55,7 +63,7 @@ def execute_task(task: Task, store_root: str, stage: Stage) -> TaskRecord:
                 units=stage.units, meta=output.meta, code=task.code,
                 timing={"cpu_s": cpu_s, "wall_s": wall_s, "host": socket.gethostname(), "pid": os.getpid(),
                         "finished_unix": time.time()})
-    return TaskRecord(task.stage, task.key, "computed", cpu_s, wall_s)
+    return TaskRecord(task.stage, task.key, "computed", cpu_s, wall_s, cpu_s)
 
 
 def run_plan(plan: Plan, store: ArtifactStore, executor, registry: Mapping[str, Stage],
@@ -71,8 +79,8 @@ def run_plan(plan: Plan, store: ArtifactStore, executor, registry: Mapping[str, 
         status, reason = store.probe(task.stage, task.key)
         if status == "ok":
             timing = store.timing(task.stage, task.key)
-            records[task.key] = TaskRecord(task.stage, task.key, "cached", float(timing.get("cpu_s", 0.0)),
-                                           float(timing.get("wall_s", 0.0)))
+            records[task.key] = TaskRecord(task.stage, task.key, "cached", 0.0, 0.0,
+                                           timing.get("cpu_s"))
             continue
         if status == "corrupt":
             log.warning("corrupt artifact, recomputing: %s", reason)

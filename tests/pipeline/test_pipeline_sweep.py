@@ -39,6 +39,10 @@ def test_second_run_computes_nothing_and_csvs_are_byte_identical(compose, output
     second = run_study(cfg, registry=REGISTRY)
     assert second["n_computed"] == 0
     assert {e["status"] for e in second["stages"]} == {"cached"}
+    # nothing spent this time; the CPU time of each stored result is still reported
+    assert all(e["cpu_s"] == 0 for e in second["stages"])
+    first_cpu = {e["key"]: e["cpu_s"] for e in first["stages"]}
+    assert all(e["artifact_cpu_s"] == first_cpu[e["key"]] for e in second["stages"] if e["stage"] != "report")
     assert _csv_bytes(outputs) == before
     # regenerating the report from the cache alone (e.g. after DVC removed the outs) gives the same bytes
     for path in (outputs / "studies" / "smoke").iterdir():
