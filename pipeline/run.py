@@ -22,7 +22,7 @@ from .config import Config
 from .plan import build_plan
 from .report import report_is_current, report_key, write_report
 from .stages import Stage, default_registry
-from .store import ArtifactStore, atomic_write_bytes
+from .store import ArtifactStore, atomic_write_bytes, clean_stale_temporaries
 from .sweep import run_plan
 
 log = logging.getLogger(__name__)
@@ -52,6 +52,7 @@ def run_study(cfg: Config, registry: Mapping[str, Stage] | None = None, executor
             executor.close()
 
     out = study_dir(cfg)
+    clean_stale_temporaries(out)
     summary = {"n_tasks": len(records), "config": report_summary(cfg)}
     key = report_key(plan, cfg.study_name, summary)
     if report_is_current(out, key):

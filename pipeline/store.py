@@ -217,27 +217,33 @@ class ArtifactStore:
             return {}
 
     def clean_stale_temporaries(self) -> list[Path]:
-        """Delete temporary files left by dead writers on this host (e.g. a SIGKILLed run).
+        """Delete temporary files left in the store by dead writers on this host (see the module function)."""
+        return clean_stale_temporaries(self.root, f"*/.*{_TMP_SUFFIX}")
 
-        A temporary name embeds host and pid; files of live processes or other hosts are kept, so a
-        concurrent writer is never disturbed.
-        """
-        removed: list[Path] = []
-        if not self.root.exists():
-            return removed
-        host = socket.gethostname()
-        for tmp in self.root.glob(f"*/.*{_TMP_SUFFIX}"):
-            parts = tmp.name.split(".")
-            # ".<key>.h5.<host>.<pid>.<random>.tmp" -> host and pid sit before the random part
-            try:
-                pid = int(parts[-3])
-                tmp_host = ".".join(parts[3:-3]) if parts[2] in ("h5", "json") else None
-            except (ValueError, IndexError):
-                continue
-            if tmp_host == host and not _pid_alive(pid):
-                tmp.unlink(missing_ok=True)
-                removed.append(tmp)
+
+def clean_stale_temporaries(folder: Path, pattern: str = f".*{_TMP_SUFFIX}") -> list[Path]:
+    """Delete temporary files under ``folder`` (glob ``pattern``) left by dead writers on this host.
+
+    A temporary name is ``.<target>.<host>.<pid>.<random>.tmp``; files of live processes or of other hosts
+    are kept, so a concurrent writer is never disturbed.
+    """
+    removed: list[Path] = []
+    folder = Path(folder)
+    if not folder.exists():
         return removed
+    marker = f".{socket.gethostname()}."
+    for tmp in folder.glob(pattern):
+        at = tmp.name.rfind(marker)
+        if at < 0:
+            continue  # another host's (or a foreign) file
+        try:
+            pid = int(tmp.name[at + len(marker):].split(".")[0])
+        except ValueError:
+            continue
+        if not _pid_alive(pid):
+            tmp.unlink(missing_ok=True)
+            removed.append(tmp)
+    return removed
 
 
 def _package_versions() -> dict[str, str]:

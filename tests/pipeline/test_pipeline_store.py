@@ -114,8 +114,10 @@ def test_stale_temporaries_of_dead_writers_are_cleaned_and_live_ones_kept(tmp_pa
     live = folder / f".{KEY}.h5.{socket.gethostname()}.{os.getpid()}.ijklmnop.tmp"
     stale.write_bytes(b"partial")
     live.write_bytes(b"in progress")
+    other_host = folder / f".{KEY}.h5.not-this-host.{dead}.qrstuvwx.tmp"
+    other_host.write_bytes(b"someone else's")
     assert store.clean_stale_temporaries() == [stale]
-    assert not stale.exists() and live.exists()
+    assert not stale.exists() and live.exists() and other_host.exists()
 
 
 def ctx_dead_pid() -> int:
