@@ -14,7 +14,7 @@ import pytest
 
 from rotorcore.aero import bem, loads
 from rotorcore.aero.geometry import rotor_blades
-from rotorcore.aero.wake import landgrebe_hover_wake
+from rotorcore.aero.wake import convect_markers, follow_trailing_edge, landgrebe_hover_wake
 
 REFERENCE = Path(__file__).resolve().parents[1] / ".." / "shared" / "reference"
 STATIONS = (0.50, 0.68, 0.80, 0.89, 0.96)
@@ -116,6 +116,67 @@ def test_time_march_converges_to_the_steady_hover_solution():
     np.testing.assert_allclose(hist.mu_kutta[-1], steady.mu_kutta, rtol=1e-6)
     np.testing.assert_allclose(hist.mu_body[-1], steady.mu_body, rtol=1e-6, atol=1e-9)
     np.testing.assert_allclose(hist.mu_wake, steady.mu_wake, rtol=1e-6)
+
+
+def _small_rotor_and_wakes(**far):
+    s = rotor_blades(n_blades=2, chord=0.1, root_cutout=0.2, collective=np.deg2rad(6.0), n_chord=8, n_span=4)
+    dpsi = np.deg2rad(30.0)
+    kw = dict(thrust_coefficient=0.004, solidity=0.064, dpsi=dpsi)
+    return s, dpsi, kw
+
+
+def test_far_wake_is_the_steady_continuation_of_the_dynamic_rows():
+    """1 rev of dynamic rows + 1 rev of far wake (same step) = the 2-rev wake, for the steady solution; the far
+    wake stays out of A12, so the time march and the MROM see only the dynamic rows."""
+    s, dpsi, kw = _small_rotor_and_wakes()
+    long = landgrebe_hover_wake(s.te_points, n_revolutions=2.0, **kw)
+    short = landgrebe_hover_wake(s.te_points, n_revolutions=1.0, far_revolutions=1.0, far_dpsi=dpsi, **kw)
+    bare = landgrebe_hover_wake(s.te_points, n_revolutions=1.0, **kw)
+    assert short.n_rows == 12 and short.n_far_rows == 12 and bare.n_far_rows == 0
+    np.testing.assert_allclose(short.far_markers, long.markers[:, short.n_rows + 1:], atol=1e-14)
+    assert short.far_corners().shape == (8 * 12, 4, 3) and bare.far_corners().shape == (0, 4, 3)
+    m_long, m_short, m_bare = (bem.assemble_panel_system(s, w) for w in (long, short, bare))
+    np.testing.assert_array_equal(m_short.system.A12, m_bare.system.A12)
+    np.testing.assert_allclose(m_short.kutta_sum, m_long.kutta_sum, rtol=1e-10, atol=1e-14)
+    assert m_bare.far_kutta_sum is None
+    np.testing.assert_allclose(m_short.kutta_sum - m_short.far_kutta_sum, m_bare.kutta_sum, atol=1e-14)
+    sigma = bem.source_strength(m_long.panels, bem.rotor_surface_velocity(m_long.panels.centroids))
+    np.testing.assert_allclose(bem.solve_steady(m_short, sigma).mu_body, bem.solve_steady(m_long, sigma).mu_body,
+                               rtol=1e-9, atol=1e-12)
+
+
+def test_far_wake_follows_trailing_edge_motion_and_relaxation_rigidly():
+    s, dpsi, kw = _small_rotor_and_wakes()
+    w = landgrebe_hover_wake(s.te_points, n_revolutions=1.0, far_revolutions=2.0, **kw)
+    moved = follow_trailing_edge(w, s.te_points + 1e-3, blend_age=np.deg2rad(60.0))
+    np.testing.assert_array_equal(moved.far_markers, w.far_markers)           # the far wake is unchanged
+    vel = np.zeros_like(w.markers)
+    vel[..., 2] = -0.01                                                      # uniform descent
+    relaxed = convect_markers(w, vel, relaxation=1.0)
+    np.testing.assert_allclose(relaxed.far_markers[:, 0], relaxed.markers[:, -1], atol=1e-14)   # still attached
+    shift = relaxed.far_markers - w.far_markers
+    np.testing.assert_allclose(shift, np.broadcast_to(shift[:, :1], shift.shape), atol=1e-14)  # rigidly
+
+
+def test_thrust_converges_with_the_far_wake_length():
+    """Fixed Landgrebe wake (C_T = 0.0046, roll-up lines from 0.8 R), coarse C-T-like rotor: the far-wake
+    closure lowers C_T (more inflow) and converges; measured 0 -> 32 rev: see the validation script."""
+    s = rotor_blades(n_blades=2, chord=1 / 6, root_cutout=0.1, collective=np.deg2rad(8.0), n_chord=12, n_span=6)
+    tip = int(np.searchsorted(s.stations, 0.8))
+    ct = []
+    for far in (0.0, 4.0, 8.0, 16.0, 32.0):
+        w = landgrebe_hover_wake(s.te_points, thrust_coefficient=0.0046, solidity=1 / (3 * np.pi),
+                                 dpsi=np.deg2rad(15.0), n_revolutions=2.0, first_tip_station=tip,
+                                 far_revolutions=far)
+        m = bem.assemble_panel_system(s, w)
+        vb = bem.rotor_surface_velocity(m.panels.centroids)
+        sol = bem.solve_steady(m, bem.source_strength(m.panels, vb))
+        p = loads.surface_pressure(s, m.panels.centroids, m.panels.normals, sol.mu_body, vb)
+        ct.append(loads.rotor_coefficients(m.panels.centroids, m.panels.areas, m.panels.normals, p)[0])
+    change = np.abs(np.diff(ct)) / np.abs(ct[1:])
+    assert np.all(np.diff(ct) < 0)
+    assert np.all(np.diff(change) < 0)
+    assert change[-1] < 5e-3
 
 
 def test_prandtl_glauert_raises_loads_between_root_and_tip_factors(caradonna_tung):

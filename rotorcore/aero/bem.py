@@ -49,7 +49,10 @@ class PanelModel:
 
     panels : kernels.PanelSet of the body (N_body panels, outward normals)
     system : DiscretePanelSystem (A11 with Kutta rows, A12, source influence, WakeLayout)
-    kutta_sum : (n_body + n_strips, n_strips) A12 summed over the rows of each strip (steady wake columns)
+    kutta_sum : (n_body + n_strips, n_strips) steady wake columns: A12 summed over the rows of each strip, plus
+                the far wake of that strip when the wake has one (``far_kutta_sum``)
+    far_kutta_sum : None or (n_body + n_strips, n_strips), the far-wake part of kutta_sum (steady only: it is
+                not in A12, so the time march and the MROM see only the dynamic rows)
     """
 
     surface: LiftingSurface
@@ -57,6 +60,7 @@ class PanelModel:
     panels: object
     system: DiscretePanelSystem
     kutta_sum: np.ndarray
+    far_kutta_sum: np.ndarray | None = None
 
 
 def assemble_panel_system(surface: LiftingSurface, wake: WakeGeometry, *,
@@ -66,6 +70,8 @@ def assemble_panel_system(surface: LiftingSurface, wake: WakeGeometry, *,
     Kutta panel of strip s = blade * n_span + j is the wake age panel 0..dpsi behind the trailing edge; its strength
     is mu_upperTE - mu_lowerTE of that strip.  Returns a PanelModel; sizes n_body = surface.n_panels,
     n_strips = surface.n_blades * surface.n_span, n_wake = n_strips * wake.n_rows.
+    A far wake (``wake.far_markers``) adds its doublet influence, summed per strip, to the steady columns
+    ``kutta_sum`` only (steady far-wake closure: every far panel carries the strip's mu_K).
     """
     if wake.n_blades != surface.n_blades or wake.n_span != surface.n_span:
         raise ValueError("wake and surface disagree on blades or strips")
@@ -91,7 +97,15 @@ def assemble_panel_system(surface: LiftingSurface, wake: WakeGeometry, *,
     layout = WakeLayout(n_strips=n_strips, n_rows=wake.n_rows, last_row_factor=last_row_factor)
     system = DiscretePanelSystem(A11=A11, A12=A12, source_influence=S, layout=layout)
     kutta_sum = A12.reshape(n_body + n_strips, n_strips, wake.n_rows).sum(axis=2)
-    return PanelModel(surface=surface, wake=wake, panels=panels, system=system, kutta_sum=kutta_sum)
+    far_sum = None
+    if wake.n_far_rows > 0:
+        far = kernels.panel_set(oriented(wake.far_corners()))
+        CF = kernels.doublet_potential(far, points, far_field_factor=far_field_factor)
+        far_sum = np.zeros((n_body + n_strips, n_strips))
+        far_sum[:n_body] = CF.reshape(n_body, n_strips, wake.n_far_rows).sum(axis=2)
+        kutta_sum = kutta_sum + far_sum
+    return PanelModel(surface=surface, wake=wake, panels=panels, system=system, kutta_sum=kutta_sum,
+                      far_kutta_sum=far_sum)
 
 
 def rotor_surface_velocity(points: np.ndarray, elastic_velocity: np.ndarray | None = None) -> np.ndarray:
@@ -177,18 +191,21 @@ def induced_velocity_field(model: PanelModel, solution: PanelSolution, sigma: np
                            core_radius: float, body: str = "panels") -> np.ndarray:
     """Perturbation velocity grad(Phi) (M, 3) at field points, per Omega R.
 
-    Wake doublets act as vortex rings (Gamma = mu, Vatistas core ``core_radius``).  body = "panels": body
+    Wake doublets act as vortex rings (Gamma = mu, Vatistas core ``core_radius``); far-wake panels (if any)
+    carry the Kutta strength of their strip.  body = "panels": body
     doublets as rings and sources as point sources sigma A (P - c) / (4 pi |P - c|^3) with the same core
     (adequate away from the surface); body = "lifting_line": the blade as quarter-chord bound vortex rings of
     strength mu_K (``bound_vortex_rings``), smooth near the trailing edge, used for the free wake.
     """
-    wake_rings = [oriented(model.wake.kutta_corners()), oriented(model.wake.wake_corners())]
+    wake_rings = [oriented(model.wake.kutta_corners()), oriented(model.wake.wake_corners()),
+                  oriented(model.wake.far_corners())]
+    mu_far = np.repeat(solution.mu_kutta, model.wake.n_far_rows)
     if body == "panels":
         rings = np.concatenate([oriented(model.surface.corners)] + wake_rings, axis=0)
-        strengths = np.concatenate([solution.mu_body, solution.mu_kutta, solution.mu_wake])
+        strengths = np.concatenate([solution.mu_body, solution.mu_kutta, solution.mu_wake, mu_far])
     elif body == "lifting_line":
         rings = np.concatenate([oriented(bound_vortex_rings(model.surface))] + wake_rings, axis=0)
-        strengths = np.concatenate([solution.mu_kutta, solution.mu_kutta, solution.mu_wake])
+        strengths = np.concatenate([solution.mu_kutta, solution.mu_kutta, solution.mu_wake, mu_far])
         return kernels.induced_velocity(rings, strengths, points, core_radius=core_radius)
     else:
         raise ValueError(f"body must be 'panels' or 'lifting_line', got {body!r}")
@@ -234,7 +251,8 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
                           n_revolutions: float = 2.0, thrust_guess: float = 0.004, tolerance: float = 5e-3,
                           max_iterations: int = 20, relaxation: float = 0.7,
                           last_row_factor: float = 1.0 - 1e-4, wake_constants=None,
-                          rollup: bool = False, clearance: float | None = None) -> HoverSolution:
+                          rollup: bool = False, clearance: float | None = None, far_revolutions: float = 0.0,
+                          far_dpsi: float | None = None, rollup_age: float | None = None) -> HoverSolution:
     """Steady hover with the Landgrebe prescribed wake, iterated on C_T (fixed point, under-relaxed).
 
     rollup=True (Betz roll-up): the trailed lines outboard of the peak of the bound circulation mu_K follow the
@@ -242,6 +260,10 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
     the rest of the trailed vorticity follows the (faster) inboard-sheet law.
     clearance (chords, default None = off): markers are kept that far from the blade chord surfaces
     (``wake.keep_clear_of_blades``), which prevents a prescribed tip vortex from cutting the next blade.
+    rollup_age (rad, with rollup only; default None): the tip-law lines converge onto the tip vortex with that
+    e-folding wake age (``wake.landgrebe_hover_wake``); None keeps each line at its own contracted radius.
+    far_revolutions > 0: steady far-wake closure (``wake.landgrebe_hover_wake``), the same laws continued that
+    many revolutions beyond the n_revolutions of the dynamic wake with step far_dpsi (default max(dpsi, 10 deg)).
     Stops when |C_T^(k) - C_T^(k-1)| < tolerance |C_T^(k)|.  Angles in rad, C_T = T / (rho pi R^2 (Omega R)^2).
     """
     from .wake import LandgrebeConstants, keep_clear_of_blades, landgrebe_hover_wake
@@ -251,13 +273,15 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
     history = []
     for _ in range(max_iterations):
         wake = landgrebe_hover_wake(surface.te_points, thrust_coefficient=ct_wake, solidity=solidity, dpsi=dpsi,
-                                    n_revolutions=n_revolutions, constants=cst, first_tip_station=first_tip)
+                                    n_revolutions=n_revolutions, constants=cst, first_tip_station=first_tip,
+                                    far_revolutions=far_revolutions, far_dpsi=far_dpsi,
+                                    rollup_age=rollup_age if rollup else None)
         if clearance is not None:
             wake = keep_clear_of_blades(wake, surface, clearance * surface.chord)
         model, sol, sigma, vb, p, ct, cq = _steady_hover_on(surface, wake, last_row_factor)
         history.append(ct)
         new_tip = int(np.argmax(sol.mu_kutta[:surface.n_span])) + 1 if rollup else None
-        if abs(ct - ct_wake) < tolerance * abs(ct) and new_tip == first_tip:
+        if abs(ct - ct_wake) < tolerance * abs(ct) + 1e-12 and new_tip == first_tip:
             break
         ct_wake = ct_wake + relaxation * (ct - ct_wake)
         first_tip = new_tip
@@ -268,9 +292,13 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
                     n_revolutions: float = 2.0, core_radius: float | None = None, relaxation: float = 0.5,
                     tolerance: float = 5e-3, max_iterations: int = 12, free_fraction: float = 0.75,
                     initial: HoverSolution | None = None, last_row_factor: float = 1.0 - 1e-4,
-                    clearance: float = 0.15, max_jump: float = 0.25, max_halvings: int = 3) -> HoverSolution:
+                    clearance: float = 0.15, max_jump: float = 0.25, max_halvings: int = 3,
+                    far_revolutions: float = 0.0) -> HoverSolution:
     """Steady hover with a free wake relaxed in the rotating frame (THEORY §4.3), started (unless ``initial``
-    is given) from the roll-up Landgrebe wake with the same clearance.
+    is given) from the roll-up Landgrebe wake with the same clearance and far_revolutions of steady far wake
+    (the far wake of ``initial``, if it has one, is kept).  The far wake is not relaxed: it moves rigidly with
+    the oldest free marker of its line (``WakeGeometry.with_markers``) and its induced velocity enters the
+    marker velocities.  Zero thrust (symmetric blade at zero pitch) is accepted as converged (1e-12 floor).
 
     Each iteration: solve the steady panel system on the current wake, evaluate the induced velocity at all
     markers, re-integrate the trailed lines (``wake.convect_markers``) with under-relaxation.  core_radius
@@ -284,7 +312,7 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
     from .wake import convect_markers, keep_clear_of_blades
     start = initial if initial is not None else hover_prescribed_wake(
         surface, solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions, last_row_factor=last_row_factor,
-        rollup=True, clearance=clearance)
+        rollup=True, clearance=clearance, far_revolutions=far_revolutions)
     core = 0.05 * surface.chord if core_radius is None else core_radius
     wake = start.model.wake
     state = (start.model, start.solution, start.sigma, start.surface_velocity, start.pressure,
@@ -301,14 +329,14 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
             moved = convect_markers(wake, vel, relaxation=omega, free_ages=free_ages)
             trial_wake = keep_clear_of_blades(moved, surface, clearance * surface.chord, previous=wake)
             trial = _steady_hover_on(surface, trial_wake, last_row_factor)
-            if abs(trial[5] - history[-1]) <= max_jump * abs(history[-1]):
+            if abs(trial[5] - history[-1]) <= max_jump * abs(history[-1]) + 1e-12:
                 break
             omega *= 0.5
         else:
             break                                   # no acceptable step: keep the last accepted wake
         wake, state = trial_wake, trial
         history.append(state[5])
-        if abs(history[-1] - history[-2]) < tolerance * abs(history[-1]):
+        if abs(history[-1] - history[-2]) < tolerance * abs(history[-1]) + 1e-12:
             break
     model, sol, sigma, vb, p, ct, cq = state
     return HoverSolution(model, sol, sigma, vb, p, ct, cq, tuple(history))

@@ -9,6 +9,13 @@ Panel (k, a, j) spans ages a..a+1 and stations j..j+1.  Age panel a = 0 is the K
 (k, j); age panel a = r + 1 is wake row r of the shared contract (``rotorcore.aero.discrete.WakeLayout``:
 wake index = strip * n_rows + row, strip = k * n_span + j).  The wake is steady in the rotating frame, so
 its panels never move during a time march; only the strengths shift (THEORY.md §4.2).
+
+Far wake (steady closure): ``far_markers[k, a, j]`` optionally continues each trailed line beyond the
+dynamic wake, from the oldest dynamic marker (far age 0 = age n_rows + 1) on, with its own (coarser) age
+step.  Its panels carry the steady Kutta strength of their strip and enter only the steady solution
+(``bem.solve_steady`` through ``PanelModel.kutta_sum``); the dynamic (perturbation) wake stays the
+``n_rows`` rows of the WakeLayout.  A truncated wake misses the inflow of the far wake: with 2 revolutions
+the disc inflow of the Landgrebe wake is well short of momentum theory.
 Corner order: the right-hand normal points to the upper-surface side (Kutta strength mu_upper - mu_lower).
 """
 
@@ -21,10 +28,27 @@ import numpy as np
 
 @dataclass(frozen=True)
 class WakeGeometry:
-    """Wake markers (n_blades, n_rows + 2, n_span + 1, 3) in the rotating frame and the shedding step dpsi (rad)."""
+    """Wake markers (n_blades, n_rows + 2, n_span + 1, 3) in the rotating frame and the shedding step dpsi (rad).
+
+    far_markers : None or (n_blades, n_far + 1, n_span + 1, 3), the steady far-wake continuation; its first
+    age is the last dynamic marker (``markers[:, -1]``).
+    """
 
     markers: np.ndarray
     dpsi: float
+    far_markers: np.ndarray | None = None
+
+    @property
+    def n_far_rows(self) -> int:
+        """Far-wake panels per strip (0 without a far wake)."""
+        return 0 if self.far_markers is None else self.far_markers.shape[1] - 1
+
+    def with_markers(self, markers: np.ndarray, far_markers: np.ndarray | None = None) -> "WakeGeometry":
+        """Same step, new dynamic markers; the far wake (given or kept) is moved rigidly, station by station,
+        with the displacement of the oldest dynamic marker so that it stays attached."""
+        if far_markers is None and self.far_markers is not None:
+            far_markers = self.far_markers + (markers[:, -1] - self.markers[:, -1])[:, None]
+        return WakeGeometry(markers=markers, dpsi=self.dpsi, far_markers=far_markers)
 
     @property
     def n_blades(self) -> int:
@@ -56,6 +80,14 @@ class WakeGeometry:
     def wake_corners(self) -> np.ndarray:
         """(n_strips * n_rows, 4, 3) corners of the free-wake rows in WakeLayout order (strip-major, then row)."""
         return self._panels(slice(1, None)).reshape(-1, 4, 3)
+
+    def far_corners(self) -> np.ndarray:
+        """(n_strips * n_far_rows, 4, 3) corners of the far-wake panels, strip-major (empty without one)."""
+        if self.far_markers is None or self.n_far_rows == 0:
+            return np.zeros((0, 4, 3))
+        m = self.far_markers
+        quad = np.stack([m[:, :-1, :-1], m[:, 1:, :-1], m[:, 1:, 1:], m[:, :-1, 1:]], axis=-2)
+        return np.swapaxes(quad, 1, 2).reshape(-1, 4, 3)
 
     def all_corners(self) -> np.ndarray:
         """(n_strips * (n_rows + 1), 4, 3): Kutta panel followed by its rows, strip-major."""
@@ -111,18 +143,39 @@ def landgrebe_descent(wake_age: np.ndarray, eta: np.ndarray, *, thrust_coefficie
 def landgrebe_hover_wake(te_points: np.ndarray, *, thrust_coefficient: float, solidity: float, dpsi: float,
                          n_revolutions: float = 2.0, twist_deg: float = 0.0,
                          constants: LandgrebeConstants = LandgrebeConstants(),
-                         first_tip_station: int | None = None) -> WakeGeometry:
+                         first_tip_station: int | None = None, far_revolutions: float = 0.0,
+                         far_dpsi: float | None = None, rollup_age: float | None = None) -> WakeGeometry:
     """Prescribed hover wake trailed from the trailing-edge stations te_points (n_blades, n_span + 1, 3).
 
     The blades turn towards +y (about +z), so in the rotating frame a marker of age psi_w sits at the azimuth of
     its trailing-edge point minus psi_w.  Stations j >= first_tip_station (default: only the outermost one)
     follow the tip-vortex descent law, the others the inboard-sheet law; contraction is applied to each
     station's radius.  n_rows = round(2 pi n_rev / dpsi).
+    rollup_age (rad, default None = off): the tip-law lines converge onto the tip vortex, their radial offset
+    from it decaying as exp(-psi_w / rollup_age) (down to 1e-3 of the initial offset, numerically one line),
+    i.e. the trailed vorticity outboard of first_tip_station rolls up into one tip vortex (Betz); without it
+    each tip-law line keeps its own contracted radius.
+    far_revolutions > 0 adds the steady far wake: the same laws continued for that many further revolutions
+    with the age step far_dpsi (rad, default max(dpsi, 10 deg)).
     """
     te = np.asarray(te_points, dtype=float)
-    n_blades = te.shape[0]
     n_rows = int(round(2.0 * np.pi * n_revolutions / dpsi))
     ages = dpsi * np.arange(n_rows + 2)
+    kw = dict(thrust_coefficient=thrust_coefficient, solidity=solidity, twist_deg=twist_deg, constants=constants,
+              first_tip_station=first_tip_station, rollup_age=rollup_age)
+    markers = _landgrebe_markers(te, ages, **kw)
+    far = None
+    if far_revolutions > 0.0:
+        step = max(dpsi, np.deg2rad(10.0)) if far_dpsi is None else float(far_dpsi)
+        n_far = max(1, int(round(2.0 * np.pi * far_revolutions / step)))
+        far = _landgrebe_markers(te, ages[-1] + step * np.arange(n_far + 1), **kw)
+    return WakeGeometry(markers=markers, dpsi=float(dpsi), far_markers=far)
+
+
+def _landgrebe_markers(te: np.ndarray, ages: np.ndarray, *, thrust_coefficient, solidity, twist_deg, constants,
+                       first_tip_station, rollup_age=None) -> np.ndarray:
+    """(n_blades, ages.size, n_span + 1, 3) Landgrebe markers of the given wake ages (rad)."""
+    n_blades = te.shape[0]
     radius0 = np.hypot(te[..., 0], te[..., 1])
     azimuth0 = np.arctan2(te[..., 1], te[..., 0])
     tip_radius = radius0.max()
@@ -133,13 +186,18 @@ def landgrebe_hover_wake(te_points: np.ndarray, *, thrust_coefficient: float, so
         ratio, z = landgrebe_descent(ages, 1.0 if tip_law else min(eta, 1.0 - 1e-9),
                                      thrust_coefficient=thrust_coefficient, solidity=solidity,
                                      n_blades=n_blades, twist_deg=twist_deg, constants=constants)
+        if tip_law and rollup_age is not None:
+            offset = np.maximum(np.exp(-ages / rollup_age), 1e-3)
+            rad_of = lambda r0: ratio * (tip_radius - (tip_radius - r0) * offset)   # noqa: E731
+        else:
+            rad_of = lambda r0: ratio * r0                                          # noqa: E731
         for k in range(n_blades):
             phi = azimuth0[k, j] - ages
-            rad = radius0[k, j] * ratio
+            rad = rad_of(radius0[k, j])
             markers[k, :, j, 0] = rad * np.cos(phi)
             markers[k, :, j, 1] = rad * np.sin(phi)
             markers[k, :, j, 2] = te[k, j, 2] + z
-    return WakeGeometry(markers=markers, dpsi=float(dpsi))
+    return markers
 
 
 def _rotate_z(vectors: np.ndarray, angle: float) -> np.ndarray:
@@ -173,7 +231,7 @@ def convect_markers(wake: WakeGeometry, marker_velocity: np.ndarray, *, relaxati
     for a in range(n_age - 1):
         step = 0.5 * h * (vel[:, a] + _rotate_z(vel[:, a + 1], h))
         new[:, a + 1] = _rotate_z(new[:, a] + step, -h)
-    return WakeGeometry(markers=m_old + relaxation * (new - m_old), dpsi=wake.dpsi)
+    return wake.with_markers(m_old + relaxation * (new - m_old))
 
 
 def follow_trailing_edge(wake: WakeGeometry, te_points: np.ndarray, *, blend_age: float = np.deg2rad(30.0)) -> WakeGeometry:
@@ -185,7 +243,7 @@ def follow_trailing_edge(wake: WakeGeometry, te_points: np.ndarray, *, blend_age
     shift = np.asarray(te_points, dtype=float) - wake.markers[:, 0]
     ages = wake.dpsi * np.arange(wake.markers.shape[1])
     weight = np.clip(1.0 - ages / blend_age, 0.0, 1.0)
-    return WakeGeometry(markers=wake.markers + weight[None, :, None, None] * shift[:, None], dpsi=wake.dpsi)
+    return wake.with_markers(wake.markers + weight[None, :, None, None] * shift[:, None])
 
 
 def flat_wake(te_points: np.ndarray, *, direction: np.ndarray, row_length: float, n_rows: int,
@@ -235,4 +293,4 @@ def keep_clear_of_blades(wake: WakeGeometry, surface, clearance: float,
         if np.any(bad):
             pts[bad] += ((side[bad] * clearance - eta[bad])[:, None]) * normal[bad]
     m[:, 2:] = pts.reshape(m[:, 2:].shape)
-    return WakeGeometry(markers=m, dpsi=wake.dpsi)
+    return wake.with_markers(m)
