@@ -64,6 +64,8 @@ class CoupledSystem:
     struct_right: np.ndarray       # (2n, 2n) structural rows at n
     g_plus: np.ndarray             # (n_dof, n_b)  (h/2) F_Phi + F_Phidot
     g_minus: np.ndarray            # (n_dof, n_b)  (h/2) F_Phi - F_Phidot
+    g_plus_ps: np.ndarray          # (n_dof, n_x)  G+ P_s, the wake state's direct effect on the loads
+    g_minus_ps: np.ndarray         # (n_dof, n_x)  G- P_s
 
     @property
     def size(self) -> int:
@@ -158,12 +160,20 @@ def assemble_coupled(structure, aero: PanelLoadLinearization | None, wake_space,
     struct_left = np.block([[eye, -0.5 * h * eye], [0.5 * h * k_eff, M + 0.5 * h * c_eff]])
     struct_right = np.block([[eye, 0.5 * h * eye], [-0.5 * h * k_eff, M - 0.5 * h * c_eff]])
     d_body = np.asarray(wake_space.D_body)
+    g_plus = 0.5 * h * f_phi + f_phid
+    g_minus = 0.5 * h * f_phi - f_phid
+    ps = wake_space.C_body
+    if isinstance(ps, np.ndarray):
+        g_plus_ps, g_minus_ps = g_plus @ ps, g_minus @ ps
+    else:                                   # LinearOperator: (G P_s)^T = P_s^T G^T, n_dof adjoint products
+        g_plus_ps = np.asarray(ps.T @ g_plus.T).T
+        g_minus_ps = np.asarray(ps.T @ g_minus.T).T
     return CoupledSystem(
         dpsi=h, n_wake_state=b.shape[0], n_dof=n, wake_A=wake_space.A,
         wake_in_q=b @ u_q[kx], wake_in_y=b @ u_y[kx], body_x=wake_space.C_body,
         body_q=u_q + d_body @ u_q[kx], body_y=u_y + d_body @ u_y[kx],
         struct_left=struct_left, struct_right=struct_right,
-        g_plus=0.5 * h * f_phi + f_phid, g_minus=0.5 * h * f_phi - f_phid)
+        g_plus=g_plus, g_minus=g_minus, g_plus_ps=g_plus_ps, g_minus_ps=g_minus_ps)
 
 
 def continuous_roots(z: np.ndarray, dpsi: float) -> np.ndarray:
@@ -228,7 +238,6 @@ class StructuralRoot:
 
 def _schur_parts(system: CoupledSystem):
     n = system.n_dof
-    nx = system.n_wake_state
     left_s = system.struct_left.copy()
     right_s = system.struct_right.copy()
     left_s[n:, :n] -= system.g_plus @ system.body_q
@@ -236,9 +245,7 @@ def _schur_parts(system: CoupledSystem):
     right_s[n:, :n] += system.g_minus @ system.body_q
     right_s[n:, n:] += system.g_minus @ system.body_y
     w_in = np.hstack([system.wake_in_q, system.wake_in_y])               # (nx, 2n)
-    ps = system.body_x
-    ps_dense = ps if isinstance(ps, np.ndarray) else None
-    return left_s, right_s, w_in, ps_dense, nx
+    return left_s, right_s, w_in
 
 
 def schur_complement(system: CoupledSystem, resolvent, z: complex, derivative: bool = False):
@@ -246,19 +253,17 @@ def schur_complement(system: CoupledSystem, resolvent, z: complex, derivative: b
 
         S(z) = z L_s - R_s - (z G+ + G-) P_s (z I - A)^{-1} W
     (and dS/dz if ``derivative``).  P_s is the wake-to-body map, W the structural input into the wake."""
-    left_s, right_s, w_in, ps, _ = _schur_parts(system)
+    left_s, right_s, w_in = _schur_parts(system)
     n = system.n_dof
-    apply_ps = (lambda v: ps @ v) if ps is not None else (lambda v: system.body_x @ v)
     r1 = resolvent(z, w_in)
     coup = np.zeros((2 * n, w_in.shape[1]), dtype=complex)
-    mix = z * system.g_plus + system.g_minus                       # (n, n_b)
-    coup[n:] = mix @ apply_ps(r1)
+    coup[n:] = (z * system.g_plus_ps + system.g_minus_ps) @ r1
     s = z * left_s - right_s - coup
     if not derivative:
         return s
     r2 = resolvent(z, r1)
     dcoup = np.zeros_like(coup)
-    dcoup[n:] = system.g_plus @ apply_ps(r1) - mix @ apply_ps(r2)
+    dcoup[n:] = system.g_plus_ps @ r1 - (z * system.g_plus_ps + system.g_minus_ps) @ r2
     return s, left_s - dcoup
 
 

@@ -1,0 +1,156 @@
+"""The 3-D aeroelastic chain: panel equilibrium, linearisation, structural roots and time response,
+with the wake direct (full) or reduced (MROM), paper §3-5 and THEORY.md §4.5-5.3.
+
+    aero = PanelAerodynamics(params, settings, pitch, hover_wake(params, settings, pitch).model.wake)
+    peq  = solve_panel_equilibrium(blade, aero)                       # outer load / geometry loop
+    lin  = linearize_panel(blade, aero, peq)                          # M, C, K + panel sensitivities
+    space = direct_wake_space(lin)  or  modal_wake_space(lin, basis, n_modes, static_correction)
+    roots = panel_roots(lin, blade, space)                            # labelled structural roots, per rev
+    resp  = panel_time_response(lin, blade, space, peq.equilibrium, n_steps)
+
+The MROM basis may come from another geometry (the rigid blade at this pitch, so that it is shared by all
+omega_v): the deformed-geometry transition T is projected onto it, Z = Y^T T X, which equals the direct
+model when every mode is kept.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .aero.panel_aero import PanelAerodynamics, SteadyPanelLoads
+from .aero.strip import ProfileDrag
+from .coupled import (PanelLoadLinearization, StructuralRoot, assemble_coupled, dense_resolvent,
+                      shifted_wake_resolvent, track_structural_roots)
+from .equilibrium import Equilibrium, LoadIteration, solve_equilibrium, solve_loads_equilibrium
+from .linear import LinearSystem, linearize
+from .aero.strip import StripTheory
+from .mrom import DirectWake, WakeEigenbasis, WakeOnlySystem, WakeStateSpace, wake_only_system
+from .response import TimeResponse
+from .stability import eigenanalysis
+
+
+@dataclass(frozen=True)
+class PanelEquilibrium:
+    """Equilibrium with 3-D panel loads (+ profile drag): the state, the final panel solution, convergence."""
+
+    equilibrium: Equilibrium
+    loads: SteadyPanelLoads
+    iteration: LoadIteration
+
+
+def solve_panel_equilibrium(blade, aero: PanelAerodynamics, initial: np.ndarray | None = None,
+                            tol: float = 1e-6, max_outer: int = 60) -> PanelEquilibrium:
+    """Newton on the structure inside the outer loop that updates the blade geometry and panel matrices.
+
+    Starts from the 2-D strip-theory equilibrium unless ``initial`` is given.  Raises EquilibriumError.
+    """
+    if initial is None:
+        initial = solve_equilibrium(blade, StripTheory(blade.params), aero.pitch).q
+    drag = ProfileDrag(blade.params)
+    last = {}
+
+    def load_fn(q):
+        r = aero.steady_loads(blade, q)
+        last["loads"] = r
+        return r.generalized_forces, r.thrust_coefficient
+
+    eq, hist = solve_loads_equilibrium(blade, load_fn, drag, aero.pitch, initial=initial, tol=tol,
+                                       max_outer=max_outer)
+    loads = last["loads"]
+    if np.max(np.abs(eq.q - initial)) > 0 or "loads" not in last:
+        loads = aero.steady_loads(blade, eq.q)
+    return PanelEquilibrium(equilibrium=eq, loads=loads, iteration=hist)
+
+
+@dataclass(frozen=True)
+class PanelLinearModel:
+    """Everything the perturbation analysis needs about one equilibrium.
+
+    structure : LinearSystem of the blade with profile drag (strip term), about q0
+    loads : PanelLoadLinearization (frozen equilibrium influence matrices)
+    wake : WakeOnlySystem of the equilibrium geometry
+    dpsi : time step = wake shedding step [rad]
+    structure_roots : labelled roots of ``structure`` alone (the continuation start)
+    """
+
+    structure: LinearSystem
+    loads: PanelLoadLinearization
+    wake: WakeOnlySystem
+    dpsi: float
+    structure_roots: object
+    phasing: str
+
+
+def linearize_panel(blade, aero: PanelAerodynamics, peq: PanelEquilibrium, phasing: str = "collective") -> PanelLinearModel:
+    eq = peq.equilibrium
+    structure = linearize(blade, ProfileDrag(blade.params), eq)
+    loads = aero.linearize(blade, eq.q, peq.loads.solution.mu_body, peq.loads.model, phasing=phasing)
+    wake = wake_only_system(peq.loads.model.system)
+    return PanelLinearModel(structure=structure, loads=loads, wake=wake, dpsi=aero.settings.dpsi,
+                            structure_roots=eigenanalysis(structure, blade), phasing=phasing)
+
+
+def direct_wake_space(lin: PanelLinearModel) -> WakeStateSpace:
+    """The full wake as a state-space block (operators for large wakes)."""
+    return DirectWake(lin.wake).state_space(dense=False)
+
+
+def modal_wake_space(lin: PanelLinearModel, basis: WakeEigenbasis, n_modes: int,
+                     static_correction: bool = True) -> WakeStateSpace:
+    """MROM wake on the leading ``n_modes`` of ``basis`` (possibly of another geometry), projected onto
+    this equilibrium's transition: Z = Y^T T X (THEORY.md §5.2; with correction Phi_w = H u + X c).
+
+    State chat = c + Y^T H u (correction) or c:  chat^{n+1} = Z chat^n + B u_K^n,
+    Phi_w = X chat + D u_K,  B = (I - Z) Y^T H_K, D = (I - X Y^T) H_K  (correction), B = Y^T P_K, D = 0 (none).
+    """
+    w = lin.wake
+    x_r, y_r, z_diag = basis.real_form(n_modes)
+    z = y_r.T @ w.apply(x_r)
+    r = z.shape[0]
+    if static_correction:
+        h_k = w.static_solve(w.kutta_injection.toarray())            # (n_wake, n_kutta)
+        y_h = y_r.T @ h_k
+        b = (np.eye(r) - z) @ y_h
+        d = h_k - x_r @ y_h
+    else:
+        b = np.asarray(y_r.T @ w.kutta_injection.toarray())
+        d = np.zeros((w.n_wake, w.n_kutta))
+    return WakeStateSpace(A=z, B=b, C_wake=x_r, D_wake=d, C_body=-w.body_from_wake(x_r),
+                          D_body=-w.body_from_wake(d), kutta_index=w.kutta_index)
+
+
+def _resolvent(lin, space):
+    if isinstance(space.A, np.ndarray) and space.A.shape[0] < lin.wake.n_wake:
+        return dense_resolvent(space.A)
+    return shifted_wake_resolvent(lin.wake)
+
+
+def panel_roots(lin: PanelLinearModel, blade, space: WakeStateSpace, coupling_steps: int = 10) -> list[StructuralRoot]:
+    """Structural roots of the coupled system, labelled by continuation from the structure alone
+    (coupling 0 -> 1, ``coupled.track_structural_roots``); s per rev."""
+    resolvent = _resolvent(lin, space)
+    return track_structural_roots(
+        lambda a: assemble_coupled(lin.structure, lin.loads, space, lin.dpsi, coupling=a),
+        lambda _sys: resolvent, lin.structure_roots, lin.dpsi, n_steps=coupling_steps)
+
+
+def panel_time_response(lin: PanelLinearModel, blade, space: WakeStateSpace, eq: Equilibrium, n_steps: int,
+                        perturbation: float = 0.1) -> TimeResponse:
+    """March the coupled system from q(0) = perturbation * q0, q'(0) = 0, with the wake state in steady
+    equilibrium with the perturbed blade (Phi_w = H u(q(0)), THEORY.md ambiguity 19)."""
+    system = assemble_coupled(lin.structure, lin.loads, space, lin.dpsi)
+    q0 = perturbation * np.asarray(eq.q, dtype=float)
+    y0 = np.zeros_like(q0)
+    u0 = lin.loads.a11_solve(lin.loads.rhs_q @ q0)
+    u_k = u0[space.kutta_index]
+    a = space.A
+    if isinstance(a, np.ndarray) and a.shape[0] < lin.wake.n_wake:
+        x0 = np.linalg.solve(np.eye(a.shape[0]) - a, space.B @ u_k)
+    else:
+        x0 = lin.wake.static_solve(lin.wake.kutta_injection @ u_k)
+    q, y, _ = system.march(x0, q0, y0, n_steps)
+    lag, flap, tors = blade.tip_deflections(q)
+    return TimeResponse(psi=lin.dpsi * np.arange(n_steps + 1), q=q, q_dot=y, tip_lag=lag, tip_flap=flap,
+                        tip_torsion=tors)
