@@ -17,3 +17,15 @@ Units at the API
 """
 
 __version__ = "0.1.0"
+
+from .params import RotorParameters
+from .structure.beam import BladeModel
+from .aero.strip import ProfileDrag, StripTheory
+from .equilibrium import Equilibrium, EquilibriumError, solve_equilibrium
+from .linear import LinearSystem, linearize
+from .stability import Roots, eigenanalysis, flutter_onset, root_locus
+from .response import TimeResponse, time_response
+
+__all__ = ["RotorParameters", "BladeModel", "StripTheory", "ProfileDrag", "Equilibrium", "EquilibriumError",
+           "solve_equilibrium", "LinearSystem", "linearize", "Roots", "eigenanalysis", "flutter_onset",
+           "root_locus", "TimeResponse", "time_response"]
