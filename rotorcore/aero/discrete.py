@@ -23,11 +23,15 @@ import scipy.sparse as sp
 
 @dataclass(frozen=True)
 class WakeLayout:
-    """Bookkeeping of the wake strengths: ``n_strips`` spanwise strips (one per Kutta panel) x ``n_rows``."""
+    """Bookkeeping of the wake strengths: ``n_strips`` spanwise strips (one per Kutta panel) x ``n_rows``.
+
+    The default last_row_factor is 1 - 1e-3: with 1 - 1e-4 the real rotor's wake-only system has multipliers
+    just above 1 (the accumulated row's Kutta feedback exceeds the 1e-4 margin).
+    """
 
     n_strips: int
     n_rows: int
-    last_row_factor: float = 1.0 - 1e-4
+    last_row_factor: float = 1.0 - 1e-3
 
     def __post_init__(self):
         if self.n_strips < 1 or self.n_rows < 1:

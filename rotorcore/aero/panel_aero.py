@@ -40,7 +40,9 @@ class PanelSettings:
     root_cutout : inner end of the lifting surface / R
     dpsi : wake shedding step = time step [rad];  n_revolutions : wake length
     wake_model : "free" (relaxed, started from Landgrebe) or "prescribed" (Landgrebe, C_T-iterated)
-    last_row_factor : strength kept by the oldest wake row per step (1 - eps)
+    last_row_factor : strength kept by the oldest wake row per step (1 - eps).  1 - 1e-3, not THEORY's
+        1 - 1e-4: on the real rotor the Kutta feedback of the accumulated row pushes two multipliers of T
+        above 1 at 1 - 1e-4 (max |z| = 1.00006 at 28 x 10, 5 deg), an unstable wake
     blend_age : wake age over which the near wake follows the deflected trailing edge [rad]
     thickness_ratio : NACA 00xx thickness / chord
     """
@@ -51,7 +53,7 @@ class PanelSettings:
     dpsi: float = math.radians(5.0)
     n_revolutions: float = 2.0
     wake_model: str = "free"
-    last_row_factor: float = 1.0 - 1e-4
+    last_row_factor: float = 1.0 - 1e-3
     blend_age: float = math.radians(30.0)
     thickness_ratio: float = 0.12
     free_wake_iterations: int = 12
