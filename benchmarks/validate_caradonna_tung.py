@@ -1,11 +1,15 @@
 """Caradonna-Tung (NASA TM-81232, 1981) hover validation of the 3-D panel method: prints comparison tables.
 
-    python benchmarks/validate_caradonna_tung.py [--quick] [--no-free] [--no-convergence]
+    python benchmarks/validate_caradonna_tung.py [--quick] [--sections far,main,cp,sensitivity,sweep,convergence]
 
-Tables: C_T (prescribed and free wake, incompressible and Prandtl-Glauert) against the measured 0.00459;
-sectional normal force c_n against the trapezoidal integral of the measured Cp at r/R = 0.50 ... 0.96; RMS Cp
-difference at the taps of r/R = 0.68 and 0.80 (Cp on the local section speed Omega r, as in the report);
-a collective sweep 0-12 deg; a convergence table of C_T (chordwise, spanwise, wake step, wake length).
+The default study (``DEFAULT``): free wake relaxed from the roll-up Landgrebe wake, 2 revolutions of dynamic
+wake closed by 20 revolutions of steady far wake, 28 x 10 panels, 10 deg wake step, core 0.1 c, relaxation 0.3,
+loads incompressible (Prandtl-Glauert reported beside).  Tables: C_T against the far-wake length (prescribed
+and free); C_T, sectional normal force c_n (against the trapezoidal integral of the measured Cp at r/R = 0.50
+... 0.96) and RMS Cp difference at the taps of r/R = 0.68 and 0.80 (Cp on the local section speed Omega r, as
+in the report) for the wake variants, incompressible and Prandtl-Glauert; Cp at the taps; sensitivity of the
+prescribed wake to the (recalled, unverified) Landgrebe sheet constants; a collective sweep 0-12 deg; a
+convergence table of C_T (chordwise, spanwise, wake step, far-wake and dynamic-wake length).
 Reference data are read from ../shared/reference (never copied).  Nothing here is tuned to the data.
 """
 
@@ -29,6 +33,7 @@ REFERENCE = ROOT / ".." / "shared" / "reference"
 
 from rotorcore.aero import bem, loads  # noqa: E402
 from rotorcore.aero.geometry import rotor_blades  # noqa: E402
+from rotorcore.aero.wake import LandgrebeConstants  # noqa: E402
 
 STATIONS = (0.50, 0.68, 0.80, 0.89, 0.96)
 ROOT_CUTOUT = 0.1          # the paper's discretisation (§ "28 x 10, 10% cutout"); the report does not give one
@@ -108,101 +113,164 @@ def evaluate(hover: bem.HoverSolution, rotor, cp_ref: pd.DataFrame | None):
     return out
 
 
-def prescribed(rotor, *, n_chord=28, n_span=10, dpsi_deg=5.0, n_rev=2.0, collective_deg=None, rollup=True,
-               clearance=0.15):
+DEFAULT = dict(n_chord=28, n_span=10, dpsi_deg=10.0, n_rev=2.0, far_rev=20.0)
+FREE = dict(relaxation=0.3, core_chords=0.1, max_iterations=20, tolerance=5e-3)
+
+
+def prescribed(rotor, *, n_chord=28, n_span=10, dpsi_deg=10.0, n_rev=2.0, far_rev=20.0, collective_deg=None,
+               rollup=True, clearance=0.15, rollup_age_deg=None, constants=None):
     """Landgrebe wake; roll-up variant with the 0.15-chord blade clearance safeguard, plain variant without."""
     s = blades(rotor, collective_deg, n_chord, n_span)
     return bem.hover_prescribed_wake(s, solidity=solidity(rotor), dpsi=np.deg2rad(dpsi_deg), n_revolutions=n_rev,
-                                     rollup=rollup, clearance=clearance if rollup else None)
+                                     rollup=rollup, clearance=clearance if rollup else None,
+                                     far_revolutions=far_rev, wake_constants=constants,
+                                     rollup_age=None if rollup_age_deg is None else np.deg2rad(rollup_age_deg))
+
+
+def free(rotor, *, n_chord=28, n_span=10, dpsi_deg=10.0, n_rev=2.0, far_rev=20.0, collective_deg=None,
+         relaxation=FREE["relaxation"], core_chords=FREE["core_chords"], max_iterations=FREE["max_iterations"],
+         tolerance=FREE["tolerance"]):
+    """Free wake from the roll-up prescribed start of the same discretisation (far wake carried rigidly)."""
+    start = prescribed(rotor, n_chord=n_chord, n_span=n_span, dpsi_deg=dpsi_deg, n_rev=n_rev, far_rev=far_rev,
+                       collective_deg=collective_deg)
+    s = start.model.surface
+    return bem.hover_free_wake(s, solidity=solidity(rotor), dpsi=np.deg2rad(dpsi_deg), initial=start,
+                               relaxation=relaxation, core_radius=core_chords * s.chord,
+                               max_iterations=max_iterations, tolerance=tolerance)
+
+
+def last_change(h: bem.HoverSolution) -> float:
+    hist = h.thrust_history
+    return abs(hist[-1] - hist[-2]) / abs(hist[-1]) if len(hist) > 1 and hist[-1] != 0 else 0.0
+
+
+def print_loads(name, h, rotor, cp_ref, ct_meas, cn_meas, wall):
+    for label, r in evaluate(h, rotor, cp_ref).items():
+        errs = 100 * (r["cn"] / cn_meas - 1)
+        print(f"{name:34s} {label:7s} {r['CT']:8.5f} {100 * (r['CT'] / ct_meas - 1):+6.1f} "
+              + " ".join(f"{c:6.4f} {e:+6.1f}" for c, e in zip(r["cn"], errs))
+              + f"  {r['rms'][0.68]:.3f}   {r['rms'][0.80]:.3f}")
+    print(f"{'':34s} C_T per wake iteration: " + ", ".join(f"{c:.5f}" for c in h.thrust_history)
+          + f"   (last change {last_change(h):.2%}, {wall:.0f} s)")
+
+
+def tip_vortex_geometry(h: bem.HoverSolution, ages_deg=(0, 90, 180, 360, 540, 720)):
+    w = h.model.wake
+    tip = w.markers[0, :, -1]
+    idx = [min(int(round(np.deg2rad(a) / w.dpsi)), tip.shape[0] - 1) for a in ages_deg]
+    r = np.hypot(tip[idx, 0], tip[idx, 1])
+    return ("tip vortex at ages " + "/".join(str(a) for a in ages_deg) + " deg: r/R "
+            + " ".join(f"{x:.3f}" for x in r) + ", z/R " + " ".join(f"{tip[i, 2]:+.3f}" for i in idx))
+
+
+def timed(fn, *a, **kw):
+    t0 = time.perf_counter()
+    out = fn(*a, **kw)
+    return out, time.perf_counter() - t0
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="10 deg wake step, coarse convergence table")
-    ap.add_argument("--no-free", action="store_true", help="skip the free wake")
-    ap.add_argument("--no-convergence", action="store_true", help="skip the convergence table")
-    ap.add_argument("--free-iterations", type=int, default=20)
+    ap.add_argument("--quick", action="store_true", help="coarser tables (fewer variants and refinements)")
+    ap.add_argument("--sections", default="far,main,cp,sensitivity,sweep,convergence")
     args = ap.parse_args(argv)
+    sections = set(args.sections.split(","))
     cp_ref, ct_meas, rotor = reference()
-    dpsi = 10.0 if args.quick else 5.0
     cn_meas = np.array([measured_normal_force(cp_ref, st) for st in STATIONS])
     print(f"Caradonna-Tung: {rotor}, root cut-out {ROOT_CUTOUT}, sigma = {solidity(rotor):.4f}, "
           f"measured C_T = {ct_meas}")
-    cn_open = [measured_normal_force(cp_ref, st, closed=False) for st in STATIONS]
     print("measured c_n (trapezoid of the Cp taps, closed section): "
           + ", ".join(f"{st:.2f}: {v:.4f}" for st, v in zip(STATIONS, cn_meas)))
-    print("measured c_n (taps as they are, not closed):            "
-          + ", ".join(f"{st:.2f}: {v:.4f}" for st, v in zip(STATIONS, cn_open)))
+    print(f"default study: {DEFAULT}, free wake {FREE}, incompressible")
 
-    cases = {}
-    for label, kw in (("Landgrebe sheet, 2 rev", dict(rollup=False, n_rev=2.0)),
-                      ("Landgrebe roll-up, 2 rev", dict(n_rev=2.0)),
-                      ("Landgrebe roll-up, 4 rev", dict(n_rev=4.0)),
-                      ("Landgrebe roll-up, 8 rev", dict(n_rev=8.0, dpsi_deg=10.0))):
-        t0 = time.perf_counter()
-        cases[label] = (prescribed(rotor, dpsi_deg=kw.pop("dpsi_deg", dpsi), **kw), time.perf_counter() - t0)
-    hp = cases["Landgrebe roll-up, 2 rev"][0]
-    if not args.no_free:
-        t0 = time.perf_counter()
-        hf = bem.hover_free_wake(hp.model.surface, solidity=solidity(rotor), dpsi=np.deg2rad(dpsi), initial=hp,
-                                 max_iterations=args.free_iterations, relaxation=0.3,
-                                 core_radius=0.1 / rotor["aspect_ratio"], tolerance=1e-12)
-        cases["free (from roll-up), 2 rev"] = (hf, time.perf_counter() - t0)
+    if "far" in sections:
+        print("\nC_T against the far-wake length (2 rev dynamic wake, 28 x 10, 10 deg; far-wake step 10 deg)")
+        print(f"{'far rev':>7s} {'plain':>8s} {'roll-up':>8s} {'free':>8s}")
+        for far in ((0.0, 20.0) if args.quick else (0.0, 5.0, 10.0, 20.0, 40.0)):
+            hp = prescribed(rotor, far_rev=far, rollup=False)
+            hr = prescribed(rotor, far_rev=far)
+            hf = free(rotor, far_rev=far) if far in (0.0, 10.0, 20.0, 40.0) else None
+            print(f"{far:7.0f} {hp.thrust_coefficient:8.5f} {hr.thrust_coefficient:8.5f} "
+                  + (f"{hf.thrust_coefficient:8.5f} (last change {last_change(hf):.2%})" if hf else ""), flush=True)
 
-    print("\nC_T and sectional normal force, 28 x 10 panels per blade, wake step %.1f deg (8 rev: 10 deg)" % dpsi)
-    print(f"{'wake':28s} {'model':7s} {'C_T':>8s} {'C_T/meas':>8s} " + " ".join(f"cn{st:.2f} err%".rjust(13) for st in STATIONS)
-          + "  rms0.68 rms0.80")
-    for name, (h, wall) in cases.items():
-        res = evaluate(h, rotor, cp_ref)
-        for label, r in res.items():
-            errs = 100 * (r["cn"] / cn_meas - 1)
-            print(f"{name:28s} {label:7s} {r['CT']:8.5f} {r['CT'] / ct_meas:8.3f} "
-                  + " ".join(f"{c:6.4f} {e:+6.1f}" for c, e in zip(r["cn"], errs))
-                  + f"  {r['rms'][0.68]:.3f}   {r['rms'][0.80]:.3f}")
-        print(f"{'':28s} C_T per wake iteration: " + ", ".join(f"{c:.5f}" for c in h.thrust_history)
-              + f"   ({len(h.thrust_history)} solves, {wall:.1f} s)")
-    if "free (from roll-up), 2 rev" in cases:
-        hist = np.array(cases["free (from roll-up), 2 rev"][0].thrust_history)
-        tail = hist[len(hist) // 2:]
-        print(f"free wake, second half of the iterations: median C_T {np.median(tail):.5f}, "
-              f"min {tail.min():.5f}, max {tail.max():.5f}; last relative change "
-              f"{abs(hist[-1] - hist[-2]) / abs(hist[-1]):.3%}")
+    if "main" in sections or "cp" in sections:
+        print("\nC_T, error % and sectional normal force, 28 x 10 panels per blade, 10 deg wake step")
+        print(f"{'wake':34s} {'model':7s} {'C_T':>8s} {'err%':>6s} "
+              + " ".join(f"cn{st:.2f} err%".rjust(13) for st in STATIONS) + "  rms0.68 rms0.80")
+        variants = [("plain Landgrebe, 2 rev", prescribed, dict(rollup=False, far_rev=0.0)),
+                    ("plain Landgrebe, 2 + 20 far", prescribed, dict(rollup=False)),
+                    ("roll-up Landgrebe, 2 rev", prescribed, dict(far_rev=0.0)),
+                    ("roll-up Landgrebe, 2 + 20 far", prescribed, dict()),
+                    ("roll-up (Betz 30 deg), 2 + 20 far", prescribed, dict(rollup_age_deg=30.0)),
+                    ("free, 2 rev (no far wake)", free, dict(far_rev=0.0)),
+                    ("free, 2 + 20 far [DEFAULT]", free, dict())]
+        if "main" not in sections:
+            variants = variants[-1:]
+        for name, fn, kw in variants:
+            h, wall = timed(fn, rotor, **kw)
+            print_loads(name, h, rotor, cp_ref, ct_meas, cn_meas, wall)
+            if fn is free:
+                print(f"{'':34s} {tip_vortex_geometry(h)}")
+        if "cp" in sections:
+            print("\nCp (local section speed) at the taps, default study, incompressible")
+            s = h.model.surface
+            cp_calc = loads.pressure_coefficient(s, h.pressure, s.strip_mid[None, :])
+            for st in (0.68, 0.80):
+                rows = cp_ref[np.isclose(cp_ref["r_over_R"], st)]
+                for surf in ("upper", "lower"):
+                    r = rows[rows["surface"] == surf]
+                    calc = loads.chordwise_cp(s, cp_calc, 0, st, surf == "upper", r["x_over_c"].to_numpy())
+                    print(f"  r/R {st:.2f} {surf:5s} x/c: " + " ".join(f"{x:5.2f}" for x in r["x_over_c"]))
+                    print(f"  {'':15s}meas: " + " ".join(f"{v:5.2f}" for v in r["Cp"]))
+                    print(f"  {'':15s}calc: " + " ".join(f"{v:5.2f}" for v in calc))
 
-    hl = cases["Landgrebe roll-up, 8 rev"][0]
-    print("\nCp (local section speed) at the taps, prescribed roll-up wake 8 rev, incompressible")
-    s, pan = hl.model.surface, hl.model.panels
-    cp_calc = loads.pressure_coefficient(s, hl.pressure, s.strip_mid[None, :])
-    for st in (0.68, 0.80):
-        rows = cp_ref[np.isclose(cp_ref["r_over_R"], st)]
-        for surf in ("upper", "lower"):
-            r = rows[rows["surface"] == surf]
-            calc = loads.chordwise_cp(s, cp_calc, 0, st, surf == "upper", r["x_over_c"].to_numpy())
-            print(f"  r/R {st:.2f} {surf:5s} x/c: " + " ".join(f"{x:5.2f}" for x in r["x_over_c"]))
-            print(f"  {'':15s}meas: " + " ".join(f"{v:5.2f}" for v in r["Cp"]))
-            print(f"  {'':15s}calc: " + " ".join(f"{v:5.2f}" for v in calc))
+    if "sensitivity" in sections:
+        print("\nSensitivity of the prescribed roll-up wake (2 + 20 far) to the recalled Landgrebe constants "
+              "(evidence, not a fit)")
+        print(f"{'constants':34s} {'model':7s} {'C_T':>8s} {'err%':>6s}")
+        base = LandgrebeConstants()
+        for name, cst in (("as recalled (THEORY 4.3)", base),
+                          ("sheet rates x 0.5", LandgrebeConstants(sheet_root=0.5 * base.sheet_root,
+                                                                  sheet_tip=0.5 * base.sheet_tip)),
+                          ("sheet root/tip rates swapped", LandgrebeConstants(sheet_root=base.sheet_tip,
+                                                                             sheet_tip=base.sheet_root)),
+                          ("contraction limit 0.85", LandgrebeConstants(contraction_limit=0.85))):
+            h, wall = timed(prescribed, rotor, constants=cst)
+            print_loads(name, h, rotor, cp_ref, ct_meas, cn_meas, wall)
 
-    print("\nCollective sweep (10 deg step; roll-up with 0.15 c clearance): the same study at any collective")
-    print(f"{'theta deg':>9s} {'plain 2rev':>10s} {'roll 2rev':>9s} {'roll 4rev':>9s} {'roll 8rev':>9s} "
-          f"{'C_Q 8rev':>9s} {'uniform mom.':>12s}")
-    for th in (0.0, 2.0, 4.0, 8.0, 12.0):
-        hp2 = prescribed(rotor, dpsi_deg=10.0, collective_deg=th, rollup=False)
-        hr = {n: prescribed(rotor, dpsi_deg=10.0, collective_deg=th, n_rev=n) for n in (2.0, 4.0, 8.0)}
-        sig, a, t = solidity(rotor), 2 * np.pi, np.deg2rad(th)
-        mom = 2 * (sig * a / 16 * (np.sqrt(1 + 64 * t / (3 * sig * a)) - 1)) ** 2
-        print(f"{th:9.1f} {hp2.thrust_coefficient:10.5f} " + " ".join(f"{hr[n].thrust_coefficient:9.5f}" for n in hr)
-              + f" {hr[8.0].torque_coefficient:9.6f} {mom:12.5f}")
+    if "sweep" in sections:
+        print("\nCollective sweep, 28 x 10, 10 deg, 2 + 20 far: the same study unchanged at any collective")
+        print(f"{'theta deg':>9s} {'plain':>8s} {'roll-up':>8s} {'free':>8s} {'free iter':>9s} {'last chg':>8s} "
+              f"{'C_Q free':>9s} {'uniform mom.':>12s}")
+        for th in (0.0, 2.0, 4.0, 8.0, 12.0):
+            hp = prescribed(rotor, collective_deg=th, rollup=False)
+            hr = prescribed(rotor, collective_deg=th)
+            hf = free(rotor, collective_deg=th)
+            sig, a, t = solidity(rotor), 2 * np.pi, np.deg2rad(th)
+            mom = 2 * (sig * a / 16 * (np.sqrt(1 + 64 * t / (3 * sig * a)) - 1)) ** 2
+            print(f"{th:9.1f} {hp.thrust_coefficient:8.5f} {hr.thrust_coefficient:8.5f} {hf.thrust_coefficient:8.5f} "
+                  f"{len(hf.thrust_history) - 1:9d} {last_change(hf):8.2%} {hf.torque_coefficient:9.6f} {mom:12.5f}",
+                  flush=True)
+            print(f"{'':9s} {tip_vortex_geometry(hf)}")
 
-    if not args.no_convergence:
-        print("\nConvergence of C_T (prescribed roll-up wake, incompressible); base 28 x 10, %.1f deg, 2 rev" % dpsi)
-        base = dict(n_chord=28, n_span=10, dpsi_deg=dpsi, n_rev=2.0)
-        sweeps = [("n_chord", (20, 28, 36)), ("n_span", (6, 10, 14)),
-                  ("dpsi_deg", (10.0, 5.0) if args.quick else (10.0, 5.0, 2.5)), ("n_rev", (1.0, 2.0, 4.0, 8.0))]
+    if "convergence" in sections:
+        print("\nConvergence of C_T (default study: free wake, 2 + 20 far; prescribed roll-up beside), incompressible")
+        sweeps = [("n_chord", (20, 28, 36)), ("n_span", (10, 16, 24)), ("dpsi_deg", (10.0, 5.0)),
+                  ("far_rev", (10.0, 20.0, 40.0)), ("n_rev", (1.0, 2.0, 4.0))]
+        if args.quick:
+            sweeps = [(k, v[:2]) for k, v in sweeps]
         for key, values in sweeps:
+            prev = None
             for v in values:
-                kw = dict(base, **{key: v})
-                t0 = time.perf_counter()
-                h = prescribed(rotor, **kw)
-                print(f"  {key:9s} = {v:6}: C_T = {h.thrust_coefficient:.5f}  ({time.perf_counter() - t0:.1f} s)")
+                kw = dict(DEFAULT, **{key: v})
+                hr = prescribed(rotor, **kw)
+                hf, wall = timed(free, rotor, **kw)
+                ct = hf.thrust_coefficient
+                step = "" if prev is None else f"{100 * (ct / prev - 1):+6.2f}%"
+                print(f"  {key:9s} = {v:6}: free C_T = {ct:.5f} {step:>8s} (last iteration change "
+                      f"{last_change(hf):.2%}, {wall:.0f} s); prescribed roll-up {hr.thrust_coefficient:.5f}",
+                      flush=True)
+                prev = ct
 
 
 if __name__ == "__main__":

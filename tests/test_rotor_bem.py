@@ -19,7 +19,8 @@ from rotorcore.aero.wake import convect_markers, follow_trailing_edge, landgrebe
 REFERENCE = Path(__file__).resolve().parents[1] / ".." / "shared" / "reference"
 STATIONS = (0.50, 0.68, 0.80, 0.89, 0.96)
 WAKE_STEP = np.deg2rad(10.0)          # tests: 10 deg wake step (C_T changes < 0.5% from 10 to 5 deg)
-WAKE_REVS = 8.0                       # wake-length converged to ~1% (2 rev: +30%, see the convergence table)
+WAKE_REVS = 8.0                       # dynamic wake length of the sweep and Table-1 tests (no far wake)
+FAR_REVS = 20.0                       # steady far wake behind 2 rev of dynamic wake (C_T converged to ~0.3%)
 CLEARANCE = 0.15                      # chords: roll-up wake kept off the next blade (needed below ~4 deg)
 
 
@@ -49,17 +50,23 @@ def measured_normal_force(cp, station):
 
 @pytest.fixture(scope="module")
 def caradonna_tung():
+    """The C-T study at 20 x 10 panels, 10 deg wake step, 2 rev of dynamic wake + 20 rev of steady far wake:
+    prescribed roll-up Landgrebe wake (the fallback, and the free-wake start) and the free wake (the default
+    study, relaxation 0.3, core 0.1 c); plain Landgrebe 2 rev (no far wake) at 28 x 10 for the identities."""
     cp, ct_meas, par = read_reference()
     aspect = float(par.loc["aspect_ratio", "value"])
     n_blades = int(float(par.loc["number_of_blades", "value"]))
-    surface = rotor_blades(n_blades=n_blades, chord=1.0 / aspect, root_cutout=0.1,
-                           collective=np.deg2rad(float(cp["theta_c_deg"].iloc[0])),
-                           precone=np.deg2rad(float(par.loc["precone", "value"])))
+    kw = dict(n_blades=n_blades, chord=1.0 / aspect, root_cutout=0.1,
+              collective=np.deg2rad(float(cp["theta_c_deg"].iloc[0])),
+              precone=np.deg2rad(float(par.loc["precone", "value"])))
     sigma = n_blades / (np.pi * aspect)
-    hover = bem.hover_prescribed_wake(surface, solidity=sigma, dpsi=WAKE_STEP, n_revolutions=WAKE_REVS, rollup=True,
-                                      clearance=CLEARANCE)
-    plain = bem.hover_prescribed_wake(surface, solidity=sigma, dpsi=WAKE_STEP)
-    return dict(cp=cp, ct_meas=ct_meas, hover=hover, plain=plain, tip_mach=float(cp["M_tip"].iloc[0]))
+    surface = rotor_blades(n_chord=20, **kw)
+    hover = bem.hover_prescribed_wake(surface, solidity=sigma, dpsi=WAKE_STEP, n_revolutions=2.0, rollup=True,
+                                      clearance=CLEARANCE, far_revolutions=FAR_REVS)
+    free = bem.hover_free_wake(surface, solidity=sigma, dpsi=WAKE_STEP, initial=hover, relaxation=0.3,
+                               core_radius=0.1 * surface.chord, max_iterations=12)
+    plain = bem.hover_prescribed_wake(rotor_blades(**kw), solidity=sigma, dpsi=WAKE_STEP)
+    return dict(cp=cp, ct_meas=ct_meas, hover=hover, free=free, plain=plain, tip_mach=float(cp["M_tip"].iloc[0]))
 
 
 def _sections(hover, pressure):
@@ -201,47 +208,22 @@ def test_cp_on_local_and_tip_speed_differ_by_the_radius_squared(caradonna_tung):
 
 
 # ------------------------------------------------------------------------------------ Caradonna-Tung
-def test_caradonna_tung_thrust_regression(caradonna_tung):
-    """Pinned values of the present model (28 x 10, 10 deg): roll-up wake 8 rev, plain Landgrebe 2 rev."""
-    assert caradonna_tung["hover"].thrust_coefficient == pytest.approx(0.004440, rel=3e-3)
-    assert caradonna_tung["plain"].thrust_coefficient == pytest.approx(0.007392, rel=3e-3)
-
-
-def test_caradonna_tung_thrust_within_5_percent(caradonna_tung):
-    """Roll-up Landgrebe wake, 8 revolutions, incompressible (Prandtl-Glauert: see the next test)."""
-    assert caradonna_tung["hover"].thrust_coefficient == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
-
-
-def test_caradonna_tung_thrust_with_prandtl_glauert_within_5_percent(caradonna_tung):
-    h, mach = caradonna_tung["hover"], caradonna_tung["tip_mach"]
+def _pg_thrust(h, mach):
     s, pan = h.model.surface, h.model.panels
     p_pg = loads.prandtl_glauert(h.pressure, s, mach, s.strip_mid[None, :])
-    ct_pg, _ = loads.rotor_coefficients(pan.centroids, pan.areas, pan.normals, p_pg)
-    assert ct_pg == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
+    return loads.rotor_coefficients(pan.centroids, pan.areas, pan.normals, p_pg)[0]
 
 
-@pytest.mark.xfail(strict=True, reason="plain Landgrebe (sheet law for all inboard lines), 2 rev: C_T = 0.00739, "
-                   "1.61 x measured; its disc inflow is ~57% of momentum; see report")
-def test_caradonna_tung_thrust_within_5_percent_plain_landgrebe_two_revolutions(caradonna_tung):
-    assert caradonna_tung["plain"].thrust_coefficient == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
-
-
-@pytest.mark.xfail(strict=True, reason="roll-up 8 rev: c_n -21, -14, -10, +11, +19% at 0.50 ... 0.96 (inboard low, "
-                   "tip high); see report")
-def test_caradonna_tung_sectional_normal_force(caradonna_tung):
-    h, cp = caradonna_tung["hover"], caradonna_tung["cp"]
-    s = h.model.surface
-    cn = loads.interpolate_sections(s, _sections(h, h.pressure).normal_force[0], STATIONS)
+def _cn_errors(h, cp):
+    cn = loads.interpolate_sections(h.model.surface, _sections(h, h.pressure).normal_force[0], STATIONS)
     meas = np.array([measured_normal_force(cp, st) for st in STATIONS])
-    tol = np.array([0.08, 0.08, 0.08, 0.08, 0.15])
-    assert np.all(np.abs(cn / meas - 1) <= tol)
+    return np.abs(cn / meas - 1)
 
 
-@pytest.mark.xfail(strict=True, reason="RMS Cp above 0.08 at 0.68R/0.80R (leading-edge suction peak); see report")
-def test_caradonna_tung_cp_rms_at_068_and_080(caradonna_tung):
-    h, cp = caradonna_tung["hover"], caradonna_tung["cp"]
+def _cp_rms(h, cp):
     s = h.model.surface
     cp_calc = loads.pressure_coefficient(s, h.pressure, s.strip_mid[None, :])
+    out = []
     for st in (0.68, 0.80):
         rows = cp[np.isclose(cp["r_over_R"], st)]
         diff = []
@@ -249,7 +231,73 @@ def test_caradonna_tung_cp_rms_at_068_and_080(caradonna_tung):
             r = rows[rows["surface"] == surf]
             diff.append(loads.chordwise_cp(s, cp_calc, 0, st, surf == "upper", r["x_over_c"].to_numpy())
                         - r["Cp"].to_numpy())
-        assert np.sqrt(np.mean(np.concatenate(diff) ** 2)) <= 0.08
+        out.append(np.sqrt(np.mean(np.concatenate(diff) ** 2)))
+    return np.array(out)
+
+
+CN_TOL = np.array([0.08, 0.08, 0.08, 0.08, 0.15])
+
+
+def test_caradonna_tung_thrust_regression(caradonna_tung):
+    """Pinned values of the present model (10 deg step): prescribed roll-up 2 + 20 far (20 x 10), free wake from
+    it (20 x 10), plain Landgrebe 2 rev without far wake (28 x 10)."""
+    assert caradonna_tung["hover"].thrust_coefficient == pytest.approx(0.004404, rel=3e-3)
+    assert caradonna_tung["free"].thrust_coefficient == pytest.approx(0.004744, rel=3e-3)
+    assert caradonna_tung["plain"].thrust_coefficient == pytest.approx(0.007392, rel=3e-3)
+
+
+def test_caradonna_tung_free_wake_converges_with_contracting_descending_tip_vortex(caradonna_tung):
+    """Default study: C_T change < 0.5% between the last two relaxation sweeps; the tip vortex contracts
+    (r/R falls over the first revolution towards Landgrebe's 0.78) and descends monotonically with age."""
+    f = caradonna_tung["free"]
+    hist = f.thrust_history
+    assert len(hist) <= 13 and abs(hist[-1] - hist[-2]) < 5e-3 * abs(hist[-1])
+    w = f.model.wake
+    idx = [int(round(np.deg2rad(a) / w.dpsi)) for a in (0, 90, 180, 360, 540)]
+    tip = w.markers[0, idx, -1]
+    r = np.hypot(tip[:, 0], tip[:, 1])
+    assert np.all(np.diff(r) < 0) and 0.70 < r[-1] < 0.85
+    assert np.all(np.diff(tip[:, 2]) < 0)
+    # one blade passage (180 deg) below the rotor by a fraction of a chord to a chord: clear of the next blade
+    chord = f.model.surface.chord
+    assert 0.15 * chord < tip[0, 2] - tip[2, 2] < 1.5 * chord
+
+
+def test_caradonna_tung_thrust_within_5_percent(caradonna_tung):
+    """Default study (free wake, 2 + 20 far), incompressible (the default; Prandtl-Glauert: next test)."""
+    assert caradonna_tung["free"].thrust_coefficient == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
+
+
+@pytest.mark.xfail(strict=True, reason="free wake with Prandtl-Glauert on the section Mach number: C_T = 0.00507, "
+                   "+10.3% (incompressible +3.4%); see report")
+def test_caradonna_tung_thrust_with_prandtl_glauert_within_5_percent(caradonna_tung):
+    ct_pg = _pg_thrust(caradonna_tung["free"], caradonna_tung["tip_mach"])
+    assert ct_pg == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
+
+
+def test_caradonna_tung_sectional_normal_force(caradonna_tung):
+    """Default study: measured -> +1.3, -5.9, -3.3, +0.4, +13.2 % at 0.50 ... 0.96 (targets 8%, 15% at 0.96)."""
+    assert np.all(_cn_errors(caradonna_tung["free"], caradonna_tung["cp"]) <= CN_TOL)
+
+
+@pytest.mark.xfail(strict=True, reason="free wake: RMS Cp 0.037 at 0.68R but 0.157 at 0.80R (suction peak and "
+                   "lower-surface taps); see report")
+def test_caradonna_tung_cp_rms_at_068_and_080(caradonna_tung):
+    assert np.all(_cp_rms(caradonna_tung["free"], caradonna_tung["cp"]) <= 0.08)
+
+
+@pytest.mark.xfail(strict=True, reason="prescribed roll-up 2 + 20 far: C_T = 0.00440, -4.1% but c_n -23, -15, -11, "
+                   "+10, +20% at 0.50 ... 0.96 (inboard low, tip high); see report")
+def test_caradonna_tung_prescribed_wake_thrust_and_sectional_normal_force(caradonna_tung):
+    h = caradonna_tung["hover"]
+    assert h.thrust_coefficient == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
+    assert np.all(_cn_errors(h, caradonna_tung["cp"]) <= CN_TOL)
+
+
+@pytest.mark.xfail(strict=True, reason="plain Landgrebe (sheet law for all inboard lines), 2 rev: C_T = 0.00739, "
+                   "1.61 x measured (with 20 rev far wake still 1.48 x): the fast inboard-sheet descent; see report")
+def test_caradonna_tung_thrust_within_5_percent_plain_landgrebe_two_revolutions(caradonna_tung):
+    assert caradonna_tung["plain"].thrust_coefficient == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
 
 
 # ------------------------------------------------------------------------------- momentum sanity
