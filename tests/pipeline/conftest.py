@@ -30,13 +30,4 @@ def compose(outputs):
     return _compose
 
 
-def statuses(manifest: dict) -> dict[str, list[str]]:
-    """stage -> list of statuses in manifest order."""
-    out: dict[str, list[str]] = {}
-    for entry in manifest["stages"]:
-        out.setdefault(entry["stage"], []).append(entry["status"])
-    return out
-
-
-def read_manifest(outputs: Path, study: str) -> dict:
-    return json.loads((outputs / "studies" / study / "manifest.json").read_text())
+from manifest_helpers import read_manifest, statuses  # noqa: E402,F401  (re-exported)

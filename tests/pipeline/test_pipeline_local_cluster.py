@@ -3,7 +3,7 @@ tables as the in-process run."""
 
 import os
 
-from conftest import statuses
+from manifest_helpers import statuses
 from pipeline_standin import REGISTRY
 
 from pipeline.cluster import BLAS_ENV_VARS, make_executor

@@ -8,7 +8,7 @@ import sys
 import time
 from pathlib import Path
 
-from conftest import read_manifest
+from manifest_helpers import read_manifest
 
 from pipeline.store import ArtifactStore
 

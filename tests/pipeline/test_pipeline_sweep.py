@@ -8,7 +8,7 @@ import json
 
 import pandas as pd
 import pytest
-from conftest import statuses
+from manifest_helpers import statuses
 from pipeline_standin import REGISTRY
 
 from pipeline.report import TABLES
