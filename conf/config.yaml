@@ -8,6 +8,7 @@ defaults:
   - wake: free
   - structure: galerkin
   - mrom: default
+  - hover: none
   - solver: default
   - sweep: default
   - cluster: local

@@ -35,6 +35,12 @@ class ClusterKind(str, Enum):
     slurm = "slurm"
 
 
+class StudyPart(str, Enum):
+    aeroelastic = "aeroelastic"
+    hover = "hover"
+    sharpe = "sharpe"
+
+
 class ModeFamily(str, Enum):
     lag = "lag"
     flap = "flap"
@@ -69,6 +75,7 @@ class AeroConfig:
     n_spanwise: Optional[int] = None
     root_cutout: Optional[float] = None
     airfoil: Optional[str] = None
+    phasing: str = "collective"   # blade phasing of the 3-D perturbation model: collective | differential
 
 
 @dataclass
@@ -131,7 +138,9 @@ class SweepConfig:
     omega_v : None uses each configuration's (or the rotor group's) omega_v.
     configurations : empty means one configuration, the rotor group itself.
     response_pitch_deg : pitches at which the time response is marched (may be empty).
-    flutter_modes : mode families whose flutter onset is searched over [min, max] of pitch_deg.
+    flutter_modes : mode families whose flutter onset is searched over [min, max] of pitch_deg (with
+        aero=panel3d: per method and n_modes, bracketed on the pitch_deg grid, then Brent on the pitch).
+    compare_strip2d : with aero=panel3d, also compute the 2-D strip equilibrium/eigen points (3-D vs 2-D).
     """
 
     pitch_deg: list[float] = MISSING
@@ -141,6 +150,39 @@ class SweepConfig:
     configurations: list[RotorVariant] = field(default_factory=list)
     response_pitch_deg: list[float] = field(default_factory=list)
     flutter_modes: list[ModeFamily] = field(default_factory=list)
+    compare_strip2d: bool = False
+
+
+@dataclass
+class HoverConfig:
+    """Rigid-rotor hover of the panel model (Caradonna-Tung, paper Figs 2-4); read when ``parts`` has hover.
+
+    chord_over_R, n_blades : rotor geometry (lengths / R); tip_mach : M_tip = Omega R / a (Prandtl-Glauert);
+    pitch_deg : collectives [deg] (null: sweep.pitch_deg); wake_models : free and/or prescribed;
+    stations : r/R of the pressure stations; reference_cp, reference_thrust : measured-data CSVs (paths
+    relative to the repository root, may be null).
+    """
+
+    chord_over_R: Optional[float] = None
+    n_blades: Optional[int] = None
+    tip_mach: Optional[float] = None
+    pitch_deg: Optional[list[float]] = None
+    wake_models: list[str] = field(default_factory=lambda: ["free"])
+    stations: list[float] = field(default_factory=list)
+    reference_cp: Optional[str] = None
+    reference_thrust: Optional[str] = None
+
+
+@dataclass
+class SharpeConfig:
+    """Correlation with Sharpe's measured lag damping: nothing of it ships with the repository.
+
+    blade_properties : RotorConfig-like mapping of the Sharpe blade (omega_v, omega_w, omega_phi, lock_number,
+    chord_over_R, ...); measured_damping_csv : CSV with columns pitch_deg, lag_damping (per rev).
+    """
+
+    blade_properties: Optional[dict[str, Any]] = None
+    measured_damping_csv: Optional[str] = None
 
 
 @dataclass
@@ -164,6 +206,7 @@ class PathsConfig:
 @dataclass
 class Config:
     study_name: str = MISSING
+    parts: list[StudyPart] = field(default_factory=lambda: [StudyPart.aeroelastic])
     rotor: RotorConfig = field(default_factory=RotorConfig)
     aero: AeroConfig = field(default_factory=AeroConfig)
     wake: WakeConfig = field(default_factory=WakeConfig)
@@ -171,6 +214,8 @@ class Config:
     mrom: MromConfig = field(default_factory=MromConfig)
     solver: SolverConfig = field(default_factory=SolverConfig)
     sweep: SweepConfig = field(default_factory=SweepConfig)
+    hover: HoverConfig = field(default_factory=HoverConfig)
+    sharpe: SharpeConfig = field(default_factory=SharpeConfig)
     cluster: ClusterConfig = field(default_factory=ClusterConfig)
     paths: PathsConfig = field(default_factory=PathsConfig)
 
@@ -273,6 +318,25 @@ def validate(cfg: DictConfig | Config) -> Config:
         for name in ("n_chordwise", "n_spanwise", "root_cutout"):
             if getattr(obj.aero, name) is None:
                 fail(f"aero.{name}", "must be set for aero=panel3d")
+    if obj.aero.model is AeroModel.panel3d or StudyPart.hover in obj.parts:
+        if obj.wake.kind not in ("free", "prescribed"):
+            fail("wake.kind", f"must be 'free' or 'prescribed', got {obj.wake.kind!r}")
+        if obj.aero.phasing not in ("collective", "differential"):
+            fail("aero.phasing", f"must be 'collective' or 'differential', got {obj.aero.phasing!r}")
+    if StudyPart.hover in obj.parts:
+        hover = obj.hover
+        for name in ("chord_over_R", "n_blades", "tip_mach"):
+            if getattr(hover, name) is None:
+                fail(f"hover.{name}", "must be set for a hover study (conf/hover/)")
+        if not 0.0 <= hover.tip_mach < 1.0:
+            fail("hover.tip_mach", f"must lie in [0, 1), got {hover.tip_mach!r}")
+        if not hover.stations or any(not 0.0 < r < 1.0 for r in hover.stations):
+            fail("hover.stations", f"must be a non-empty list of r/R in (0, 1), got {list(hover.stations)}")
+        if not hover.wake_models or any(w not in ("free", "prescribed") for w in hover.wake_models):
+            fail("hover.wake_models", f"must list 'free' and/or 'prescribed', got {list(hover.wake_models)}")
+        for name in ("n_chordwise", "n_spanwise", "root_cutout"):
+            if getattr(obj.aero, name) is None:
+                fail(f"aero.{name}", "must be set for a hover study (use aero=panel3d)")
     if obj.cluster.kind is ClusterKind.address and not obj.cluster.address:
         fail("cluster.address", "must be set (e.g. tcp://host:8786) for cluster=address")
 
@@ -294,6 +358,28 @@ def validate(cfg: DictConfig | Config) -> Config:
                 where, message = f"{where}.{name}", rest.lstrip(" :")
             fail(where, message)
     return obj
+
+
+def check_sharpe(obj: Config) -> None:
+    """The Sharpe correlation needs blade properties and measured damping that no file here provides.
+
+    Called when the plan is built (so the study still composes and prints with --cfg job); raises ConfigError
+    naming exactly what to supply."""
+
+    def fail(key: str, why: str) -> None:
+        raise ConfigError(f"{key}: {why}") from None
+
+    if StudyPart.sharpe not in obj.parts:
+        return
+    missing = [k for k in ("blade_properties", "measured_damping_csv") if getattr(obj.sharpe, k) is None]
+    if missing:
+        fail("sharpe." + missing[0], "the Sharpe correlation needs data that this repository does not ship: "
+             "set sharpe.blade_properties (a mapping of rotor fields of the Sharpe blade: omega_v, omega_w, "
+             "omega_phi, lock_number, chord_over_R, cd0, n_blades, ...) and sharpe.measured_damping_csv "
+             "(a CSV with columns pitch_deg, lag_damping [per rev]); missing: "
+             + ", ".join(f"sharpe.{k}" for k in missing))
+    fail("sharpe", "the Sharpe correlation study is not implemented in this version (blade properties "
+         "and measured damping are given, but no comparison stage exists yet)")
 
 
 def rotor_variants(cfg: Config) -> list[tuple[str, dict[str, Any]]]:

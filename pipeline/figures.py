@@ -46,6 +46,8 @@ def _curves(frame: pd.DataFrame, extra: tuple[str, ...] = ()):
 
 
 def _first_roots(eig: pd.DataFrame) -> pd.DataFrame:
+    if not len(eig) or "order" not in eig.columns:
+        return eig.iloc[0:0]
     return eig[(eig["imag_per_rev"] >= 0) & eig["mode"].isin(FAMILIES) & (eig["order"] == 1)]
 
 

@@ -5,12 +5,15 @@ The sweep is the cross product configurations x omega_v x pitch_deg x methods x 
 point shared by two sweep entries (e.g. the strip model for several n_modes) is computed once. What each
 stage's subset contains decides what a config change recomputes:
 
-- geometry (panel): blade geometry fields of the rotor, aero panel fields, wake, time step, pitch
-- influence, mrom basis (panel): only their upstream keys
-- equilibrium: the whole rotor, structure, aero model, Newton settings, pitch (+ influence key)
-- linearize: rotor, structure, aero (+ equilibrium key)
+- geometry (panel): blade geometry fields of the rotor (chord, blade count), aero panel fields, wake, time
+  step, pitch -- the rigid blade, so no structural frequency enters
+- influence: only its upstream key; mrom basis: the largest n_modes of the sweep (+ influence key)
+- equilibrium: the whole rotor, structure, aero model (+ panel settings), Newton settings, pitch (+ geometry key)
+- linearize: rotor, structure, aero (+ panel settings and pitch) (+ equilibrium, geometry keys)
 - eigen / response: method, n_modes, static correction, time-step settings (+ linearize, mrom keys)
-- flutter: rotor, structure, aero, mode family, pitch bracket [min, max] of sweep.pitch_deg
+- flutter: strip model: rotor, structure, aero, mode family, pitch bracket [min, max] of sweep.pitch_deg;
+  panel model: per method and n_modes, the eigen keys of the pitch grid (bracket) + mode family
+- hover (parts has hover): tip Mach number and pressure stations (+ geometry key of the hover rotor)
 
 So changing rotor.omega_v keeps geometry/influence/mrom, changing n_modes keeps everything up to linearize,
 and adding a pitch adds only that pitch's tasks (the flutter search is redone only if the pitch range grows).
@@ -23,7 +26,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .cache import stage_key, to_plain
-from .config import AeroModel, Config, Method, rotor_variants
+from .config import AeroModel, Config, Method, check_sharpe, rotor_variants
 from .fingerprint import code_fingerprint
 from .stages import STAGE_ORDER, Stage, StageUnavailable
 
@@ -64,6 +67,7 @@ class Plan:
 
 
 _GEOMETRY_ROTOR_FIELDS = ("chord_over_R", "n_blades")
+_WAKE_FIELDS = ("kind", "revolutions", "near_wake_blend_deg", "last_row_decay", "free_wake_iterations")
 
 
 def _unique_floats(values) -> list[float]:
@@ -72,41 +76,59 @@ def _unique_floats(values) -> list[float]:
 
 def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
     """Expand ``cfg`` into tasks; raise StageUnavailable if a selected stage has no physics yet."""
+    check_sharpe(cfg)
     plan = Plan()
+    parts = {getattr(p, "value", p) for p in cfg.parts}
     aero_model = AeroModel(cfg.aero.model)
     panel = aero_model is AeroModel.panel3d
-    aero = to_plain({"model": aero_model.value} if not panel else
-                    {"model": aero_model.value, "n_chordwise": cfg.aero.n_chordwise,
-                     "n_spanwise": cfg.aero.n_spanwise, "root_cutout": cfg.aero.root_cutout,
-                     "airfoil": cfg.aero.airfoil})
+    aeroelastic = "aeroelastic" in parts
+    hover = "hover" in parts
+    panel_aero = to_plain({"model": AeroModel.panel3d.value, "n_chordwise": cfg.aero.n_chordwise,
+                           "n_spanwise": cfg.aero.n_spanwise, "root_cutout": cfg.aero.root_cutout,
+                           "airfoil": cfg.aero.airfoil})
+    aero = panel_aero if panel else {"model": aero_model.value}
     structure = to_plain(vars(cfg.structure))
     newton = to_plain({"tol": cfg.solver.equilibrium_tol, "max_iter": cfg.solver.equilibrium_max_iter,
                        "continuation_step_deg": cfg.solver.continuation_step_deg})
-    wake = to_plain(vars(cfg.wake))
+    wake = to_plain({name: getattr(cfg.wake, name) for name in _WAKE_FIELDS})
+    dpsi_deg = float(cfg.solver.dpsi_deg)
     eigen_pitches = _unique_floats(cfg.sweep.pitch_deg)
     response_pitches = _unique_floats(cfg.sweep.response_pitch_deg)
     all_pitches = sorted(set(eigen_pitches) | set(response_pitches))
     methods = [Method(m) for m in cfg.sweep.methods]
     n_modes_list = sorted({int(n) for n in cfg.sweep.n_modes})
+    mrom_modes = [n for n in n_modes_list if n > 0]
+    use_mrom = panel and Method.mrom in methods and bool(mrom_modes)
+    models = [aero_model] + ([AeroModel.strip2d] if panel and cfg.sweep.compare_strip2d else [])
 
-    needed = ["equilibrium", "linearize", "eigen"]
-    if panel:
-        needed = ["geometry", "influence", "mrom", *needed]
-    if response_pitches:
-        needed.append("response")
-    if cfg.sweep.flutter_modes:
-        needed.append("flutter")
+    needed: list[str] = []
+    if hover or (aeroelastic and panel):
+        needed += ["geometry"]
+    if hover:
+        needed += ["hover"]
+    if aeroelastic and panel:
+        needed += ["influence"] + (["mrom"] if use_mrom else [])
+    if aeroelastic:
+        needed += ["equilibrium", "linearize", "eigen"]
+        if response_pitches:
+            needed.append("response")
+        if cfg.sweep.flutter_modes:
+            needed.append("flutter")
     reasons = {"geometry": f"aero={aero_model.value} has no panel geometry or wake",
                "influence": f"aero={aero_model.value} has no influence matrices",
-               "mrom": f"aero={aero_model.value} has no wake eigenmodes",
+               "mrom": (f"aero={aero_model.value} has no wake eigenmodes" if not panel else
+                        "no method 'mrom' with n_modes > 0 in the sweep"),
+               "hover": "the study has no rigid-rotor hover part",
+               "equilibrium": "the study has no aeroelastic part", "linearize": "the study has no aeroelastic part",
+               "eigen": "the study has no aeroelastic part",
                "response": "sweep.response_pitch_deg is empty",
                "flutter": "sweep.flutter_modes is empty"}
     plan.skipped = {name: why for name, why in reasons.items() if name not in needed}
     for name in needed:
         if name not in registry or not registry[name].available():
-            if name in ("geometry", "influence", "mrom"):
-                raise StageUnavailable(f"aero={aero_model.value} is not available yet (stage '{name}' has no "
-                                       "implementation in this version)")
+            if name in ("geometry", "influence", "mrom", "hover"):
+                raise StageUnavailable(f"aero={AeroModel.panel3d.value} is not available yet (stage '{name}' has "
+                                       "no implementation in this version)")
             raise StageUnavailable(f"stage '{name}' is not available: its rotorcore module cannot be imported")
 
     code = {name: code_fingerprint(getattr(registry[name], "code_modules", ())) for name in needed}
@@ -118,48 +140,82 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
         return plan.add(Task(stage=stage, key=key, config=config, upstream=upstream, labels=labels,
                              code=code[stage]))
 
+    def geometry_task(rotor_geometry: dict[str, Any], wake_cfg: dict[str, Any], pitch: float,
+                      labels: dict[str, Any]) -> Task:
+        return task("geometry", {"rotor": rotor_geometry, "aero": panel_aero, "wake": wake_cfg,
+                                 "dpsi_deg": dpsi_deg, "pitch_deg": pitch}, {}, labels)
+
+    if hover:
+        hc = cfg.hover
+        hover_rotor = to_plain({"chord_over_R": float(hc.chord_over_R), "n_blades": int(hc.n_blades)})
+        for wake_model in hc.wake_models:
+            for pitch in _unique_floats(hc.pitch_deg if hc.pitch_deg is not None else cfg.sweep.pitch_deg):
+                labels = {"aero_model": AeroModel.panel3d.value, "configuration": "hover", "pitch_deg": pitch,
+                          "wake_model": wake_model}
+                geometry = geometry_task(hover_rotor, {**wake, "kind": wake_model}, pitch, labels)
+                task("hover", {"tip_mach": float(hc.tip_mach), "stations": [float(r) for r in hc.stations]},
+                     {"geometry": ("geometry", geometry.key)}, labels)
+    if not aeroelastic:
+        return plan
+
     for label, rotor in rotor_variants(cfg):
         rotor = to_plain(rotor)
-        point = {"aero_model": aero_model.value, "configuration": label, "omega_v": rotor["omega_v"],
-                 "omega_w": rotor["omega_w"], "omega_phi": rotor["omega_phi"]}
-        physics = {"rotor": rotor, "structure": structure, "aero": aero}
         panel_up: dict[float, dict[str, tuple[str, str]]] = {}
-        for pitch in all_pitches:
-            at = {**point, "pitch_deg": pitch}
-            if panel:
-                geometry = task("geometry", {
-                    "rotor": {k: rotor[k] for k in _GEOMETRY_ROTOR_FIELDS}, "aero": aero, "wake": wake,
-                    "dpsi_deg": float(cfg.solver.dpsi_deg), "pitch_deg": pitch}, {}, at)
-                influence = task("influence", {}, {"geometry": ("geometry", geometry.key)}, at)
-                basis = task("mrom", {}, {"influence": ("influence", influence.key)}, at)
-                panel_up[pitch] = {"influence": ("influence", influence.key), "mrom": ("mrom", basis.key)}
-            eq = task("equilibrium", {**physics, "newton": newton, "pitch_deg": pitch},
-                      {r: v for r, v in panel_up.get(pitch, {}).items() if r == "influence"}, at)
-            lin = task("linearize", physics, {"equilibrium": ("equilibrium", eq.key),
-                                              **{r: v for r, v in panel_up.get(pitch, {}).items()
-                                                 if r == "influence"}}, at)
-            for method in methods:
-                for n_modes in (n_modes_list if method is Method.mrom else [0]):
-                    variant = {"method": method.value, "n_modes": n_modes,
-                               "static_correction": bool(cfg.mrom.static_correction) if method is Method.mrom
-                               else False}
-                    if panel:
-                        variant["dpsi_deg"] = float(cfg.solver.dpsi_deg)
-                    labels = {**at, **variant}
-                    up = {"linearize": ("linearize", lin.key), "equilibrium": ("equilibrium", eq.key)}
-                    if method is Method.mrom:
-                        up["mrom"] = panel_up[pitch]["mrom"]
-                    if pitch in eigen_pitches:
-                        task("eigen", {**physics, **variant}, up, labels)
-                    if pitch in response_pitches:
-                        task("response", {**physics, **variant,
-                                          "dpsi_deg": float(cfg.solver.dpsi_deg),
-                                          "revolutions": float(cfg.solver.response_revolutions),
-                                          "perturbation": float(cfg.solver.response_perturbation)}, up, labels)
-        bracket = [min(eigen_pitches), max(eigen_pitches)]
-        for mode in (cfg.sweep.flutter_modes if bracket[1] > bracket[0] else []):
-            mode_name = getattr(mode, "value", mode)
-            task("flutter", {**physics, "mode": mode_name, "pitch_bracket_deg": bracket,
-                             "n_scan": int(cfg.solver.flutter_n_scan)}, {},
-                 {**point, "method": "direct", "n_modes": 0, "mode": mode_name})
+        for model in models:
+            is_panel = model is AeroModel.panel3d
+            point = {"aero_model": model.value, "configuration": label, "omega_v": rotor["omega_v"],
+                     "omega_w": rotor["omega_w"], "omega_phi": rotor["omega_phi"]}
+            physics = {"rotor": rotor, "structure": structure, "aero": aero if is_panel else {"model": model.value}}
+            if is_panel:
+                physics.update(wake=wake, dpsi_deg=dpsi_deg, phasing=cfg.aero.phasing)
+            eigen_keys: dict[tuple[str, int], dict[float, str]] = {}
+            for pitch in all_pitches:
+                at = {**point, "pitch_deg": pitch}
+                if is_panel:
+                    geometry = geometry_task({k: rotor[k] for k in _GEOMETRY_ROTOR_FIELDS}, wake, pitch, at)
+                    influence = task("influence", {}, {"geometry": ("geometry", geometry.key)}, at)
+                    panel_up[pitch] = {"geometry": ("geometry", geometry.key)}
+                    if use_mrom:
+                        basis = task("mrom", {"n_modes": max(mrom_modes), "method": "auto"},
+                                     {"influence": ("influence", influence.key)}, at)
+                        panel_up[pitch]["mrom"] = ("mrom", basis.key)
+                geo_up = {r: v for r, v in panel_up.get(pitch, {}).items() if r == "geometry"} if is_panel else {}
+                eq = task("equilibrium", {**physics, "newton": newton, "pitch_deg": pitch}, geo_up, at)
+                lin = task("linearize", {**physics, **({"pitch_deg": pitch} if is_panel else {})},
+                           {"equilibrium": ("equilibrium", eq.key), **geo_up}, at)
+                for method in (methods if is_panel else [Method.direct]):
+                    for n_modes in (mrom_modes if method is Method.mrom else [0]):
+                        variant = {"method": method.value, "n_modes": n_modes,
+                                   "static_correction": bool(cfg.mrom.static_correction) if method is Method.mrom
+                                   else False}
+                        if is_panel:
+                            variant["dpsi_deg"] = dpsi_deg
+                        labels = {**at, **variant}
+                        up = {"linearize": ("linearize", lin.key), "equilibrium": ("equilibrium", eq.key)}
+                        if method is Method.mrom:
+                            up["mrom"] = panel_up[pitch]["mrom"]
+                        if pitch in eigen_pitches:
+                            eig = task("eigen", {**physics, **variant}, up, labels)
+                            eigen_keys.setdefault((method.value, n_modes), {})[pitch] = eig.key
+                        if pitch in response_pitches and (is_panel or model is aero_model):
+                            task("response", {**physics, **variant,
+                                              "dpsi_deg": dpsi_deg,
+                                              "revolutions": float(cfg.solver.response_revolutions),
+                                              "perturbation": float(cfg.solver.response_perturbation)}, up, labels)
+            bracket = [min(eigen_pitches), max(eigen_pitches)]
+            for mode in (cfg.sweep.flutter_modes if bracket[1] > bracket[0] else []):
+                mode_name = getattr(mode, "value", mode)
+                if not is_panel:
+                    task("flutter", {**physics, "mode": mode_name, "pitch_bracket_deg": bracket,
+                                     "n_scan": int(cfg.solver.flutter_n_scan)}, {},
+                         {**point, "method": "direct", "n_modes": 0, "mode": mode_name})
+                    continue
+                # 3-D: bracket on the sweep grid (the eigen results), then Brent on the pitch (flutter stage)
+                for (method_name, n_modes), keys in eigen_keys.items():
+                    static = bool(cfg.mrom.static_correction) if method_name == "mrom" else False
+                    task("flutter", {**physics, "method": method_name, "n_modes": n_modes,
+                                     "static_correction": static, "mode": mode_name,
+                                     "pitch_grid_deg": sorted(keys), "pitch_xtol_deg": 0.01},
+                         {f"eigen@{p:g}": ("eigen", k) for p, k in sorted(keys.items())},
+                         {**point, "method": method_name, "n_modes": n_modes, "mode": mode_name})
     return plan

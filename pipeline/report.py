@@ -101,15 +101,25 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
                                       "tip_flap": float(art.arrays["tip_flap"][j]),
                                       "tip_torsion_deg": math.degrees(float(art.arrays["tip_torsion"][j])),
                                       **point})
-        method_specific = task.stage in ("eigen", "response")
+        method_specific = task.stage in ("eigen", "response") or (task.stage == "flutter"
+                                                                    and labels.get("aero_model") == "panel3d")
         group = (task.stage, labels.get("method", "direct") if method_specific else "shared",
-                 int(labels.get("n_modes", 0)) if method_specific else 0)
+                 int(labels.get("n_modes", 0)) if method_specific else 0, labels.get("aero_model"))
         timing = store.timing(task.stage, task.key)
         entry = cpu.setdefault(group, {"cpu_s": 0.0, "wall_s": 0.0, "n_tasks": 0})
         entry["cpu_s"] += float(timing.get("cpu_s", math.nan))
         entry["wall_s"] += float(timing.get("wall_s", math.nan))
         entry["n_tasks"] += 1
-    cpu_rows = [{"stage": s, "method": m, "n_modes": n, **v} for (s, m, n), v in cpu.items()]
+        if task.stage == "response" and "march_cpu_s" in art.meta:
+            entry["march_cpu_s"] = entry.get("march_cpu_s", 0.0) + float(art.meta["march_cpu_s"])
+    cpu_rows = [{"stage": s, "method": m, "n_modes": n, **v, "aero_model": a} for (s, m, n, a), v in cpu.items()]
+    for row in cpu_rows:  # CPU time relative to the direct wake, same stage and model (paper Table 2)
+        direct = next((r for r in cpu_rows if r["stage"] == row["stage"] and r["aero_model"] == row["aero_model"]
+                       and r["method"] == "direct"), None)
+        if direct is not None and row["method"] in ("direct", "mrom"):
+            row["ratio_to_direct"] = row["cpu_s"] / direct["cpu_s"] if direct["cpu_s"] > 0 else math.nan
+            if "march_cpu_s" in row and "march_cpu_s" in direct and direct["march_cpu_s"] > 0:
+                row["march_ratio_to_direct"] = row["march_cpu_s"] / direct["march_cpu_s"]
     return {"equilibrium": _frame(eq_rows, EQUILIBRIUM_COLUMNS),
             "eigenvalues": _frame(eig_rows, EIGEN_COLUMNS),
             "flutter_boundary": _frame(flutter_rows, FLUTTER_COLUMNS),
@@ -148,12 +158,31 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
 
     figure_files = figures.write_figures(tables, study_dir)
     written += figure_files
+    hover_cfg = summary.get("config", {}).get("hover")
+    hover_tables = None
+    if hover_cfg is not None and plan.by_stage("hover"):
+        from . import hover_report
+
+        hover_tables = hover_report.build_hover_tables(plan, store, hover_cfg)
+        for name, frame in hover_tables.items():
+            path = study_dir / f"{name}.csv"
+            atomic_write_bytes(path, frame.to_csv(index=False, lineterminator="\n").encode())
+            written.append(path)
+        hover_files = hover_report.write_hover_figures(hover_tables, study_dir, hover_cfg)
+        written += hover_files
+        figure_files = figure_files + hover_files
     metrics = _metrics(tables)
     path = study_dir / "metrics.json"
     atomic_write_bytes(path, (json.dumps(metrics, indent=1, sort_keys=True) + "\n").encode())
     written.append(path)
     path = study_dir / "report.md"
-    atomic_write_bytes(path, _markdown(study_name, tables, figure_files, summary).encode())
+    text = _markdown(study_name, tables, figure_files, summary)
+    if hover_tables is not None:
+        from . import hover_report
+
+        head, sep, tail = text.partition("## Figures")
+        text = head + "\n".join(hover_report.markdown(hover_tables)) + "\n" + sep + tail
+    atomic_write_bytes(path, text.encode())
     written.append(path)
     stamp = {"key": key, "files": {p.name: _sha256(p) for p in written}}
     atomic_write_bytes(study_dir / STAMP, (json.dumps(stamp, indent=1, sort_keys=True) + "\n").encode())
@@ -162,12 +191,18 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
 
 def _metrics(tables: dict[str, pd.DataFrame]) -> dict[str, Any]:
     eq, eig = tables["equilibrium"], tables["eigenvalues"]
-    lag = eig[(eig["mode"] == "lag") & (eig["order"] == 1)] if len(eig) else eig
+    lag = eig[(eig["mode"] == "lag") & (eig["order"] == 1)] if len(eig) and "order" in eig else eig.iloc[0:0]
     crit = tables["flutter_boundary"]["critical_pitch_deg"].dropna() if len(tables["flutter_boundary"]) else []
+    cpu = tables["cpu_time"]
+    ratios = {}
+    if len(cpu) and "march_ratio_to_direct" in cpu:
+        for _, row in cpu[(cpu["stage"] == "response") & cpu["march_ratio_to_direct"].notna()].iterrows():
+            ratios[f"{row['method']}_{int(row['n_modes'])}"] = float(row["march_ratio_to_direct"])
     return {"n_equilibria": int(len(eq)), "n_converged": int(eq["converged"].sum()) if len(eq) else 0,
             "max_tip_flap": float(eq["tip_flap"].max()) if len(eq) else None,
             "min_lag_damping_per_rev": float(-lag["real_per_rev"].max()) if len(lag) else None,
-            "lowest_critical_pitch_deg": float(min(crit)) if len(crit) else None}
+            "lowest_critical_pitch_deg": float(min(crit)) if len(crit) else None,
+            **({"response_march_cpu_ratio_to_direct": ratios} if ratios else {})}
 
 
 def _md_table(frame: pd.DataFrame, columns: Iterable[str]) -> str:
@@ -241,5 +276,8 @@ def _markdown(study_name: str, tables: dict[str, pd.DataFrame], figure_files: li
     cpu = tables["cpu_time"]
     if len(cpu):
         parts += ["## CPU time", "", "Summed over the study's stage results when they were computed.", "",
-                  _md_table(cpu, ["stage", "method", "n_modes", "n_tasks", "cpu_s", "wall_s"]), ""]
+                  _md_table(cpu, ["stage", "aero_model", "method", "n_modes", "n_tasks", "cpu_s", "wall_s",
+                                  "ratio_to_direct", "march_cpu_s", "march_ratio_to_direct"]), "",
+                  "ratio_to_direct: CPU time of the stage over that of the direct wake (same stage and model); "
+                  "march_*: the time march alone (paper Table 2).", ""]
     return "\n".join(parts)

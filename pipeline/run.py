@@ -84,9 +84,18 @@ def report_summary(cfg: Config) -> dict[str, Any]:
     """The config groups that shape the results, as plain data (printed in report.md)."""
     groups = {"rotor": cfg.rotor, "aero": cfg.aero, "structure": cfg.structure, "solver": cfg.solver,
               "sweep": cfg.sweep}
-    if cfg.aero.model.value == "panel3d":
+    parts = [getattr(p, "value", p) for p in cfg.parts]
+    if cfg.aero.model.value == "panel3d" or "hover" in parts:
         groups.update(wake=cfg.wake, mrom=cfg.mrom)
+    if "hover" in parts:
+        groups["hover"] = cfg.hover
     plain = {name: to_plain(_as_dict(value)) for name, value in groups.items()}
+    if parts != ["aeroelastic"]:
+        plain["parts"] = {"parts": parts}
+    if "hover" in parts:
+        from .hover_report import reference_digests
+
+        plain["reference_data"] = reference_digests(plain["hover"])
     plain["aero"] = {k: v for k, v in plain["aero"].items() if v is not None}
     return plain
 

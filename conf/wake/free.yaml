@@ -1,8 +1,10 @@
-# Free wake of the panel model (read only with aero=panel3d). THEORY.md section 7 item 9.
+# Hover wake of the panel model (read only with aero=panel3d or a hover part). THEORY.md section 7 item 9.
+# kind: free (relaxed in the rotating frame, started from the prescribed wake) | prescribed (Landgrebe,
+# iterated on C_T). These map to rotorcore.aero.panel_aero.PanelSettings (pipeline/stages/_panel.py).
 kind: free
-revolutions: 2.0
-core_radius_over_chord: 0.05
-relaxation: 0.5
-near_wake_blend_deg: 30.0
-last_row_decay: 1.0e-4
-free_wake_iterations: 20
+revolutions: 2.0              # wake length (n_revolutions)
+core_radius_over_chord: 0.05  # not read: rotorcore's free wake uses its own core model
+relaxation: 0.5               # not read: rotorcore's free-wake relaxation is internal
+near_wake_blend_deg: 30.0     # wake age over which the near wake follows the deflected trailing edge
+last_row_decay: 1.0e-3        # last_row_factor = 1 - decay (1e-4 gives multipliers > 1 on the real rotor)
+free_wake_iterations: 12

@@ -7,7 +7,7 @@ subset (the one its key is computed from) and ``upstream`` maps role -> ``Artifa
 the key (``pipeline.fingerprint``). ``available()`` is False for stages whose physics is not implemented yet; selecting such a stage fails at
 start with a clear message, never with a fake result.
 
-Stage order (the plan follows it): geometry (+ free wake), influence, mrom (eigenbasis), equilibrium (per
+Stage order (the plan follows it): geometry (+ free wake), hover (rigid-rotor loads), influence, mrom (eigenbasis), equilibrium (per
 pitch), linearize, eigen, response, flutter, report. With ``aero=strip2d`` the first three are skipped.
 """
 
@@ -21,7 +21,7 @@ import numpy as np
 
 from ..store import Artifact
 
-STAGE_ORDER = ("geometry", "influence", "mrom", "equilibrium", "linearize", "eigen", "response", "flutter",
+STAGE_ORDER = ("geometry", "hover", "influence", "mrom", "equilibrium", "linearize", "eigen", "response", "flutter",
                "report")
 
 
@@ -63,8 +63,8 @@ def is_available(artifact: Artifact) -> bool:
 
 def default_registry() -> dict[str, Stage]:
     """The physics stages of the package, by name."""
-    from . import eigen, equilibrium, flutter, geometry, influence, linearize, mrom, response
+    from . import eigen, equilibrium, flutter, geometry, hover, influence, linearize, mrom, response
 
-    stages = (geometry.STAGE, influence.STAGE, mrom.STAGE, equilibrium.STAGE, linearize.STAGE, eigen.STAGE,
+    stages = (geometry.STAGE, hover.STAGE, influence.STAGE, mrom.STAGE, equilibrium.STAGE, linearize.STAGE, eigen.STAGE,
               response.STAGE, flutter.STAGE)
     return {stage.name: stage for stage in stages}

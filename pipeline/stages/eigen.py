@@ -1,8 +1,14 @@
 """Stage ``eigen``: aeroelastic eigenvalues s (per rev) with mode family and damping ratio.
 
-Config subset: rotor, structure, aero, method (direct | mrom), n_modes, static_correction. Upstream:
-``linearize`` (and ``mrom`` for method = mrom). Datasets: the fields of ``rotorcore.stability.Roots``
-(s complex [per rev], order, damping_ratio = -Re s / |s|); the mode families are in the metadata.
+Config subset: rotor, structure, aero, method (direct | mrom), n_modes, static_correction (+ panel settings
+with aero=panel3d). Upstream: ``linearize`` (and ``mrom`` for method = mrom). Datasets: ``s`` complex
+[per rev (s/Omega)], ``order`` (1 = lowest root of its family), ``damping_ratio`` = -Re s / |s|; the mode
+families ("lag" | "flap" | "torsion" | "other") are in ``meta["mode"]``.
+
+Strip model: the fields of ``rotorcore.stability.Roots``. Panel model: the structural roots of the coupled
+discrete-time system (paper Eqs. 13-19) from ``rotorcore.aeroelastic3d.panel_roots``, labelled by
+continuation from the structure alone (``StructuralRoot.mode``), with the multipliers ``z`` and the
+iteration counts; the wake is direct (full) or the MROM on the leading n_modes of the rigid-geometry basis.
 """
 
 from __future__ import annotations
@@ -10,13 +16,16 @@ from __future__ import annotations
 from .. import codec
 from . import StageOutput, is_available, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero
+from ._panel import CHAIN_MODULES, basis_from_arrays, blade_model, linear_from_arrays, roots_output, wake_space
 
 
 class EigenStage:
     name = "eigen"
-    version = 1
-    code_modules = ("pipeline.stages.eigen", "rotorcore.stability", "rotorcore.linear", *MODEL_MODULES)
-    units = {"s": "per rev (s/Omega)", "order": "-", "damping_ratio": "-"}
+    version = 2
+    code_modules = ("pipeline.stages.eigen", "rotorcore.stability", "rotorcore.linear", *MODEL_MODULES,
+                    *CHAIN_MODULES)
+    units = {"s": "per rev (s/Omega)", "z": "per time step", "order": "-", "damping_ratio": "-",
+             "iterations": "-"}
 
     def available(self) -> bool:
         try:
@@ -29,10 +38,20 @@ class EigenStage:
         from rotorcore.linear import LinearSystem
         from rotorcore.stability import eigenanalysis
 
-        if config["method"] != "direct":
-            raise NotImplementedError(f"method={config['method']} is not available yet")
         if not is_available(upstream["linearize"]):
             return unavailable_output(upstream["linearize"].meta.get("reason", "no linear system"))
+        if config["aero"]["model"] == "panel3d":
+            from rotorcore.aeroelastic3d import panel_roots
+
+            _, blade = blade_model(config)
+            lin = linear_from_arrays(upstream["linearize"].arrays, blade, config["phasing"])
+            basis = (basis_from_arrays(upstream["mrom"].arrays, upstream["mrom"].meta.get("method", ""))
+                     if config["method"] == "mrom" else None)
+            space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis)
+            arrays, meta = roots_output(panel_roots(lin, blade, space))
+            return StageOutput(arrays=arrays, meta={**meta, "n_wake_states": int(space.A.shape[0])})
+        if config["method"] != "direct":
+            raise NotImplementedError(f"method={config['method']} needs aero=panel3d")
         blade, _ = blade_and_aero(config)
         lin = codec.to_dataclass(LinearSystem, upstream["linearize"])
         return codec.from_dataclass(eigenanalysis(lin, blade))

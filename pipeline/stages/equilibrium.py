@@ -13,15 +13,18 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .. import codec
 from . import StageOutput, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero, deg
+from ._panel import CHAIN_MODULES, blade_model, panel_aero, wake_from_arrays
 
 
 class EquilibriumStage:
     name = "equilibrium"
-    version = 1
-    code_modules = ("pipeline.stages.equilibrium", "rotorcore.equilibrium", *MODEL_MODULES)
+    version = 2
+    code_modules = ("pipeline.stages.equilibrium", "rotorcore.equilibrium", *MODEL_MODULES, *CHAIN_MODULES)
     units = {"pitch": "rad", "q": "generalised coordinates (tip-normalised modes, /R and rad)",
              "tip_lag": "R, lead +", "tip_flap": "R, up +", "tip_torsion": "rad, nose-up +",
              "thrust_coefficient": "-", "inflow_ratio": "-", "iterations": "-", "residual_norm": "-"}
@@ -34,6 +37,32 @@ class EquilibriumStage:
         return True
 
     def compute(self, config, upstream) -> StageOutput:
+        if config["aero"]["model"] == "panel3d":
+            return self._panel(config, upstream)
+        return self._strip(config, upstream)
+
+    @staticmethod
+    def _panel(config, upstream) -> StageOutput:
+        """Outer load/geometry loop with 3-D panel loads on the deflected blade and the frozen far wake of the
+        ``geometry`` artifact (``rotorcore.aeroelastic3d.solve_panel_equilibrium``); datasets as for the strip
+        model plus ``step_norms`` and ``thrust_history`` of the outer iteration and ``torque_coefficient``."""
+        from rotorcore.aeroelastic3d import solve_panel_equilibrium
+        from rotorcore.equilibrium import EquilibriumError
+
+        params, blade = blade_model(config)
+        aero = panel_aero(config, params, deg(config["pitch_deg"]), wake_from_arrays(upstream["geometry"].arrays))
+        try:
+            peq = solve_panel_equilibrium(blade, aero)
+        except EquilibriumError as exc:
+            return StageOutput(meta={**unavailable_output(str(exc)).meta, "converged": False})
+        out = codec.from_dataclass(peq.equilibrium, {"converged": True, "route": "panel outer loop"})
+        out.arrays["step_norms"] = np.asarray(peq.iteration.step_norms, dtype=float)
+        out.arrays["thrust_history"] = np.asarray(peq.iteration.thrust_history, dtype=float)
+        out.arrays["torque_coefficient"] = np.asarray(float(peq.loads.torque_coefficient))
+        return out
+
+    @staticmethod
+    def _strip(config, upstream) -> StageOutput:
         from rotorcore.equilibrium import EquilibriumError, solve_equilibrium
 
         blade, aero = blade_and_aero(config)

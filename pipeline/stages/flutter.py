@@ -1,8 +1,16 @@
 """Stage ``flutter``: collective pitch at which one mode family's damping crosses zero.
 
-Config subset: rotor, structure, aero, mode (lag | flap | torsion), pitch_bracket_deg [deg] (the swept
-range), n_scan. Dataset ``critical_pitch`` [rad] is NaN when the mode stays on one side of neutral
-stability over the whole bracket (``meta["found"] = False``).
+Strip model -- config subset: rotor, structure, aero, mode (lag | flap | torsion), pitch_bracket_deg [deg]
+(the swept range), n_scan; ``rotorcore.stability.flutter_onset``.
+
+Panel model -- config subset: rotor, structure, aero, panel settings, method, n_modes, static_correction,
+mode, pitch_grid_deg, pitch_xtol_deg; upstream ``eigen@<pitch>`` for every grid pitch. Re s of the first
+root of the family (order 1) on the grid gives the first bracket where it goes from < 0 to >= 0; Brent's
+method on the pitch then evaluates the whole chain (hover wake, equilibrium, linearisation, MROM basis of
+that pitch's rigid geometry, roots) inside the bracket until the pitch is known to pitch_xtol_deg.
+
+Dataset ``critical_pitch`` [rad] is NaN when the mode stays on one side of neutral stability over the whole
+bracket (``meta["found"] = False``); panel runs also store ``grid_pitch`` [rad] and ``grid_real`` [per rev].
 """
 
 from __future__ import annotations
@@ -12,14 +20,27 @@ import math
 import numpy as np
 
 from . import StageOutput
+from . import is_available
 from ._models import MODEL_MODULES, blade_and_aero, deg
+from ._panel import CHAIN_MODULES, equilibrium_chain, roots_output, wake_space
+
+
+def first_root_real(s: np.ndarray, modes, order, family: str) -> float:
+    """Re s [per rev] of the lowest root (order 1, Im s >= 0 preferred) of ``family``; NaN if absent."""
+    s = np.atleast_1d(np.asarray(s, dtype=complex))
+    pick = [i for i in range(s.size) if modes[i] == family and int(np.atleast_1d(order)[i]) == 1]
+    if not pick:
+        return math.nan
+    upper = [i for i in pick if s[i].imag >= 0.0] or pick
+    return float(s[upper[0]].real)
 
 
 class FlutterStage:
     name = "flutter"
-    version = 1
-    code_modules = ("pipeline.stages.flutter", "rotorcore.stability", *MODEL_MODULES)
-    units = {"critical_pitch": "rad"}
+    version = 2
+    code_modules = ("pipeline.stages.flutter", "rotorcore.stability", *MODEL_MODULES, *CHAIN_MODULES)
+    units = {"critical_pitch": "rad", "grid_pitch": "rad", "grid_real": "per rev", "evaluated_pitch": "rad",
+             "evaluated_real": "per rev"}
 
     def available(self) -> bool:
         try:
@@ -29,6 +50,8 @@ class FlutterStage:
         return True
 
     def compute(self, config, upstream) -> StageOutput:
+        if config["aero"]["model"] == "panel3d":
+            return self._panel(config, upstream)
         from rotorcore.stability import flutter_onset
 
         blade, aero = blade_and_aero(config)
@@ -36,6 +59,61 @@ class FlutterStage:
         onset = flutter_onset(blade, aero, config["mode"], (low, high), n_scan=config["n_scan"])
         value = math.nan if onset is None else float(onset)
         return StageOutput(arrays={"critical_pitch": np.asarray(value)}, meta={"found": onset is not None})
+
+
+    @staticmethod
+    def _panel(config, upstream) -> StageOutput:
+        from scipy.optimize import brentq
+
+        from rotorcore.aeroelastic3d import panel_roots
+        from rotorcore.equilibrium import EquilibriumError
+
+        family = config["mode"]
+        grid = [float(p) for p in config["pitch_grid_deg"]]
+        values = []
+        for pitch in grid:
+            art = upstream[f"eigen@{pitch:g}"]
+            values.append(first_root_real(art.arrays["s"], art.meta.get("mode", []), art.arrays["order"], family)
+                          if is_available(art) else math.nan)
+        bracket = None
+        for i in range(len(grid) - 1):
+            a, b = values[i], values[i + 1]
+            if math.isfinite(a) and math.isfinite(b) and a < 0.0 <= b:
+                bracket = (grid[i], grid[i + 1], a, b)
+                break
+        arrays = {"grid_pitch": np.radians(grid), "grid_real": np.asarray(values, dtype=float)}
+        if bracket is None:
+            return StageOutput(arrays={**arrays, "critical_pitch": np.asarray(math.nan)},
+                               meta={"found": False, "reason": "no stable-to-unstable crossing on the pitch grid"})
+        low, high, f_low, f_high = bracket
+        if f_high == 0.0:
+            return StageOutput(arrays={**arrays, "critical_pitch": np.asarray(math.radians(high))},
+                               meta={"found": True, "n_evaluations": 0})
+        evaluated: dict[float, float] = {low: f_low, high: f_high}
+        n_modes = int(config["n_modes"]) if config["method"] == "mrom" else None
+
+        def real_part(pitch_deg: float) -> float:
+            if pitch_deg in evaluated:
+                return evaluated[pitch_deg]
+            try:
+                blade, lin, basis = equilibrium_chain(config, pitch_deg, basis_n_modes=n_modes)
+            except EquilibriumError as exc:
+                raise RuntimeError(f"flutter search: no equilibrium at {pitch_deg:.4g} deg inside the bracket "
+                                   f"[{low:g}, {high:g}] deg: {exc}") from exc
+            space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis)
+            roots_arrays, meta = roots_output(panel_roots(lin, blade, space))
+            value = first_root_real(roots_arrays["s"], meta["mode"], roots_arrays["order"], family)
+            if not math.isfinite(value):
+                raise RuntimeError(f"flutter search: no {family} root at {pitch_deg:.4g} deg")
+            evaluated[pitch_deg] = value
+            return value
+
+        crit = brentq(real_part, low, high, xtol=float(config["pitch_xtol_deg"]))
+        order = sorted(evaluated)
+        return StageOutput(arrays={**arrays, "critical_pitch": np.asarray(math.radians(crit)),
+                                   "evaluated_pitch": np.radians(order),
+                                   "evaluated_real": np.asarray([evaluated[p] for p in order])},
+                           meta={"found": True, "n_evaluations": len(evaluated) - 2})
 
 
 STAGE = FlutterStage()

@@ -1,5 +1,50 @@
-"""Stage ``geometry``: blade surface panels and the free wake of the rigid pitched blade (panel model)."""
+"""Stage ``geometry``: blade surface panels of the rigid pitched rotor and its hover wake (panel model).
 
-from ._panel import PanelStage
+Config subset: rotor (chord_over_R, n_blades), aero (panel fields), wake (``_panel.WAKE_FIELDS``), dpsi_deg
+[deg], pitch_deg [deg]. Calls ``rotorcore.aero.panel_aero.hover_wake`` (prescribed Landgrebe wake iterated
+on C_T, or the free wake relaxed from it). Datasets: wake ``markers`` (n_blades, n_rows + 2, n_span + 1, 3)
+[R, rotating frame: x radial, y towards the leading edge, z up], ``far_markers`` if the wake has a far
+part, ``dpsi`` [rad], the hover solution ``pressure`` (n_body,) [p / (rho (Omega R)^2)], ``mu_body``,
+``sigma``, ``thrust_coefficient``, ``torque_coefficient`` and ``thrust_history`` (C_T per wake iteration).
+"""
 
-STAGE = PanelStage("geometry", "blade panels and free-wake relaxation")
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import StageOutput
+from ._panel import PANEL_MODULES, panel_settings, rigid_rotor, wake_arrays
+
+
+class GeometryStage:
+    name = "geometry"
+    version = 1
+    code_modules = ("pipeline.stages.geometry", *PANEL_MODULES)
+    units = {"markers": "R", "far_markers": "R", "dpsi": "rad", "pressure": "rho (Omega R)^2",
+             "mu_body": "Omega R^2", "sigma": "Omega R", "thrust_coefficient": "-", "torque_coefficient": "-",
+             "thrust_history": "-"}
+
+    def available(self) -> bool:
+        try:
+            from rotorcore.aero.panel_aero import hover_wake  # noqa: F401
+        except ImportError:
+            return False
+        return True
+
+    def compute(self, config, upstream) -> StageOutput:
+        from rotorcore.aero.panel_aero import hover_wake
+
+        settings = panel_settings(config)
+        hw = hover_wake(rigid_rotor(config["rotor"]), settings, math.radians(config["pitch_deg"]))
+        arrays = {**wake_arrays(hw.model.wake), "pressure": np.asarray(hw.pressure),
+                  "mu_body": np.asarray(hw.solution.mu_body), "sigma": np.asarray(hw.sigma),
+                  "thrust_coefficient": np.asarray(float(hw.thrust_coefficient)),
+                  "torque_coefficient": np.asarray(float(hw.torque_coefficient)),
+                  "thrust_history": np.asarray(hw.thrust_history, dtype=float)}
+        return StageOutput(arrays=arrays, meta={"wake_model": settings.wake_model,
+                                                "n_wake_iterations": len(hw.thrust_history)})
+
+
+STAGE = GeometryStage()

@@ -1,5 +1,43 @@
-"""Stage ``influence``: source/doublet influence matrices A, B, E of the paper's Eq. (1) (panel model)."""
+"""Stage ``influence``: source/doublet influence matrices of the paper's Eq. (1) on the rigid geometry.
 
-from ._panel import PanelStage
+Config subset: none of its own (everything comes from the ``geometry`` artifact and its config). Datasets:
+``A11`` (n_b, n_b) body and Kutta rows, ``A12`` (n_b, n_wake) wake-doublet influence, ``S`` (n_body, n_body)
+source influence, wake layout ``n_strips``, ``n_rows``, ``last_row_factor`` (``_panel.system_arrays``).
+"""
 
-STAGE = PanelStage("influence", "influence matrices of Eq. (1)")
+from __future__ import annotations
+
+import math
+
+from . import StageOutput
+from ._panel import PANEL_MODULES, panel_settings, rigid_rotor, system_arrays, wake_from_arrays
+
+
+class InfluenceStage:
+    name = "influence"
+    version = 1
+    code_modules = ("pipeline.stages.influence", *PANEL_MODULES)
+    units = {"A11": "-", "A12": "-", "S": "-", "n_strips": "-", "n_rows": "-", "last_row_factor": "-"}
+
+    def available(self) -> bool:
+        try:
+            from rotorcore.aero import bem  # noqa: F401
+        except ImportError:
+            return False
+        return True
+
+    def compute(self, config, upstream) -> StageOutput:
+        from rotorcore.aero import bem
+        from rotorcore.aero.panel_aero import rigid_surface
+
+        geometry = upstream["geometry"]
+        gconf = geometry.config
+        settings = panel_settings(gconf)
+        surf = rigid_surface(rigid_rotor(gconf["rotor"]), settings, math.radians(gconf["pitch_deg"]))
+        model = bem.assemble_panel_system(surf, wake_from_arrays(geometry.arrays),
+                                          last_row_factor=settings.last_row_factor)
+        return StageOutput(arrays=system_arrays(model.system),
+                           meta={"n_body": int(model.system.n_body), "n_wake": int(model.system.layout.n_wake)})
+
+
+STAGE = InfluenceStage()

@@ -8,14 +8,16 @@ from __future__ import annotations
 
 from .. import codec
 from . import StageOutput, is_available, unavailable_output
-from ._models import MODEL_MODULES, blade_and_aero
+from ._models import MODEL_MODULES, blade_and_aero, deg
+from ._panel import CHAIN_MODULES, blade_model, linear_arrays, panel_aero, wake_from_arrays
 
 
 class LinearizeStage:
     name = "linearize"
-    version = 1
-    code_modules = ("pipeline.stages.linearize", "rotorcore.linear", "rotorcore.equilibrium", *MODEL_MODULES)
-    units = {"M": "-", "C": "per rev", "K": "per rev^2"}
+    version = 2
+    code_modules = ("pipeline.stages.linearize", "rotorcore.linear", "rotorcore.equilibrium", *MODEL_MODULES,
+                    *CHAIN_MODULES)
+    units = {"M": "-", "C": "per rev", "K": "per rev^2", "dpsi": "rad"}
 
     def available(self) -> bool:
         try:
@@ -30,9 +32,27 @@ class LinearizeStage:
 
         if not is_available(upstream["equilibrium"]):
             return unavailable_output("equilibrium did not converge")
-        blade, aero = blade_and_aero(config)
         eq = codec.to_dataclass(Equilibrium, upstream["equilibrium"])
+        if config["aero"]["model"] == "panel3d":
+            return self._panel(config, upstream, eq)
+        blade, aero = blade_and_aero(config)
         return codec.from_dataclass(linearize(blade, aero, eq))
+
+    @staticmethod
+    def _panel(config, upstream, eq) -> StageOutput:
+        """``rotorcore.aeroelastic3d.linearize_panel`` about the stored equilibrium (its panel solution is
+        recomputed from q0: one steady solve). Datasets: structure M, C, K [per rev], q0, pitch; load
+        sensitivities rhs_q, rhs_y, force_q, force_y, force_phi, force_phi_rate; the equilibrium-geometry
+        panel system eq_A11, eq_A12, eq_S and layout; dpsi [rad] (``_panel.linear_arrays``)."""
+        from rotorcore.aeroelastic3d import PanelEquilibrium, linearize_panel
+        from rotorcore.equilibrium import LoadIteration
+
+        params, blade = blade_model(config)
+        aero = panel_aero(config, params, deg(config["pitch_deg"]), wake_from_arrays(upstream["geometry"].arrays))
+        peq = PanelEquilibrium(equilibrium=eq, loads=aero.steady_loads(blade, eq.q),
+                               iteration=LoadIteration(step_norms=(), thrust_history=()))
+        lin = linearize_panel(blade, aero, peq, phasing=config["phasing"])
+        return StageOutput(arrays=linear_arrays(lin), meta={"phasing": lin.phasing})
 
 
 STAGE = LinearizeStage()

@@ -8,16 +8,19 @@ equilibrium).
 
 from __future__ import annotations
 
+import time
+
 from .. import codec
 from . import StageOutput, is_available, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero, deg
+from ._panel import CHAIN_MODULES, basis_from_arrays, blade_model, linear_from_arrays, wake_space
 
 
 class ResponseStage:
     name = "response"
-    version = 1
+    version = 2
     code_modules = ("pipeline.stages.response", "rotorcore.response", "rotorcore.linear", "rotorcore.equilibrium",
-                    *MODEL_MODULES)
+                    *MODEL_MODULES, *CHAIN_MODULES)
     units = {"psi": "rad", "tip_lag": "R, lead +", "tip_flap": "R, up +", "tip_torsion": "rad, nose-up +"}
 
     def available(self) -> bool:
@@ -32,10 +35,12 @@ class ResponseStage:
         from rotorcore.linear import LinearSystem
         from rotorcore.response import time_response
 
-        if config["method"] != "direct":
-            raise NotImplementedError(f"method={config['method']} is not available yet")
         if not is_available(upstream["linearize"]):
             return unavailable_output(upstream["linearize"].meta.get("reason", "no linear system"))
+        if config["aero"]["model"] == "panel3d":
+            return self._panel(config, upstream)
+        if config["method"] != "direct":
+            raise NotImplementedError(f"method={config['method']} needs aero=panel3d")
         blade, _ = blade_and_aero(config)
         lin = codec.to_dataclass(LinearSystem, upstream["linearize"])
         eq = codec.to_dataclass(Equilibrium, upstream["equilibrium"])
@@ -43,6 +48,28 @@ class ResponseStage:
         response = time_response(lin, eq, blade, deg(config["dpsi_deg"]), n_steps,
                                  perturbation=config["perturbation"])
         return codec.from_dataclass(response)
+
+    @staticmethod
+    def _panel(config, upstream) -> StageOutput:
+        """``rotorcore.aeroelastic3d.panel_time_response`` with the direct or MROM wake; the time step is the
+        wake shedding step of the linear model (solver.dpsi_deg)."""
+        from rotorcore.aeroelastic3d import panel_time_response
+        from rotorcore.equilibrium import Equilibrium
+
+        _, blade = blade_model(config)
+        lin = linear_from_arrays(upstream["linearize"].arrays, blade, config["phasing"])
+        basis = (basis_from_arrays(upstream["mrom"].arrays, upstream["mrom"].meta.get("method", ""))
+                 if config["method"] == "mrom" else None)
+        eq = codec.to_dataclass(Equilibrium, upstream["equilibrium"])
+        n_steps = round(config["revolutions"] * 360.0 / config["dpsi_deg"])
+        cpu0 = time.process_time()
+        space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis)
+        cpu1 = time.process_time()
+        response = panel_time_response(lin, blade, space, eq, n_steps, perturbation=config["perturbation"])
+        cpu2 = time.process_time()
+        # CPU seconds of the wake model set-up (MROM projection) and of the time march alone (paper Table 2)
+        return codec.from_dataclass(response, {"n_wake_states": int(space.A.shape[0]),
+                                               "setup_cpu_s": cpu1 - cpu0, "march_cpu_s": cpu2 - cpu1})
 
 
 STAGE = ResponseStage()

@@ -1,0 +1,238 @@
+"""Tables, figures and the report section of the rigid-rotor hover part (Caradonna-Tung, paper Figs 2-4).
+
+Built from the ``hover`` and ``geometry`` artifacts only. Tables (tidy CSV):
+
+- ``pressure.csv``: pitch_deg, r_over_R, surface (upper | lower), x_over_c, cp, wake_model, compressibility
+  (Cp = p / (1/2 rho (Omega r)^2), referenced to the local section speed)
+- ``sectional_loads.csv``: pitch_deg, r_over_R, normal_force_coefficient, chord_force_coefficient,
+  moment_coefficient, wake_model, compressibility (blade 0, per strip, on 1/2 rho (Omega r)^2 c)
+- ``thrust.csv``: pitch_deg, thrust_coefficient, torque_coefficient, wake_model, compressibility,
+  measured_thrust_coefficient (C_T = T / (rho pi R^2 (Omega R)^2); measured where the reference has it)
+- ``wake_geometry.csv``: wake_model, pitch_deg, blade, line (tip | root), age_deg, r_over_R, z_over_R
+- ``pressure_error.csv``: per station/surface/model, the RMS and max |Cp_computed - Cp_measured| at the taps
+
+Measured data are read from the CSV files named by ``hover.reference_cp`` / ``hover.reference_thrust``
+(paths relative to the repository root; lines starting with # are provenance comments).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+HOVER_TABLES = {
+    "pressure": ["pitch_deg", "r_over_R", "surface", "x_over_c", "cp", "wake_model", "compressibility"],
+    "sectional_loads": ["pitch_deg", "r_over_R", "normal_force_coefficient", "chord_force_coefficient",
+                        "moment_coefficient", "wake_model", "compressibility"],
+    "thrust": ["pitch_deg", "thrust_coefficient", "torque_coefficient", "wake_model", "compressibility",
+               "measured_thrust_coefficient"],
+    "wake_geometry": ["wake_model", "pitch_deg", "blade", "line", "age_deg", "r_over_R", "z_over_R"],
+    "pressure_error": ["pitch_deg", "r_over_R", "surface", "wake_model", "compressibility", "n_taps",
+                       "rms_error", "max_error"],
+}
+HOVER_FIGURES = ("cp_r068_r080", "cp_stations", "spanwise_loading", "wake_geometry")
+_METADATA = {"Software": None}
+_COMPRESSIBILITY = ("none", "prandtl_glauert")
+
+
+def resolve(path: str | None) -> Path | None:
+    if not path:
+        return None
+    p = Path(path)
+    return p if p.is_absolute() else REPO / p
+
+
+def reference_digests(hover_cfg: dict[str, Any]) -> dict[str, str]:
+    """sha256 of each measured-data file (part of the report key, so new data re-render the report)."""
+    out = {}
+    for name in ("reference_cp", "reference_thrust"):
+        path = resolve(hover_cfg.get(name))
+        if path is not None:
+            out[name] = hashlib.sha256(path.read_bytes()).hexdigest() if path.is_file() else "missing"
+    return out
+
+
+def read_reference(hover_cfg: dict[str, Any]) -> tuple[pd.DataFrame | None, pd.DataFrame | None]:
+    frames = []
+    for name in ("reference_cp", "reference_thrust"):
+        path = resolve(hover_cfg.get(name))
+        frames.append(pd.read_csv(path, comment="#") if path is not None and path.is_file() else None)
+    return frames[0], frames[1]
+
+
+def build_hover_tables(plan, store, hover_cfg: dict[str, Any]) -> dict[str, pd.DataFrame]:
+    measured_cp, measured_ct = read_reference(hover_cfg)
+    rows = {name: [] for name in HOVER_TABLES}
+    for task in plan.ordered():
+        if task.stage not in ("hover", "geometry") or task.labels.get("configuration") != "hover":
+            continue
+        art = store.read(task.stage, task.key)
+        pitch, wake_model = task.labels["pitch_deg"], task.labels["wake_model"]
+        if task.stage == "geometry":
+            markers = np.asarray(art.arrays["markers"])
+            dpsi = float(art.arrays["dpsi"])
+            for blade in range(markers.shape[0]):
+                for line, j in (("tip", -1), ("root", 0)):
+                    xyz = markers[blade, :, j, :]
+                    for age in range(xyz.shape[0]):
+                        rows["wake_geometry"].append({
+                            "wake_model": wake_model, "pitch_deg": pitch, "blade": blade, "line": line,
+                            "age_deg": math.degrees(age * dpsi), "r_over_R": float(np.hypot(*xyz[age, :2])),
+                            "z_over_R": float(xyz[age, 2])})
+            continue
+        a = art.arrays
+        stations, x_over_c, mid = a["stations"], a["x_over_c"], a["strip_mid"]
+        ct_meas = math.nan
+        if measured_ct is not None and "CT" in measured_ct:
+            match = measured_ct[np.isclose(measured_ct["theta_c_deg"].astype(float), pitch)]
+            if len(match):
+                ct_meas = float(match["CT"].iloc[0])
+        for c, comp in enumerate(_COMPRESSIBILITY):
+            tag = {"wake_model": wake_model, "compressibility": comp}
+            rows["thrust"].append({"pitch_deg": pitch, "thrust_coefficient": float(a["thrust_coefficient"][c]),
+                                   "torque_coefficient": float(a["torque_coefficient"][c]), **tag,
+                                   "measured_thrust_coefficient": ct_meas})
+            for j, r in enumerate(mid):
+                rows["sectional_loads"].append({
+                    "pitch_deg": pitch, "r_over_R": float(r), "normal_force_coefficient": float(a["normal_force"][c, j]),
+                    "chord_force_coefficient": float(a["chord_force"][c, j]),
+                    "moment_coefficient": float(a["moment"][c, j]), **tag})
+            for s, station in enumerate(stations):
+                for k, side in enumerate(("upper", "lower")):
+                    cp = a["cp"][c, s, k]
+                    for x, value in zip(x_over_c, cp):
+                        rows["pressure"].append({"pitch_deg": pitch, "r_over_R": float(station), "surface": side,
+                                                 "x_over_c": float(x), "cp": float(value), **tag})
+                    if measured_cp is None:
+                        continue
+                    taps = measured_cp[np.isclose(measured_cp["r_over_R"], station)
+                                       & (measured_cp["surface"] == side)
+                                       & np.isclose(measured_cp["theta_c_deg"].astype(float), pitch)]
+                    if not len(taps):
+                        continue
+                    err = np.interp(taps["x_over_c"].to_numpy(), x_over_c, cp) - taps["Cp"].to_numpy()
+                    rows["pressure_error"].append({
+                        "pitch_deg": pitch, "r_over_R": float(station), "surface": side, **tag,
+                        "n_taps": int(len(taps)), "rms_error": float(np.sqrt(np.mean(err**2))),
+                        "max_error": float(np.max(np.abs(err)))})
+    return {name: pd.DataFrame(r, columns=HOVER_TABLES[name]) for name, r in rows.items()}
+
+
+# ----------------------------------------------------------------------------------------------- figures
+
+def _cp_axes(ax, tables, measured, station, pitch):
+    pressure = tables["pressure"]
+    at = pressure[np.isclose(pressure["r_over_R"], station) & np.isclose(pressure["pitch_deg"], pitch)]
+    styles = {"none": "-", "prandtl_glauert": "--"}
+    for (wake_model, comp, side), group in at.groupby(["wake_model", "compressibility", "surface"], sort=False):
+        colour = {("free", "upper"): "C0", ("free", "lower"): "C3", ("prescribed", "upper"): "C2",
+                  ("prescribed", "lower"): "C1"}.get((wake_model, side), "C7")
+        ax.plot(group["x_over_c"], group["cp"], styles.get(comp, "-"), lw=1.2, color=colour,
+                label=f"{side}, {wake_model} wake, {'Prandtl-Glauert' if comp != 'none' else 'incompressible'}")
+    if measured is not None:
+        taps = measured[np.isclose(measured["r_over_R"], station) & np.isclose(measured["theta_c_deg"].astype(float), pitch)]
+        for side, marker in (("upper", "o"), ("lower", "s")):
+            t = taps[taps["surface"] == side]
+            if len(t):
+                ax.plot(t["x_over_c"], t["Cp"], marker, mfc="none", color="k", ms=5,
+                        label=f"measured {side} (Caradonna-Tung 1981)")
+    ax.invert_yaxis()
+    ax.set_xlabel("chordwise position x/c [-] (0 = leading edge)")
+    ax.set_ylabel("Cp = p / (½ρ(Ωr)²) [-] (axis inverted: suction up)")
+    ax.set_title(f"r/R = {station:g}, θ = {pitch:g}°")
+    ax.grid(alpha=0.3)
+
+
+def write_hover_figures(tables, study_dir: Path, hover_cfg: dict[str, Any]) -> list[Path]:
+    measured, _ = read_reference(hover_cfg)
+    pitches = sorted(tables["thrust"]["pitch_deg"].unique()) if len(tables["thrust"]) else []
+    stations = sorted(tables["pressure"]["r_over_R"].unique()) if len(tables["pressure"]) else []
+    pitch = 8.0 if 8.0 in pitches else (pitches[0] if pitches else None)
+    files = []
+
+    def save(fig, name):
+        path = study_dir / f"{name}.png"
+        fig.savefig(path, dpi=110, metadata=_METADATA)
+        plt.close(fig)
+        files.append(path)
+
+    # Figs 2-3: r/R = 0.68 and 0.80
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.8), constrained_layout=True)
+    for ax, station in zip(axes, (0.68, 0.80)):
+        if pitch is not None and any(np.isclose(stations, station)):
+            _cp_axes(ax, tables, measured, station, pitch)
+        else:
+            ax.text(0.5, 0.5, f"r/R = {station:g} not computed", ha="center", transform=ax.transAxes)
+    axes[0].legend(fontsize=6)
+    fig.suptitle("Chordwise pressure, Caradonna-Tung rotor in hover (paper Figs 2-3)")
+    save(fig, "cp_r068_r080")
+
+    fig, axes = plt.subplots(1, max(1, len(stations)), figsize=(4.2 * max(1, len(stations)), 4.5),
+                             constrained_layout=True, squeeze=False)
+    for ax, station in zip(axes[0], stations):
+        _cp_axes(ax, tables, measured, station, pitch)
+    axes[0, 0].legend(fontsize=5)
+    fig.suptitle("Chordwise pressure at the five measured stations")
+    save(fig, "cp_stations")
+
+    fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
+    loads = tables["sectional_loads"]
+    for (p, wake_model, comp), group in loads.groupby(["pitch_deg", "wake_model", "compressibility"], sort=False):
+        ax.plot(group["r_over_R"], group["normal_force_coefficient"], "--" if comp != "none" else "-", marker=".",
+                label=f"θ={p:g}°, {wake_model} wake, {'Prandtl-Glauert' if comp != 'none' else 'incompressible'}")
+    if measured is not None and pitch is not None:
+        integ = []
+        for station, group in measured[np.isclose(measured["theta_c_deg"].astype(float), pitch)].groupby("r_over_R"):
+            up, lo = group[group["surface"] == "upper"], group[group["surface"] == "lower"]
+            if len(up) > 1 and len(lo) > 1:
+                xs = np.union1d(up["x_over_c"], lo["x_over_c"])
+                dcp = np.interp(xs, lo["x_over_c"], lo["Cp"]) - np.interp(xs, up["x_over_c"], up["Cp"])
+                integ.append((station, float(np.trapezoid(dcp, xs))))
+        if integ:
+            ax.plot(*zip(*integ), "ko", mfc="none", label="measured: ∫(Cp_lower − Cp_upper) d(x/c) of the taps")
+    ax.set_xlabel("radial station r/R [-]")
+    ax.set_ylabel("section normal force c_n [-] (on ½ρ(Ωr)²c, up +)")
+    ax.set_title("Spanwise loading")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=6)
+    save(fig, "spanwise_loading")
+
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), constrained_layout=True)
+    wake = tables["wake_geometry"]
+    wake = wake[(wake["blade"] == 0)]
+    for (wake_model, p, line), group in wake.groupby(["wake_model", "pitch_deg", "line"], sort=False):
+        label = f"{line} vortex, {wake_model} wake, θ={p:g}°"
+        ls = "-" if line == "tip" else ":"
+        axes[0].plot(group["age_deg"], group["r_over_R"], ls, label=label)
+        axes[1].plot(group["age_deg"], group["z_over_R"], ls, label=label)
+    axes[0].set_ylabel("radial position r/R [-]")
+    axes[1].set_ylabel("axial position z/R [-] (up +)")
+    for ax in axes:
+        ax.set_xlabel("wake age ψ_w [deg]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Wake geometry of blade 0: contraction and descent of the trailed vortex lines (paper Fig 4)")
+    save(fig, "wake_geometry")
+    return files
+
+
+def markdown(tables) -> list[str]:
+    from .report import _md_table
+
+    parts = ["## Hover (rigid rotor)", "",
+             "Cp referenced to the local speed Ωr; `prandtl_glauert` divides the pressure by sqrt(1 - (M_tip r/R)^2).",
+             "", _md_table(tables["thrust"], HOVER_TABLES["thrust"]), ""]
+    if len(tables["pressure_error"]):
+        parts += ["Cp error at the measured taps (computed curve interpolated to the tap x/c):", "",
+                  _md_table(tables["pressure_error"], HOVER_TABLES["pressure_error"]), ""]
+    return parts
