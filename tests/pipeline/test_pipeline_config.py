@@ -65,7 +65,9 @@ def _run_cli(tmp_path, *args):
     (["+study=smoke", "rotor.omega_v=-0.7"], "rotor.omega_v"),            # negative frequency
     (["+study=smoke", "sweep.pitch_deg=[]"], "sweep.pitch_deg"),          # empty pitch list
     (["+study=no_such_study"], "study/no_such_study"),                    # unknown study
-    (["+study=smoke", "aero=panel3d"], "aero=panel3d is not available"),  # model not there yet
+    (["+study=smoke", "aero=panel3d", "wake.kind=vortex_ring"], "wake.kind"),  # unknown wake model
+    (["+study=smoke", "aero=panel3d", "aero.phasing=cyclic"], "aero.phasing"),  # unknown blade phasing
+    (["+study=sharpe_correlation"], "sharpe.blade_properties"),            # measured data not supplied
     (["+study=smoke", "cluster=address"], "cluster.address"),             # missing scheduler address
 ])
 def test_malformed_override_exits_nonzero_in_one_line_and_writes_nothing(tmp_path, args, fragment):
@@ -78,7 +80,12 @@ def test_malformed_override_exits_nonzero_in_one_line_and_writes_nothing(tmp_pat
 
 
 @pytest.mark.parametrize("study, counts", [
-    ("flutter_boundary", {"equilibrium": 96, "linearize": 96, "eigen": 96, "flutter": 18}),
+    # 3-D (15 pitches: panel + strip comparison); eigen: direct, MROM-4, MROM-20 + strip; flutter: 3 families x
+    # (3 panel methods + strip)
+    ("flutter_boundary", {"geometry": 15, "influence": 15, "mrom": 15, "equilibrium": 30, "linearize": 30,
+                          "eigen": 60, "flutter": 12}),
+    ("caradonna_tung", {"geometry": 2, "hover": 2, "equilibrium": 0}),
+    ("cpu_time", {"geometry": 1, "mrom": 1, "eigen": 3, "response": 3}),
     ("hodges_ormiston_2d", {"equilibrium": 48, "linearize": 48, "eigen": 48, "response": 6, "flutter": 9}),
     ("smoke", {"equilibrium": 3, "linearize": 3, "eigen": 3, "response": 1, "flutter": 1}),
 ])
@@ -86,6 +93,8 @@ def test_study_plans_cover_the_sweep(compose, study, counts):
     from pipeline.plan import build_plan
     from pipeline.stages import default_registry
 
-    plan = build_plan(compose(f"+study={study}"), default_registry())
+    cfg = compose(f"+study={study}")
+    plan = build_plan(cfg, default_registry())
     assert {stage: len(plan.by_stage(stage)) for stage in counts} == counts
-    assert set(plan.skipped) >= {"geometry", "influence", "mrom"}
+    if cfg.aero.model.value == "strip2d":
+        assert set(plan.skipped) >= {"geometry", "influence", "mrom"}

@@ -5,6 +5,7 @@ from pathlib import Path
 import yaml
 
 from pipeline.figures import FIGURES
+from pipeline.hover_report import HOVER_FIGURES, HOVER_TABLES
 from pipeline.report import TABLES
 
 REPO = Path(__file__).resolve().parents[2]
@@ -43,11 +44,20 @@ def test_dvc_has_one_stage_per_study_with_the_report_files_as_outs():
     expected = {f"{t}.csv" for t in TABLES} | {f"{f}.png" for f in FIGURES} | {"report.md",
                                                                                   "report.stamp.json",
                                                                                   "manifest.json"}
+    hover = {f"{t}.csv" for t in HOVER_TABLES} | {f"{f}.png" for f in HOVER_FIGURES}
     for name, stage in dvc["stages"].items():
         assert stage["cmd"] == f"python -m pipeline +study={name}"
+        study = yaml.safe_load((REPO / "conf" / "study" / f"{name}.yaml").read_text())
+        if "hover" in study.get("parts", []):  # the hover part writes its own tables and figures too
+            expected_here = expected | hover
+        elif "sharpe" in study.get("parts", []):  # stops before writing anything (no measured data here)
+            assert "outs" not in stage
+            continue
+        else:
+            expected_here = expected
         assert {"rotorcore", "pipeline", f"conf/study/{name}.yaml"} <= set(stage["deps"])
         outs = {(o if isinstance(o, str) else next(iter(o))) for o in stage["outs"]}
-        assert {Path(o).name for o in outs} == expected
+        assert {Path(o).name for o in outs} == expected_here
         assert all(o.startswith(f"outputs/studies/{name}/") for o in outs)
         assert not any(str(d).startswith("outputs/cache") for d in stage["deps"] + list(outs))
     assert (REPO / ".dvc" / "config").is_file()

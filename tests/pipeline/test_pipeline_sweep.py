@@ -88,14 +88,24 @@ def test_changing_omega_v_recomputes_equilibrium_and_later_only(compose):
 
 def test_changing_n_modes_reuses_everything_up_to_linearize(compose):
     run_study(compose(*SMALL, *PANEL), registry=REGISTRY)
-    manifest = run_study(compose(*SMALL, "aero=panel3d", "sweep.methods=[direct,mrom]", "sweep.n_modes=[4,8]"),
+    # a mode count inside the computed basis (the basis holds the largest n_modes of the sweep, 20)
+    manifest = run_study(compose(*SMALL, "aero=panel3d", "sweep.methods=[direct,mrom]", "sweep.n_modes=[4,8,20]"),
                          registry=REGISTRY)
     st = statuses(manifest)
-    for stage in ("geometry", "influence", "mrom", "equilibrium", "linearize", "flutter"):
+    for stage in ("geometry", "influence", "mrom", "equilibrium", "linearize"):
         assert set(st[stage]) == {"cached"}, stage
-    # direct (n_modes 0) and mrom-4 are reused; only the mrom-8 eigen and response points are new
-    assert st["eigen"].count("computed") == 4 and st["eigen"].count("cached") == 8
-    assert st["response"].count("computed") == 1 and st["response"].count("cached") == 2
+    # direct (n_modes 0), mrom-4 and mrom-20 are reused; only the mrom-8 eigen, response and flutter are new
+    assert st["eigen"].count("computed") == 4 and st["eigen"].count("cached") == 12
+    assert st["response"].count("computed") == 1 and st["response"].count("cached") == 3
+    # 3-D flutter: one search per method, n_modes and mode family (lag, flap)
+    assert st["flutter"].count("computed") == 2 and st["flutter"].count("cached") == 6
+    # a larger mode count needs a larger basis: only the basis and the MROM results after it are recomputed
+    manifest = run_study(compose(*SMALL, "aero=panel3d", "sweep.methods=[direct,mrom]", "sweep.n_modes=[4,30]"),
+                         registry=REGISTRY)
+    st = statuses(manifest)
+    for stage in ("geometry", "influence", "equilibrium", "linearize"):
+        assert set(st[stage]) == {"cached"}, stage
+    assert set(st["mrom"]) == {"computed"}
 
 
 def test_adding_one_pitch_computes_only_the_new_point(compose):
@@ -156,7 +166,7 @@ def test_manifest_lists_every_key_with_status_and_cpu(compose, outputs):
         assert entry["cpu_s"] >= 0
     assert len({e["key"] for e in manifest["stages"]}) == len(manifest["stages"])
     # the strip model skips the panel stages, and says so
-    assert set(manifest["skipped_stages"]) == {"geometry", "influence", "mrom"}
+    assert set(manifest["skipped_stages"]) == {"geometry", "influence", "mrom", "hover"}
     assert not {"geometry", "influence", "mrom"} & {e["stage"] for e in manifest["stages"]}
 
 

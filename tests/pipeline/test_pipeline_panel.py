@@ -1,0 +1,268 @@
+"""The 3-D panel stages end to end on a coarse rotor (8 x 4 panels, 15 deg step, 1-revolution prescribed wake):
+artifacts hold what rotorcore computes, the tables carry it with the issue's columns, the MROM with every wake
+mode reproduces the direct roots, and the reuse rules of the stage graph hold with the real stages."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from manifest_helpers import statuses
+
+from pipeline.report import TABLES
+from pipeline.run import run_study
+from pipeline.store import ArtifactStore
+
+COARSE = ("+study=smoke", "aero=panel3d", "aero.n_chordwise=8", "aero.n_spanwise=4", "solver.dpsi_deg=15",
+          "wake=prescribed", "wake.revolutions=1", "sweep.pitch_deg=[6]", "sweep.response_pitch_deg=[6]",
+          "solver.response_revolutions=1", "sweep.flutter_modes=[]", "sweep.methods=[direct,mrom]",
+          "sweep.n_modes=[4]")
+REFERENCE = Path(__file__).resolve().parents[1] / ".." / ".." / "shared" / "reference"
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    from pipeline.app import compose_config
+
+    outputs = tmp_path_factory.mktemp("panel") / "outputs"
+
+    def compose(*overrides):
+        return compose_config([f"paths.root={outputs}", "cluster=sync", *COARSE, *overrides])
+
+    manifest = run_study(compose())
+    from pipeline.analysis import load_results
+
+    return {"compose": compose, "manifest": manifest, "tables": load_results("smoke", root=outputs),
+            "outputs": outputs, "store": ArtifactStore(outputs / "cache")}
+
+
+def _artifact(run, stage, **labels):
+    from pipeline.plan import build_plan
+    from pipeline.stages import default_registry
+
+    plan = build_plan(run["compose"](), default_registry())
+    task = next(t for t in plan.by_stage(stage) if all(t.labels.get(k) == v for k, v in labels.items()))
+    return run["store"].read(stage, task.key)
+
+
+def test_every_panel_stage_runs_and_stores_its_arrays(run):
+    st = statuses(run["manifest"])
+    assert {k: len(v) for k, v in st.items()} == {"geometry": 1, "influence": 1, "mrom": 1, "equilibrium": 1,
+                                                  "linearize": 1, "eigen": 2, "response": 2, "report": 1}
+    assert all(set(v) == {"computed"} for v in st.values())
+    geometry = _artifact(run, "geometry")
+    markers = geometry.arrays["markers"]
+    n_rows = markers.shape[1] - 2
+    assert markers.shape == (2, n_rows + 2, 5, 3) and n_rows == round(360 / 15)
+    assert float(geometry.arrays["dpsi"]) == pytest.approx(math.radians(15))
+    # blade 0's trailing edge spans root cut-out to tip along x, behind the leading edge (y towards the
+    # leading edge); the oldest wake row lies below the rotor (z up)
+    assert markers[0, 0, 0, 0] == pytest.approx(0.1) and markers[0, 0, -1, 0] == pytest.approx(1.0)
+    assert np.all(markers[0, 0, :, 1] < 0.0) and np.all(markers[:, -1, :, 2] < 0.0)
+    influence = _artifact(run, "influence")
+    n_strips, n_body = 2 * 4, influence.arrays["S"].shape[0]
+    assert int(influence.arrays["n_strips"]) == n_strips and int(influence.arrays["n_rows"]) == n_rows
+    assert influence.arrays["A11"].shape == (n_body + n_strips,) * 2
+    assert influence.arrays["A12"].shape == (n_body + n_strips, n_strips * n_rows)
+    basis = _artifact(run, "mrom")
+    z = basis.arrays["multipliers_real"] + 1j * basis.arrays["multipliers_imag"]
+    assert basis.arrays["right_real"].shape == (n_strips * n_rows, z.size) == basis.arrays["left_imag"].shape
+    assert z.size >= 4 and np.all(np.diff(np.abs(z)) <= 1e-12)  # largest |z| first
+    # they are eigen-triplets of the wake-only T of the stored influence matrices: T X = X diag(z), Y^T X = I
+    from rotorcore.mrom import wake_only_system
+
+    from pipeline.stages._panel import basis_from_arrays, system_from_arrays
+
+    wake = wake_only_system(system_from_arrays(influence.arrays))
+    b = basis_from_arrays(basis.arrays, basis.meta["method"])
+    tx = np.column_stack([wake.apply(b.right[:, k].real) + 1j * wake.apply(b.right[:, k].imag) for k in range(z.size)])
+    assert np.abs(tx - b.right * z).max() < 1e-9 * np.abs(b.right).max()
+    assert np.abs(b.left.T @ b.right - np.eye(z.size)).max() < 1e-9
+    eq = _artifact(run, "equilibrium")
+    assert eq.meta["converged"] and eq.arrays["step_norms"][-1] < 1e-6
+    lin = _artifact(run, "linearize")
+    n_dof = eq.arrays["q"].size
+    assert lin.arrays["M"].shape == (n_dof, n_dof) and lin.arrays["force_phi"].shape == (n_dof, n_body + n_strips)
+    assert lin.arrays["eq_A12"].shape == influence.arrays["A12"].shape
+    # the deflected blade's matrices differ from the rigid ones, the layout does not
+    assert not np.allclose(lin.arrays["eq_A11"], influence.arrays["A11"])
+
+
+def test_tables_hold_the_rotorcore_chain(run):
+    from rotorcore.aero.panel_aero import PanelAerodynamics, PanelSettings, hover_wake
+    from rotorcore.aeroelastic3d import direct_wake_space, linearize_panel, panel_roots, solve_panel_equilibrium
+    from rotorcore.params import RotorParameters
+    from rotorcore.structure.beam import BladeModel
+
+    cfg = run["compose"]()
+    params = RotorParameters(**vars(cfg.rotor))
+    blade = BladeModel(params, **vars(cfg.structure))
+    settings = PanelSettings(n_chord=8, n_span=4, root_cutout=cfg.aero.root_cutout, dpsi=math.radians(15),
+                             n_revolutions=1.0, wake_model="prescribed", last_row_factor=1 - cfg.wake.last_row_decay,
+                             blend_age=math.radians(cfg.wake.near_wake_blend_deg))
+    pitch = math.radians(6)
+    aero = PanelAerodynamics(params, settings, pitch, hover_wake(params, settings, pitch).model.wake)
+    peq = solve_panel_equilibrium(blade, aero)
+    row = run["tables"]["equilibrium"].iloc[0]
+    assert row["aero_model"] == "panel3d" and bool(row["converged"])
+    assert row["tip_flap"] == pytest.approx(peq.equilibrium.tip_flap, rel=1e-9)
+    assert row["tip_lag"] == pytest.approx(peq.equilibrium.tip_lag, rel=1e-9)
+    assert row["tip_torsion_deg"] == pytest.approx(math.degrees(peq.equilibrium.tip_torsion), rel=1e-9)
+    assert row["thrust_coefficient"] == pytest.approx(peq.equilibrium.thrust_coefficient, rel=1e-9)
+    # signs at positive collective: flap up, lag back
+    assert row["tip_flap"] > 0 and row["tip_lag"] < 0
+    roots = panel_roots(lin := linearize_panel(blade, aero, peq), blade, direct_wake_space(lin))
+    eig = run["tables"]["eigenvalues"]
+    direct = eig[eig["method"] == "direct"]
+    assert len(direct) == len(roots)
+    for r in roots:
+        match = direct[(direct["mode"] == r.mode) & (direct["order"] == r.order)].iloc[0]
+        assert complex(match["real_per_rev"], match["imag_per_rev"]) == pytest.approx(r.s, abs=1e-7)
+    # MROM-4: basis of the rigid geometry's wake-only system, projected onto the equilibrium transition
+    from rotorcore.aeroelastic3d import modal_wake_space
+    from rotorcore.mrom import wake_eigenbasis, wake_only_system
+
+    basis = wake_eigenbasis(wake_only_system(hover_wake(params, settings, pitch).model.system), n_modes=4)
+    modal = panel_roots(lin, blade, modal_wake_space(lin, basis, 4, static_correction=True))
+    mrom = eig[eig["method"] == "mrom"]
+    assert len(mrom) == len(modal)
+    for r in modal:
+        match = mrom[(mrom["mode"] == r.mode) & (mrom["order"] == r.order)].iloc[0]
+        assert complex(match["real_per_rev"], match["imag_per_rev"]) == pytest.approx(r.s, abs=1e-7)
+    for name, columns in TABLES.items():
+        assert list(run["tables"][name].columns[: len(columns)]) == columns, name
+    assert set(eig["method"]) == {"direct", "mrom"} and set(eig.loc[eig["method"] == "mrom", "n_modes"]) == {4}
+    assert {"lag", "flap", "torsion"} <= set(eig["mode"])
+    # first lag root near the rotating lag frequency, damped
+    lag = direct[(direct["mode"] == "lag") & (direct["order"] == 1)].iloc[0]
+    assert lag["imag_per_rev"] == pytest.approx(cfg.rotor.omega_v, abs=0.05) and lag["real_per_rev"] < 0
+
+
+def test_time_response_starts_at_the_perturbed_equilibrium_for_both_methods(run):
+    cfg = run["compose"]()
+    response, eq = run["tables"]["time_response"], run["tables"]["equilibrium"].iloc[0]
+    assert set(zip(response["method"], response["n_modes"])) == {("direct", 0), ("mrom", 4)}
+    for _, history in response.groupby("method"):
+        start = history[history["psi_deg"] == 0].iloc[0]
+        for column in ("tip_lag", "tip_flap", "tip_torsion_deg"):
+            assert start[column] == pytest.approx(cfg.solver.response_perturbation * eq[column], rel=1e-9)
+        assert np.allclose(np.diff(history["psi_deg"]), 15.0) and history["psi_deg"].max() == pytest.approx(360)
+    cpu = run["tables"]["cpu_time"]
+    rows = cpu[cpu["stage"] == "response"].set_index("method")
+    assert rows.loc["direct", "ratio_to_direct"] == pytest.approx(1.0)
+    assert rows.loc["mrom", "march_cpu_s"] > 0 and np.isfinite(rows.loc["mrom", "march_ratio_to_direct"])
+
+
+def test_changing_n_modes_within_the_basis_reuses_everything_up_to_linearize(run):
+    manifest = run_study(run["compose"]("sweep.n_modes=[2,4]"))
+    st = statuses(manifest)
+    for stage in ("geometry", "influence", "mrom", "equilibrium", "linearize"):
+        assert set(st[stage]) == {"cached"}, stage
+    # direct and MROM-4 reused, MROM-2 new (eigen and response)
+    assert sorted(st["eigen"]) == sorted(st["response"]) == ["cached", "cached", "computed"]
+    eig = pd.read_csv(run["outputs"] / "studies" / "smoke" / "eigenvalues.csv")
+    assert set(eig.loc[eig["method"] == "mrom", "n_modes"]) == {2, 4}
+
+
+@pytest.mark.xfail(strict=True, reason="rotorcore.aeroelastic3d._resolvent picks the physical-coordinate wake "
+                   "resolvent when the modal state is as large as the wake (every mode kept), so the tracked roots "
+                   "are not those of Z = Y^T T X; reported to the lead (rotorcore is not ours to edit)")
+def test_mrom_with_every_wake_mode_reproduces_the_direct_roots(run):
+    # 10_000 exceeds the wake size: the whole rigid-geometry basis is kept; projected onto the deflected
+    # blade's transition (Z = Y^T T X) it is a similarity transform (X Y^T = I), so the roots are the direct ones
+    manifest = run_study(run["compose"]("sweep.n_modes=[4,10000]", "sweep.response_pitch_deg=[]"))
+    assert statuses(manifest)["mrom"] == ["computed"]  # a larger basis (largest n_modes of the sweep)
+    eig = pd.read_csv(run["outputs"] / "studies" / "smoke" / "eigenvalues.csv")
+    direct = eig[eig["method"] == "direct"].set_index(["mode", "order"])
+    full = eig[(eig["method"] == "mrom") & (eig["n_modes"] == 10000)].set_index(["mode", "order"])
+    assert len(full) == len(direct)
+    for key, row in direct.iterrows():
+        assert full.loc[key, "real_per_rev"] == pytest.approx(row["real_per_rev"], abs=1e-6)
+        assert full.loc[key, "imag_per_rev"] == pytest.approx(row["imag_per_rev"], abs=1e-6)
+
+
+def test_changing_omega_v_reuses_geometry_influence_and_basis(run):
+    manifest = run_study(run["compose"]("rotor.omega_v=0.8"))
+    st = statuses(manifest)
+    for stage in ("geometry", "influence", "mrom"):
+        assert set(st[stage]) == {"cached"}, stage
+    for stage in ("equilibrium", "linearize", "eigen", "response"):
+        assert set(st[stage]) == {"computed"}, stage
+    eig = pd.read_csv(run["outputs"] / "studies" / "smoke" / "eigenvalues.csv")
+    lag = eig[(eig["method"] == "direct") & (eig["mode"] == "lag") & (eig["order"] == 1)].iloc[0]
+    assert lag["omega_v"] == 0.8 and lag["imag_per_rev"] == pytest.approx(0.8, abs=0.05)
+
+
+def test_hover_study_tables_figures_and_compressibility(tmp_path):
+    from pipeline.app import compose_config
+    from pipeline.hover_report import HOVER_FIGURES, HOVER_TABLES
+
+    outputs = tmp_path / "outputs"
+    cfg = compose_config([f"paths.root={outputs}", "cluster=sync", "+study=caradonna_tung", "aero.n_chordwise=8",
+                          "aero.n_spanwise=6", "solver.dpsi_deg=15", "wake.revolutions=1",
+                          "hover.wake_models=[prescribed]"])
+    manifest = run_study(cfg)
+    assert {k: len(v) for k, v in statuses(manifest).items()} == {"geometry": 1, "hover": 1, "report": 1}
+    folder = outputs / "studies" / "caradonna_tung"
+    tables = {name: pd.read_csv(folder / f"{name}.csv") for name in HOVER_TABLES}
+    for name, columns in HOVER_TABLES.items():
+        assert list(tables[name].columns) == columns, name
+    thrust = tables["thrust"].set_index("compressibility")
+    store = ArtifactStore(outputs / "cache")
+    geometry = store.read("geometry", next(e["key"] for e in manifest["stages"] if e["stage"] == "geometry"))
+    # the incompressible C_T is the hover solution's; Prandtl-Glauert raises it by at most 1/sqrt(1 - M_tip^2)
+    assert thrust.loc["none", "thrust_coefficient"] == pytest.approx(float(geometry.arrays["thrust_coefficient"]),
+                                                                     rel=1e-9)
+    ratio = thrust.loc["prandtl_glauert", "thrust_coefficient"] / thrust.loc["none", "thrust_coefficient"]
+    assert 1.0 < ratio < 1.0 / math.sqrt(1.0 - cfg.hover.tip_mach**2)
+    measured_ct = pd.read_csv(REFERENCE / "caradonna_tung_1981_thrust_CT_theta8.csv", comment="#")
+    assert thrust.loc["none", "measured_thrust_coefficient"] == pytest.approx(float(measured_ct["CT"].iloc[0]))
+    pressure = tables["pressure"]
+    assert sorted(pressure["r_over_R"].unique()) == pytest.approx(sorted(cfg.hover.stations))
+    assert set(pressure["surface"]) == {"upper", "lower"} and np.isfinite(pressure["cp"]).all()
+    # lifting section at 8 deg: suction on the upper surface, pressure side below, mid chord
+    mid = pressure[(pressure["x_over_c"] == 0.3) & (pressure["compressibility"] == "none")]
+    assert (mid[mid["surface"] == "upper"]["cp"].to_numpy() < mid[mid["surface"] == "lower"]["cp"].to_numpy()).all()
+    error = tables["pressure_error"]
+    measured = pd.read_csv(REFERENCE / "caradonna_tung_1981_cp_table17_theta8_1250rpm_M0439.csv", comment="#")
+    assert error["n_taps"].sum() == 2 * len(measured)  # every tap, once per compressibility variant
+    loads = tables["sectional_loads"]
+    assert (loads["normal_force_coefficient"] > 0).all()
+    assert len(tables["wake_geometry"]) and (tables["wake_geometry"]["age_deg"].max() > 300)
+    for name in HOVER_FIGURES:
+        assert (folder / f"{name}.png").stat().st_size > 10_000
+        assert f"]({name}.png)" in (folder / "report.md").read_text()
+
+
+def test_panel_flutter_search_brackets_on_the_grid_then_brent(monkeypatch):
+    """The 3-D flutter stage on a closed-form stand-in for the chain: Re s(lag) = 0.01 (theta - 7.3 deg)."""
+    import rotorcore.aeroelastic3d as a3d
+
+    from pipeline.stages import flutter
+    from pipeline.store import Artifact
+
+    class Root:
+        def __init__(self, s):
+            self.s, self.z, self.mode, self.order, self.iterations = s, np.exp(s), "lag", 1, 1
+
+    def fake_chain(config, pitch_deg, basis_n_modes=None):
+        return None, pitch_deg, None
+
+    monkeypatch.setattr(flutter, "equilibrium_chain", fake_chain)
+    monkeypatch.setattr(flutter, "wake_space", lambda lin, *a: lin)
+    monkeypatch.setattr(a3d, "panel_roots", lambda lin, blade, space: [Root(complex(0.01 * (space - 7.3), 0.7))])
+
+    def eigen(pitch):
+        return Artifact("eigen", "k", arrays={"s": np.array([0.01 * (pitch - 7.3) + 0.7j, -0.3 + 1.1j]),
+                                              "order": np.array([1, 1])}, meta={"mode": ["lag", "flap"]})
+
+    grid = [0.0, 5.0, 10.0, 15.0]
+    config = {"aero": {"model": "panel3d"}, "mode": "lag", "method": "direct", "n_modes": 0,
+              "static_correction": False, "pitch_grid_deg": grid, "pitch_xtol_deg": 1e-4}
+    out = flutter.STAGE.compute(config, {f"eigen@{p:g}": eigen(p) for p in grid})
+    assert out.meta["found"] and math.degrees(float(out.arrays["critical_pitch"])) == pytest.approx(7.3, abs=1e-3)
+    assert np.all(np.degrees(out.arrays["evaluated_pitch"]) >= 5.0) and np.all(
+        np.degrees(out.arrays["evaluated_pitch"]) <= 10.0)  # Brent stays inside the grid bracket
+    out = flutter.STAGE.compute({**config, "mode": "flap"}, {f"eigen@{p:g}": eigen(p) for p in grid})
+    assert not out.meta["found"] and math.isnan(float(out.arrays["critical_pitch"]))
