@@ -7,6 +7,8 @@ Prints wall times and ratios (no absolute claims across machines):
   * marker velocities (merged-segment ``kernels.induced_velocity``) vs the dense ring matrix times strengths,
   * marker velocities with the body as panels vs as a lifting line,
   * one free-wake relaxation iteration / one prescribed-wake iteration,
+  * assembly with the steady far-wake closure (``--far-rev`` revolutions) / without,
+  * one free-wake iteration with the far wake / without,
 and the C_T history of the free-wake relaxation (convergence report).
 """
 
@@ -44,6 +46,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dpsi-deg", type=float, default=5.0)
     ap.add_argument("--iterations", type=int, default=6)
+    ap.add_argument("--far-rev", type=float, default=20.0)
     args = ap.parse_args(argv)
     dpsi = np.deg2rad(args.dpsi_deg)
     surface = rotor_blades(n_blades=2, chord=np.pi / 40, root_cutout=0.1, collective=np.deg2rad(8.0))
@@ -82,6 +85,17 @@ def main(argv=None):
     per_free = t_free / (len(hf.thrust_history) - 1)
     print(f"prescribed-wake iteration {per_pres:.2f} s ({len(hp.thrust_history)} iterations), free-wake iteration "
           f"{per_free:.2f} s: free / prescribed = {per_free / per_pres:.2f}")
+    far = landgrebe_hover_wake(surface.te_points, thrust_coefficient=0.004, solidity=0.05, dpsi=dpsi,
+                               far_revolutions=args.far_rev)
+    _, t_asm_far = timed(lambda: bem.assemble_panel_system(surface, far))
+    print(f"assembly with {args.far_rev:g} rev far wake ({far.n_strips * far.n_far_rows} far panels) / without = "
+          f"{t_asm_far / t_asm:.2f}")
+    hp_far = bem.hover_prescribed_wake(surface, solidity=0.05, dpsi=dpsi, far_revolutions=args.far_rev)
+    hf_far, t_free_far = timed(lambda: bem.hover_free_wake(surface, solidity=0.05, dpsi=dpsi, initial=hp_far,
+                                                           relaxation=0.3, core_radius=core,
+                                                           max_iterations=args.iterations, tolerance=0.0))
+    per_free_far = t_free_far / (len(hf_far.thrust_history) - 1)
+    print(f"free-wake iteration with far wake / without = {per_free_far / per_free:.2f}")
     hist = np.array(hf.thrust_history)
     print("free-wake C_T per iteration (first = prescribed start): " + ", ".join(f"{c:.5f}" for c in hist))
     print("relative C_T change per iteration: " + ", ".join(f"{d:.2%}" for d in np.abs(np.diff(hist)) / np.abs(hist[1:])))

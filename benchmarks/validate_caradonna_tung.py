@@ -114,7 +114,7 @@ def evaluate(hover: bem.HoverSolution, rotor, cp_ref: pd.DataFrame | None):
 
 
 DEFAULT = dict(n_chord=28, n_span=10, dpsi_deg=10.0, n_rev=2.0, far_rev=20.0)
-FREE = dict(relaxation=0.3, core_chords=0.1, max_iterations=20, tolerance=5e-3)
+FREE = dict(relaxation=0.3, core_chords=0.1, max_iterations=20, tolerance=5e-3, converged_sweeps=3)
 
 
 def prescribed(rotor, *, n_chord=28, n_span=10, dpsi_deg=10.0, n_rev=2.0, far_rev=20.0, collective_deg=None,
@@ -129,14 +129,17 @@ def prescribed(rotor, *, n_chord=28, n_span=10, dpsi_deg=10.0, n_rev=2.0, far_re
 
 def free(rotor, *, n_chord=28, n_span=10, dpsi_deg=10.0, n_rev=2.0, far_rev=20.0, collective_deg=None,
          relaxation=FREE["relaxation"], core_chords=FREE["core_chords"], max_iterations=FREE["max_iterations"],
-         tolerance=FREE["tolerance"]):
-    """Free wake from the roll-up prescribed start of the same discretisation (far wake carried rigidly)."""
-    start = prescribed(rotor, n_chord=n_chord, n_span=n_span, dpsi_deg=dpsi_deg, n_rev=n_rev, far_rev=far_rev,
-                       collective_deg=collective_deg)
-    s = start.model.surface
-    return bem.hover_free_wake(s, solidity=solidity(rotor), dpsi=np.deg2rad(dpsi_deg), initial=start,
+         tolerance=FREE["tolerance"], converged_sweeps=FREE["converged_sweeps"], initial=None):
+    """Free wake from hover_free_wake's default start (roll-up prescribed wake converged without far wake,
+    then extended by the far wake); the far wake is carried rigidly."""
+    s = blades(rotor, collective_deg, n_chord, n_span)
+    if initial == "far":            # the far-wake-closed prescribed iteration as start (not the default)
+        initial = prescribed(rotor, n_chord=n_chord, n_span=n_span, dpsi_deg=dpsi_deg, n_rev=n_rev, far_rev=far_rev,
+                             collective_deg=collective_deg)
+    return bem.hover_free_wake(s, solidity=solidity(rotor), dpsi=np.deg2rad(dpsi_deg), n_revolutions=n_rev,
                                relaxation=relaxation, core_radius=core_chords * s.chord,
-                               max_iterations=max_iterations, tolerance=tolerance)
+                               max_iterations=max_iterations, tolerance=tolerance, far_revolutions=far_rev,
+                               converged_sweeps=converged_sweeps, initial=initial)
 
 
 def last_change(h: bem.HoverSolution) -> float:
@@ -203,6 +206,8 @@ def main(argv=None):
                     ("roll-up Landgrebe, 2 + 20 far", prescribed, dict()),
                     ("roll-up (Betz 30 deg), 2 + 20 far", prescribed, dict(rollup_age_deg=30.0)),
                     ("free, 2 rev (no far wake)", free, dict(far_rev=0.0)),
+                    ("free, 2+20, 1 sweep < 0.5%", free, dict(converged_sweeps=1)),
+                    ("free, 2+20, far-closed start", free, dict(initial="far")),
                     ("free, 2 + 20 far [DEFAULT]", free, dict())]
         if "main" not in sections:
             variants = variants[-1:]

@@ -293,10 +293,13 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
                     tolerance: float = 5e-3, max_iterations: int = 12, free_fraction: float = 0.75,
                     initial: HoverSolution | None = None, last_row_factor: float = 1.0 - 1e-4,
                     clearance: float = 0.15, max_jump: float = 0.25, max_halvings: int = 3,
-                    far_revolutions: float = 0.0) -> HoverSolution:
+                    far_revolutions: float = 0.0, converged_sweeps: int = 1) -> HoverSolution:
     """Steady hover with a free wake relaxed in the rotating frame (THEORY §4.3), started (unless ``initial``
-    is given) from the roll-up Landgrebe wake with the same clearance and far_revolutions of steady far wake
-    (the far wake of ``initial``, if it has one, is kept).  The far wake is not relaxed: it moves rigidly with
+    is given) from the roll-up Landgrebe wake with the same clearance, converged without far wake and then
+    extended by far_revolutions of steady far wake at that C_T (the far wake of ``initial``, if it has one, is
+    kept).  Starting from the far-wake-closed prescribed iteration instead is not robust: at low collective
+    (C-T rotor, 2-4 deg) that iteration drifts to a spurious low-thrust wake (first-passage descent k1 ~ C_T)
+    and the relaxation then settles on a lower C_T (2 deg: 0.00048 instead of 0.00075).  The far wake is not relaxed: it moves rigidly with
     the oldest free marker of its line (``WakeGeometry.with_markers``) and its induced velocity enters the
     marker velocities.  Zero thrust (symmetric blade at zero pitch) is accepted as converged (1e-12 floor).
 
@@ -307,12 +310,24 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
     (``wake.keep_clear_of_blades``).  A sweep whose C_T differs from the previous one by more than max_jump
     (relative) is rejected and retried with half the relaxation, up to max_halvings times (backtracking;
     such jumps come from a wake sheet grazing a blade).  Stops when the C_T change between accepted iterations
-    is below ``tolerance`` relative, or at max_iterations.  ``thrust_history`` holds the accepted iterations.
+    is below ``tolerance`` relative for ``converged_sweeps`` consecutive sweeps (default 1), or at
+    max_iterations.  One sweep below tolerance can be a turning point of a slow oscillation of the relaxation
+    (C-T rotor, 8 deg: stopped at sweep 3 with the tip vortex still rising at 90 deg); 3 is safer.  ``thrust_history`` holds the accepted iterations.
     """
-    from .wake import convect_markers, keep_clear_of_blades
-    start = initial if initial is not None else hover_prescribed_wake(
-        surface, solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions, last_row_factor=last_row_factor,
-        rollup=True, clearance=clearance, far_revolutions=far_revolutions)
+    from .wake import convect_markers, keep_clear_of_blades, landgrebe_hover_wake
+    if initial is not None:
+        start = initial
+    else:
+        start = hover_prescribed_wake(surface, solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions,
+                                      last_row_factor=last_row_factor, rollup=True, clearance=clearance)
+        if far_revolutions > 0.0:
+            tip = int(np.argmax(start.solution.mu_kutta[:surface.n_span])) + 1
+            w = landgrebe_hover_wake(surface.te_points, thrust_coefficient=start.thrust_coefficient,
+                                     solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions,
+                                     first_tip_station=tip, far_revolutions=far_revolutions)
+            w = keep_clear_of_blades(w, surface, clearance * surface.chord)
+            out = _steady_hover_on(surface, w, last_row_factor)
+            start = HoverSolution(*out, (out[5],))
     core = 0.05 * surface.chord if core_radius is None else core_radius
     wake = start.model.wake
     state = (start.model, start.solution, start.sigma, start.surface_velocity, start.pressure,
@@ -336,7 +351,9 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
             break                                   # no acceptable step: keep the last accepted wake
         wake, state = trial_wake, trial
         history.append(state[5])
-        if abs(history[-1] - history[-2]) < tolerance * abs(history[-1]) + 1e-12:
+        recent = np.asarray(history[-(converged_sweeps + 1):])
+        if recent.size == converged_sweeps + 1 and np.all(
+                np.abs(np.diff(recent)) < tolerance * np.abs(recent[1:]) + 1e-12):
             break
     model, sol, sigma, vb, p, ct, cq = state
     return HoverSolution(model, sol, sigma, vb, p, ct, cq, tuple(history))
