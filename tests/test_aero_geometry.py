@@ -112,3 +112,22 @@ def test_landgrebe_wake_contracts_descends_and_trails_behind():
     # marker of age psi sits at azimuth -psi (blade turns towards +y)
     az = np.unwrap(np.arctan2(tip[:, 1], tip[:, 0]))
     np.testing.assert_allclose(np.diff(az), -dpsi, atol=1e-12)
+
+
+def test_landgrebe_far_wake_continues_the_laws_with_its_own_step():
+    s = rotor_blades(collective=np.deg2rad(8.0), n_chord=8, n_span=5)
+    ct, sig, dpsi, far_step = 0.005, 0.05, np.deg2rad(10.0), np.deg2rad(20.0)
+    w = landgrebe_hover_wake(s.te_points, thrust_coefficient=ct, solidity=sig, dpsi=dpsi, n_revolutions=2,
+                             far_revolutions=3, far_dpsi=far_step)
+    assert w.n_rows == 72 and w.n_far_rows == 54
+    np.testing.assert_array_equal(w.far_markers[:, 0], w.markers[:, -1])
+    tip = w.far_markers[0, :, -1]
+    ages = dpsi * 73 + far_step * np.arange(tip.shape[0])
+    radius = np.hypot(tip[:, 0], tip[:, 1])
+    r0 = np.hypot(*s.te_points[0, -1, :2])
+    np.testing.assert_allclose(radius / r0, 0.78 + 0.22 * np.exp(-(0.145 + 27 * ct) * ages), rtol=1e-12)
+    np.testing.assert_allclose(np.diff(tip[:, 2]) / far_step, -np.sqrt(ct), rtol=1e-9)
+    # far panels: same orientation as the rows (normal to the upper side), strip-major, older = further behind
+    fc = w.far_corners()
+    assert fc.shape == (2 * 5 * 54, 4, 3) and np.all(_area_vectors(fc)[:, 2] > 0)
+    np.testing.assert_allclose(fc.reshape(10, 54, 4, 3)[:, 0, 0], w.markers[:, -1, :-1].reshape(10, 3))
