@@ -97,7 +97,9 @@ class Response(_Standin):
 
 class Flutter(_Standin):
     def compute(self, config, upstream):
-        low, high = config["pitch_bracket_deg"]
+        # strip model: the swept range; panel model: the pitch grid of its eigen results
+        grid = config.get("pitch_grid_deg")
+        low, high = config["pitch_bracket_deg"] if grid is None else (min(grid), max(grid))
         # the stand-in lag mode of Eigen crosses zero at pitch = 0.2 rad (11.46 deg) for omega_v-free q
         crossing = 0.2 if config["mode"] == "lag" and math.radians(low) <= 0.2 <= math.radians(high) else math.nan
         return StageOutput(arrays={"critical_pitch": np.asarray(crossing)}, meta={"found": crossing == crossing})
