@@ -113,7 +113,7 @@ def evaluate(hover: bem.HoverSolution, rotor, cp_ref: pd.DataFrame | None):
     return out
 
 
-DEFAULT = dict(n_chord=28, n_span=10, dpsi_deg=10.0, n_rev=2.0, far_rev=20.0)
+DEFAULT = dict(n_chord=28, n_span=10, dpsi_deg=10.0, n_rev=2.0, far_rev=20.0)   # free wake, start "far"
 FREE = dict(relaxation=0.3, core_chords=0.1, max_iterations=20, tolerance=5e-3, converged_sweeps=3)
 
 
@@ -129,17 +129,14 @@ def prescribed(rotor, *, n_chord=28, n_span=10, dpsi_deg=10.0, n_rev=2.0, far_re
 
 def free(rotor, *, n_chord=28, n_span=10, dpsi_deg=10.0, n_rev=2.0, far_rev=20.0, collective_deg=None,
          relaxation=FREE["relaxation"], core_chords=FREE["core_chords"], max_iterations=FREE["max_iterations"],
-         tolerance=FREE["tolerance"], converged_sweeps=FREE["converged_sweeps"], initial=None):
-    """Free wake from hover_free_wake's default start (roll-up prescribed wake converged without far wake,
-    then extended by the far wake); the far wake is carried rigidly."""
+         tolerance=FREE["tolerance"], converged_sweeps=FREE["converged_sweeps"], start="far"):
+    """Free wake from hover_free_wake's start ("far": the roll-up prescribed wake iterated with the far wake;
+    "extended": iterated without, then extended); the far wake is carried rigidly."""
     s = blades(rotor, collective_deg, n_chord, n_span)
-    if initial == "far":            # the far-wake-closed prescribed iteration as start (not the default)
-        initial = prescribed(rotor, n_chord=n_chord, n_span=n_span, dpsi_deg=dpsi_deg, n_rev=n_rev, far_rev=far_rev,
-                             collective_deg=collective_deg)
     return bem.hover_free_wake(s, solidity=solidity(rotor), dpsi=np.deg2rad(dpsi_deg), n_revolutions=n_rev,
                                relaxation=relaxation, core_radius=core_chords * s.chord,
                                max_iterations=max_iterations, tolerance=tolerance, far_revolutions=far_rev,
-                               converged_sweeps=converged_sweeps, initial=initial)
+                               converged_sweeps=converged_sweeps, start=start)
 
 
 def last_change(h: bem.HoverSolution) -> float:
@@ -207,7 +204,7 @@ def main(argv=None):
                     ("roll-up (Betz 30 deg), 2 + 20 far", prescribed, dict(rollup_age_deg=30.0)),
                     ("free, 2 rev (no far wake)", free, dict(far_rev=0.0)),
                     ("free, 2+20, 1 sweep < 0.5%", free, dict(converged_sweeps=1)),
-                    ("free, 2+20, far-closed start", free, dict(initial="far")),
+                    ("free, 2+20, extended start", free, dict(start="extended")),
                     ("free, 2 + 20 far [DEFAULT]", free, dict())]
         if "main" not in sections:
             variants = variants[-1:]
@@ -251,12 +248,15 @@ def main(argv=None):
             hp = prescribed(rotor, collective_deg=th, rollup=False)
             hr = prescribed(rotor, collective_deg=th)
             hf = free(rotor, collective_deg=th)
+            he = free(rotor, collective_deg=th, start="extended")
             sig, a, t = solidity(rotor), 2 * np.pi, np.deg2rad(th)
             mom = 2 * (sig * a / 16 * (np.sqrt(1 + 64 * t / (3 * sig * a)) - 1)) ** 2
             print(f"{th:9.1f} {hp.thrust_coefficient:8.5f} {hr.thrust_coefficient:8.5f} {hf.thrust_coefficient:8.5f} "
                   f"{len(hf.thrust_history) - 1:9d} {last_change(hf):8.2%} {hf.torque_coefficient:9.6f} {mom:12.5f}",
                   flush=True)
             print(f"{'':9s} {tip_vortex_geometry(hf)}")
+            print(f"{'':9s} extended start: C_T {he.thrust_coefficient:.5f}, {len(he.thrust_history) - 1} sweeps, "
+                  f"last change {last_change(he):.2%}; {tip_vortex_geometry(he)}", flush=True)
 
     if "convergence" in sections:
         print("\nConvergence of C_T (default study: free wake, 2 + 20 far; prescribed roll-up beside), incompressible")

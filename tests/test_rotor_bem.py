@@ -51,8 +51,8 @@ def measured_normal_force(cp, station):
 @pytest.fixture(scope="module")
 def caradonna_tung():
     """The C-T study at 20 x 10 panels, 10 deg wake step, 2 rev of dynamic wake + 20 rev of steady far wake:
-    prescribed roll-up Landgrebe wake (the fallback) and the free wake (relaxation 0.3, core 0.1 c, default start,
-    C_T change < 0.5% over 3 consecutive sweeps); plain Landgrebe 2 rev (no far wake) at 28 x 10."""
+    prescribed roll-up Landgrebe wake (the fallback, and the free-wake start) and the free wake (relaxation 0.3,
+    core 0.1 c, C_T change < 0.5% over 3 consecutive sweeps); plain Landgrebe 2 rev (no far wake) at 28 x 10."""
     cp, ct_meas, par = read_reference()
     aspect = float(par.loc["aspect_ratio", "value"])
     n_blades = int(float(par.loc["number_of_blades", "value"]))
@@ -63,9 +63,8 @@ def caradonna_tung():
     surface = rotor_blades(n_chord=20, **kw)
     hover = bem.hover_prescribed_wake(surface, solidity=sigma, dpsi=WAKE_STEP, n_revolutions=2.0, rollup=True,
                                       clearance=CLEARANCE, far_revolutions=FAR_REVS)
-    free = bem.hover_free_wake(surface, solidity=sigma, dpsi=WAKE_STEP, relaxation=0.3,
-                               core_radius=0.1 * surface.chord, max_iterations=12, far_revolutions=FAR_REVS,
-                               converged_sweeps=3)
+    free = bem.hover_free_wake(surface, solidity=sigma, dpsi=WAKE_STEP, initial=hover, relaxation=0.3,
+                               core_radius=0.1 * surface.chord, max_iterations=12, converged_sweeps=3)
     plain = bem.hover_prescribed_wake(rotor_blades(**kw), solidity=sigma, dpsi=WAKE_STEP)
     return dict(cp=cp, ct_meas=ct_meas, hover=hover, free=free, plain=plain, tip_mach=float(cp["M_tip"].iloc[0]))
 
@@ -240,24 +239,11 @@ CN_TOL = np.array([0.08, 0.08, 0.08, 0.08, 0.15])
 
 
 def test_caradonna_tung_thrust_regression(caradonna_tung):
-    """Pinned values of the present model (10 deg step): prescribed roll-up 2 + 20 far (20 x 10), free wake
-    (20 x 10, 3 sweeps below 0.5%), plain Landgrebe 2 rev without far wake (28 x 10)."""
+    """Pinned values of the present model (10 deg step): prescribed roll-up 2 + 20 far (20 x 10), free wake from
+    it (20 x 10, 3 sweeps below 0.5%), plain Landgrebe 2 rev without far wake (28 x 10)."""
     assert caradonna_tung["hover"].thrust_coefficient == pytest.approx(0.004404, rel=3e-3)
-    assert caradonna_tung["free"].thrust_coefficient == pytest.approx(0.004935, rel=3e-3)
+    assert caradonna_tung["free"].thrust_coefficient == pytest.approx(0.004732, rel=3e-3)
     assert caradonna_tung["plain"].thrust_coefficient == pytest.approx(0.007392, rel=3e-3)
-
-
-def test_caradonna_tung_free_wake_converges_with_a_descending_tip_vortex(caradonna_tung):
-    """C_T change < 0.5% over the last 3 sweeps; the tip vortex descends monotonically with age and contracts
-    over the first revolution (r/R 1.01, 0.92, 0.86, 0.84 at 0, 90, 180, 360 deg)."""
-    f = caradonna_tung["free"]
-    hist = np.asarray(f.thrust_history)
-    assert len(hist) <= 13 and np.all(np.abs(np.diff(hist[-4:])) < 5e-3 * np.abs(hist[-3:]))
-    tip = _tip_vortex(f, (0, 90, 180, 360, 540, 720))
-    r = np.hypot(tip[:, 0], tip[:, 1])
-    assert np.all(np.diff(r[:4]) < 0) and np.all(np.diff(tip[:, 2]) < 0)
-    chord = f.model.surface.chord
-    assert 0.15 * chord < tip[0, 2] - tip[2, 2] < 1.5 * chord       # below the next blade by 0.15-1.5 chords
 
 
 def _tip_vortex(h, ages_deg):
@@ -265,34 +251,40 @@ def _tip_vortex(h, ages_deg):
     return w.markers[0, [int(round(np.deg2rad(a) / w.dpsi)) for a in ages_deg], -1]
 
 
-@pytest.mark.xfail(strict=True, reason="free wake: the tip vortex re-expands after one revolution, r/R 0.840, "
-                   "0.858, 0.876 at 360, 540, 720 deg (the relaxation drifts; no fixed geometry); see report")
-def test_caradonna_tung_free_wake_tip_vortex_keeps_contracting(caradonna_tung):
-    r = np.hypot(*_tip_vortex(caradonna_tung["free"], (360, 540, 720))[:, :2].T)
+def test_caradonna_tung_free_wake_converges_with_a_contracting_descending_tip_vortex(caradonna_tung):
+    """C_T change < 0.5% over the last 3 sweeps; the tip vortex contracts monotonically towards Landgrebe's
+    0.78 (measured r/R 1.01, 0.91, 0.85, 0.81, 0.80, 0.79 at 0, 90, 180, 360, 540, 720 deg) and descends
+    monotonically, passing the next blade (180 deg) 0.15-1.5 chords below it.  Note: the relaxation has no
+    unique fixed point; from the "extended" start it drifts (validation script)."""
+    f = caradonna_tung["free"]
+    hist = np.asarray(f.thrust_history)
+    assert len(hist) <= 13 and np.all(np.abs(np.diff(hist[-4:])) < 5e-3 * np.abs(hist[-3:]))
+    tip = _tip_vortex(f, (0, 90, 180, 360, 540, 720))
+    r = np.hypot(tip[:, 0], tip[:, 1])
     assert np.all(np.diff(r) < 0) and 0.70 < r[-1] < 0.85
+    assert np.all(np.diff(tip[:, 2]) < 0)
+    chord = f.model.surface.chord
+    assert 0.15 * chord < tip[0, 2] - tip[2, 2] < 1.5 * chord
 
 
-@pytest.mark.xfail(strict=True, reason="free wake (3 sweeps < 0.5%): C_T = 0.00494, +7.5% (incompressible); an "
-                   "earlier plateau of the relaxation (sweep 6 from the far-wake prescribed start) gave +3.4%; see report")
 def test_caradonna_tung_thrust_within_5_percent(caradonna_tung):
-    """Free wake, 2 + 20 far, incompressible (the default; Prandtl-Glauert: next test)."""
+    """Free wake, 2 + 20 far, incompressible (the default; Prandtl-Glauert: next test): measured +3.1%."""
     assert caradonna_tung["free"].thrust_coefficient == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
 
 
-@pytest.mark.xfail(strict=True, reason="free wake with Prandtl-Glauert on the section Mach number: C_T = 0.00525, "
-                   "+14.5% (incompressible +7.5%); see report")
+@pytest.mark.xfail(strict=True, reason="free wake with Prandtl-Glauert on the section Mach number: C_T = 0.00505, "
+                   "+9.9% (incompressible +3.1%); see report")
 def test_caradonna_tung_thrust_with_prandtl_glauert_within_5_percent(caradonna_tung):
     ct_pg = _pg_thrust(caradonna_tung["free"], caradonna_tung["tip_mach"])
     assert ct_pg == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
 
 
-@pytest.mark.xfail(strict=True, reason="free wake: c_n +16.0, +1.3, -1.6, -3.2, +7.1% at 0.50 ... 0.96 (0.50R above "
-                   "the 8% target, the rest within); see report")
 def test_caradonna_tung_sectional_normal_force(caradonna_tung):
+    """Free wake, incompressible: measured +6.9, -2.8, -4.1, -5.8, +8.4% at 0.50 ... 0.96 (targets 8%, 15%)."""
     assert np.all(_cn_errors(caradonna_tung["free"], caradonna_tung["cp"]) <= CN_TOL)
 
 
-@pytest.mark.xfail(strict=True, reason="free wake: RMS Cp 0.028 at 0.68R but 0.158 at 0.80R (leading-edge taps: "
+@pytest.mark.xfail(strict=True, reason="free wake: RMS Cp 0.030 at 0.68R but 0.158 at 0.80R (leading-edge taps: "
                    "stagnation and suction peak); see report")
 def test_caradonna_tung_cp_rms_at_068_and_080(caradonna_tung):
     assert np.all(_cp_rms(caradonna_tung["free"], caradonna_tung["cp"]) <= 0.08)

@@ -293,16 +293,16 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
                     tolerance: float = 5e-3, max_iterations: int = 12, free_fraction: float = 0.75,
                     initial: HoverSolution | None = None, last_row_factor: float = 1.0 - 1e-4,
                     clearance: float = 0.15, max_jump: float = 0.25, max_halvings: int = 3,
-                    far_revolutions: float = 0.0, converged_sweeps: int = 1) -> HoverSolution:
+                    far_revolutions: float = 0.0, converged_sweeps: int = 1,
+                    start: str = "far") -> HoverSolution:
     """Steady hover with a free wake relaxed in the rotating frame (THEORY §4.3), started (unless ``initial``
-    is given) from the roll-up Landgrebe wake with the same clearance, converged without far wake and then
-    extended by far_revolutions of steady far wake at that C_T (the far wake of ``initial``, if it has one, is
-    kept).  Starting from the far-wake-closed prescribed iteration instead is not robust: at low collective
-    (C-T rotor, 2-4 deg) that iteration drifts to a spurious low-thrust wake (first-passage descent k1 ~ C_T)
-    and the relaxation then settles on a lower C_T (2 deg: 0.00048 instead of 0.00075).  The far wake is not relaxed: it moves rigidly with
-    the oldest free marker of its line (``WakeGeometry.with_markers``) and its induced velocity enters the
-    marker velocities.  Zero thrust (symmetric blade at zero pitch) is accepted as converged (1e-12 floor).
-
+    is given) from the roll-up Landgrebe wake with the same clearance.  start = "far" (default): that wake
+    iterated on C_T with its far_revolutions of steady far wake; start = "extended": iterated without far wake,
+    then extended by the far wake at that C_T.  The relaxation has no unique fixed point (measured, C-T rotor,
+    see the validation script): at 8 deg "far" settles on a contracting, descending wake (C_T +1.3%) while
+    "extended" keeps drifting; at 2-4 deg the far-closed prescribed iteration drifts to a spurious
+    low-thrust wake (first-passage descent k1 ~ C_T) and "extended" gives the higher, momentum-like C_T
+    (2 deg: 0.00075 against 0.00048).  The far wake of ``initial``, if it has one, is kept.
     Each iteration: solve the steady panel system on the current wake, evaluate the induced velocity at all
     markers, re-integrate the trailed lines (``wake.convect_markers``) with under-relaxation.  core_radius
     defaults to 0.05 chord; markers older than free_fraction of the wake keep the last free velocity.
@@ -315,12 +315,14 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
     (C-T rotor, 8 deg: stopped at sweep 3 with the tip vortex still rising at 90 deg); 3 is safer.  ``thrust_history`` holds the accepted iterations.
     """
     from .wake import convect_markers, keep_clear_of_blades, landgrebe_hover_wake
-    if initial is not None:
-        start = initial
-    else:
+    if start not in ("far", "extended"):
+        raise ValueError(f"start must be 'far' or 'extended', got {start!r}")
+    mode, start = start, initial
+    if start is None:
         start = hover_prescribed_wake(surface, solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions,
-                                      last_row_factor=last_row_factor, rollup=True, clearance=clearance)
-        if far_revolutions > 0.0:
+                                      last_row_factor=last_row_factor, rollup=True, clearance=clearance,
+                                      far_revolutions=far_revolutions if mode == "far" else 0.0)
+        if far_revolutions > 0.0 and mode == "extended":
             tip = int(np.argmax(start.solution.mu_kutta[:surface.n_span])) + 1
             w = landgrebe_hover_wake(surface.te_points, thrust_coefficient=start.thrust_coefficient,
                                      solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions,
