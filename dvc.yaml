@@ -1,7 +1,8 @@
 # One DVC stage per study: `dvc repro smoke` (or any study name below).
 # The pipeline's own stage cache (outputs/cache) is not a DVC out, so DVC removing the outs before a
 # re-run costs only the report; the physics comes back from the cache. Keep the outs in line with
-# pipeline.report.TABLES, pipeline.figures.FIGURES and (hover studies) pipeline.hover_report.
+# pipeline.report.TABLES, pipeline.figures.FIGURES and (hover / MROM-convergence studies)
+# pipeline.hover_report and pipeline.mrom_report.
 # sharpe_correlation has no outs: without the Sharpe blade data and measured damping (not shipped) it
 # stops with a message naming what to supply.
 stages:
@@ -331,6 +332,50 @@ stages:
           cache: false
     metrics:
       - outputs/studies/cpu_time/metrics.json:
+          cache: false
+  mrom_convergence:
+    cmd: python -m pipeline +study=mrom_convergence
+    deps:
+      - rotorcore
+      - pipeline
+      - conf/config.yaml
+      - conf/rotor
+      - conf/aero
+      - conf/wake
+      - conf/structure
+      - conf/mrom
+      - conf/hover
+      - conf/solver
+      - conf/sweep
+      - conf/cluster
+      - conf/study/mrom_convergence.yaml
+    params:
+      - conf/study/mrom_convergence.yaml:
+          - study_name
+          - parts
+          - mrom_convergence
+          - sweep
+    outs:
+      - outputs/studies/mrom_convergence/equilibrium.csv
+      - outputs/studies/mrom_convergence/eigenvalues.csv
+      - outputs/studies/mrom_convergence/flutter_boundary.csv
+      - outputs/studies/mrom_convergence/time_response.csv
+      - outputs/studies/mrom_convergence/cpu_time.csv
+      - outputs/studies/mrom_convergence/tip_deflections.png
+      - outputs/studies/mrom_convergence/lag_damping.png
+      - outputs/studies/mrom_convergence/eigenvalues_vs_pitch.png
+      - outputs/studies/mrom_convergence/root_locus.png
+      - outputs/studies/mrom_convergence/time_response.png
+      - outputs/studies/mrom_convergence/flutter_boundary.png
+      - outputs/studies/mrom_convergence/mrom_error.csv
+      - outputs/studies/mrom_convergence/mrom_error.png
+      - outputs/studies/mrom_convergence/wake_spectrum.png
+      - outputs/studies/mrom_convergence/report.md
+      - outputs/studies/mrom_convergence/report.stamp.json
+      - outputs/studies/mrom_convergence/manifest.json:
+          cache: false
+    metrics:
+      - outputs/studies/mrom_convergence/metrics.json:
           cache: false
   sharpe_correlation:
     cmd: python -m pipeline +study=sharpe_correlation

@@ -39,6 +39,7 @@ class StudyPart(str, Enum):
     aeroelastic = "aeroelastic"
     hover = "hover"
     sharpe = "sharpe"
+    mrom_convergence = "mrom_convergence"
 
 
 class ModeFamily(str, Enum):
@@ -181,8 +182,21 @@ class SharpeConfig:
     chord_over_R, ...); measured_damping_csv : CSV with columns pitch_deg, lag_damping (per rev).
     """
 
-    blade_properties: Optional[dict[str, Any]] = None
+    blade_properties: dict[str, Any] = field(default_factory=dict)
     measured_damping_csv: Optional[str] = None
+
+
+@dataclass
+class MromConvergenceConfig:
+    """Prescribed harmonic blade motion through the linearised panel model, direct vs MROM (issue 5).
+
+    motions : pitch (first torsion mode) and/or plunge (first flap mode); frequencies_per_rev : k of
+    q = q_hat exp(i k psi); static_corrections : MROM variants compared (the mode counts are sweep.n_modes).
+    """
+
+    motions: list[str] = field(default_factory=lambda: ["pitch", "plunge"])
+    frequencies_per_rev: list[float] = field(default_factory=lambda: [0.5, 1.0, 2.0])
+    static_corrections: list[bool] = field(default_factory=lambda: [True, False])
 
 
 @dataclass
@@ -216,6 +230,7 @@ class Config:
     sweep: SweepConfig = field(default_factory=SweepConfig)
     hover: HoverConfig = field(default_factory=HoverConfig)
     sharpe: SharpeConfig = field(default_factory=SharpeConfig)
+    mrom_convergence: MromConvergenceConfig = field(default_factory=MromConvergenceConfig)
     cluster: ClusterConfig = field(default_factory=ClusterConfig)
     paths: PathsConfig = field(default_factory=PathsConfig)
 
@@ -323,6 +338,17 @@ def validate(cfg: DictConfig | Config) -> Config:
             fail("wake.kind", f"must be 'free' or 'prescribed', got {obj.wake.kind!r}")
         if obj.aero.phasing not in ("collective", "differential"):
             fail("aero.phasing", f"must be 'collective' or 'differential', got {obj.aero.phasing!r}")
+    if StudyPart.mrom_convergence in obj.parts:
+        mc = obj.mrom_convergence
+        if obj.aero.model is not AeroModel.panel3d or Method.mrom not in sweep.methods \
+                or not any(n > 0 for n in sweep.n_modes):
+            fail("parts", "mrom_convergence needs aero=panel3d, method 'mrom' and n_modes > 0 in the sweep")
+        if not mc.motions or any(m not in ("pitch", "plunge") for m in mc.motions):
+            fail("mrom_convergence.motions", f"must list 'pitch' and/or 'plunge', got {list(mc.motions)}")
+        if not mc.frequencies_per_rev or any(not (_finite(k) and k >= 0) for k in mc.frequencies_per_rev):
+            fail("mrom_convergence.frequencies_per_rev", f"must be non-negative numbers, got {list(mc.frequencies_per_rev)}")
+        if not mc.static_corrections:
+            fail("mrom_convergence.static_corrections", "must not be empty")
     if StudyPart.hover in obj.parts:
         hover = obj.hover
         for name in ("chord_over_R", "n_blades", "tip_mach"):
@@ -371,7 +397,7 @@ def check_sharpe(obj: Config) -> None:
 
     if StudyPart.sharpe not in obj.parts:
         return
-    missing = [k for k in ("blade_properties", "measured_damping_csv") if getattr(obj.sharpe, k) is None]
+    missing = [k for k in ("blade_properties", "measured_damping_csv") if not getattr(obj.sharpe, k)]
     if missing:
         fail("sharpe." + missing[0], "the Sharpe correlation needs data that this repository does not ship: "
              "set sharpe.blade_properties (a mapping of rotor fields of the Sharpe blade: omega_v, omega_w, "

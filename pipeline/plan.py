@@ -101,6 +101,9 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
     use_mrom = panel and Method.mrom in methods and bool(mrom_modes)
     models = [aero_model] + ([AeroModel.strip2d] if panel and cfg.sweep.compare_strip2d else [])
 
+    # the MROM convergence part runs the aeroelastic chain up to the linearisation (and its roots) as well
+    convergence = "mrom_convergence" in parts and panel and use_mrom
+    aeroelastic = aeroelastic or convergence
     needed: list[str] = []
     if hover or (aeroelastic and panel):
         needed += ["geometry"]
@@ -110,6 +113,8 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
         needed += ["influence"] + (["mrom"] if use_mrom else [])
     if aeroelastic:
         needed += ["equilibrium", "linearize", "eigen"]
+        if convergence:
+            needed.append("mrom_error")
         if response_pitches:
             needed.append("response")
         if cfg.sweep.flutter_modes:
@@ -122,7 +127,8 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                "equilibrium": "the study has no aeroelastic part", "linearize": "the study has no aeroelastic part",
                "eigen": "the study has no aeroelastic part",
                "response": "sweep.response_pitch_deg is empty",
-               "flutter": "sweep.flutter_modes is empty"}
+               "flutter": "sweep.flutter_modes is empty",
+               "mrom_error": "the study has no mrom_convergence part"}
     plan.skipped = {name: why for name, why in reasons.items() if name not in needed}
     for name in needed:
         if name not in registry or not registry[name].available():
@@ -183,6 +189,12 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                 eq = task("equilibrium", {**physics, "newton": newton, "pitch_deg": pitch}, geo_up, at)
                 lin = task("linearize", {**physics, **({"pitch_deg": pitch} if is_panel else {})},
                            {"equilibrium": ("equilibrium", eq.key), **geo_up}, at)
+                if convergence and is_panel and pitch in eigen_pitches:
+                    mc = cfg.mrom_convergence
+                    task("mrom_error", {**physics, "motions": list(mc.motions),
+                                        "frequencies_per_rev": [float(k) for k in mc.frequencies_per_rev],
+                                        "n_modes": mrom_modes, "static_corrections": [bool(b) for b in mc.static_corrections]},
+                         {"linearize": ("linearize", lin.key), "mrom": panel_up[pitch]["mrom"]}, at)
                 for method in (methods if is_panel else [Method.direct]):
                     for n_modes in (mrom_modes if method is Method.mrom else [0]):
                         variant = {"method": method.value, "n_modes": n_modes,

@@ -27,7 +27,7 @@ from .plan import Plan
 from .stages import is_available
 from .store import ArtifactStore, atomic_write_bytes
 
-REPORT_VERSION = 1
+REPORT_VERSION = 2
 STAMP = "report.stamp.json"
 
 EQUILIBRIUM_COLUMNS = ["aero_model", "omega_v", "omega_w", "omega_phi", "pitch_deg", "tip_lag", "tip_flap",
@@ -176,6 +176,17 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
     atomic_write_bytes(path, (json.dumps(metrics, indent=1, sort_keys=True) + "\n").encode())
     written.append(path)
     path = study_dir / "report.md"
+    mrom_tables = None
+    if plan.by_stage("mrom_error"):
+        from . import mrom_report
+
+        mrom_tables = mrom_report.build_mrom_tables(plan, store)
+        csv_path = study_dir / "mrom_error.csv"
+        atomic_write_bytes(csv_path, mrom_tables["mrom_error"].to_csv(index=False, lineterminator="\n").encode())
+        written.append(csv_path)
+        mrom_files = mrom_report.write_mrom_figures(mrom_tables, study_dir)
+        written += mrom_files
+        figure_files = figure_files + mrom_files
     text = _markdown(study_name, tables, figure_files, summary)
     if hover_tables is not None:
         from . import hover_report

@@ -1,8 +1,8 @@
 # @package _global_
 # Correlation of the lag damping with Sharpe's measurements (issue 6). Neither the Sharpe blade properties
 # nor the measured damping ship with this repository, and none are invented: supply both, e.g.
-#   python -m pipeline +study=sharpe_correlation 'sharpe.blade_properties={omega_v: ..., omega_w: ...}' \
-#       sharpe.measured_damping_csv=path/to/sharpe_damping.csv
+#   python -m pipeline +study=sharpe_correlation +sharpe.blade_properties.omega_v=... \
+#       +sharpe.blade_properties.omega_w=... sharpe.measured_damping_csv=path/to/sharpe_damping.csv
 # Without them the run stops at once (exit status 2) with a message naming what is missing.
 defaults:
   - override /aero: panel3d

@@ -165,9 +165,6 @@ def test_changing_n_modes_within_the_basis_reuses_everything_up_to_linearize(run
     assert set(eig.loc[eig["method"] == "mrom", "n_modes"]) == {2, 4}
 
 
-@pytest.mark.xfail(strict=True, reason="rotorcore.aeroelastic3d._resolvent picks the physical-coordinate wake "
-                   "resolvent when the modal state is as large as the wake (every mode kept), so the tracked roots "
-                   "are not those of Z = Y^T T X; reported to the lead (rotorcore is not ours to edit)")
 def test_mrom_with_every_wake_mode_reproduces_the_direct_roots(run):
     # 10_000 exceeds the wake size: the whole rigid-geometry basis is kept; projected onto the deflected
     # blade's transition (Z = Y^T T X) it is a similarity transform (X Y^T = I), so the roots are the direct ones
@@ -266,3 +263,27 @@ def test_panel_flutter_search_brackets_on_the_grid_then_brent(monkeypatch):
         np.degrees(out.arrays["evaluated_pitch"]) <= 10.0)  # Brent stays inside the grid bracket
     out = flutter.STAGE.compute({**config, "mode": "flap"}, {f"eigen@{p:g}": eigen(p) for p in grid})
     assert not out.meta["found"] and math.isnan(float(out.arrays["critical_pitch"]))
+
+
+def test_mrom_convergence_is_exact_with_every_mode_and_static_correction_is_exact_at_zero_frequency(run):
+    from pipeline.mrom_report import MROM_FIGURES, MROM_TABLES
+
+    cfg = run["compose"]("parts=[mrom_convergence]", "study_name=mrom_convergence", "sweep.n_modes=[4,10000]",
+                         "mrom_convergence.frequencies_per_rev=[0,1]", "sweep.response_pitch_deg=[]")
+    manifest = run_study(cfg)
+    st = statuses(manifest)
+    for stage in ("geometry", "influence", "equilibrium", "linearize"):
+        assert set(st[stage]) == {"cached"}, stage
+    assert st["mrom_error"] == ["computed"]
+    folder = run["outputs"] / "studies" / "mrom_convergence"
+    err = pd.read_csv(folder / "mrom_error.csv")
+    assert list(err.columns[:6]) == MROM_TABLES["mrom_error"][:6]
+    assert len(err) == 2 * 2 * 2 * 2  # motions x frequencies x n_modes x static correction
+    # every wake mode kept: the reduced frequency response is the direct one
+    assert (err.loc[err["n_modes"] == 10000, "rel_error"] < 1e-9).all()
+    # static correction: the steady (k = 0) response is exact whatever the mode count; without it, it is not
+    steady = err[(err["frequency_per_rev"] == 0) & (err["n_modes"] == 4)].set_index(["motion", "static_correction"])
+    assert (steady.xs(True, level="static_correction")["rel_error"] < 1e-9).all()
+    assert (steady.xs(False, level="static_correction")["rel_error"] > 1e-3).all()
+    for name in MROM_FIGURES:
+        assert (folder / f"{name}.png").stat().st_size > 10_000

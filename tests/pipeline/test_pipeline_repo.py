@@ -6,6 +6,7 @@ import yaml
 
 from pipeline.figures import FIGURES
 from pipeline.hover_report import HOVER_FIGURES, HOVER_TABLES
+from pipeline.mrom_report import MROM_FIGURES, MROM_TABLES
 from pipeline.report import TABLES
 
 REPO = Path(__file__).resolve().parents[2]
@@ -50,6 +51,8 @@ def test_dvc_has_one_stage_per_study_with_the_report_files_as_outs():
         study = yaml.safe_load((REPO / "conf" / "study" / f"{name}.yaml").read_text())
         if "hover" in study.get("parts", []):  # the hover part writes its own tables and figures too
             expected_here = expected | hover
+        elif "mrom_convergence" in study.get("parts", []):
+            expected_here = expected | {f"{t}.csv" for t in MROM_TABLES} | {f"{f}.png" for f in MROM_FIGURES}
         elif "sharpe" in study.get("parts", []):  # stops before writing anything (no measured data here)
             assert "outs" not in stage
             continue

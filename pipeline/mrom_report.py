@@ -1,0 +1,83 @@
+"""Table and figures of the MROM convergence part (issue 5): ``mrom_error.csv``, ``mrom_error.png``
+(relative error vs mode count) and ``wake_spectrum.png`` (multipliers z of the stored bases against the unit
+circle), built from the ``mrom_error`` and ``mrom`` artifacts only."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+MROM_TABLES = {"mrom_error": ["pitch_deg", "motion", "frequency_per_rev", "n_modes", "static_correction",
+                              "rel_error", "n_kept", "omega_v", "configuration"]}
+MROM_FIGURES = ("mrom_error", "wake_spectrum")
+_METADATA = {"Software": None}
+
+
+def build_mrom_tables(plan, store) -> dict[str, pd.DataFrame]:
+    rows, spectra = [], []
+    for task in plan.ordered():
+        if task.stage == "mrom_error":
+            art = store.read(task.stage, task.key)
+            if not art.meta.get("available", True):
+                continue
+            err, n_kept = art.arrays["rel_error"], art.arrays["n_kept"]
+            for a, motion in enumerate(art.meta["motions"]):
+                for b, k in enumerate(task.config["frequencies_per_rev"]):
+                    for c, n in enumerate(task.config["n_modes"]):
+                        for d, static in enumerate(task.config["static_corrections"]):
+                            rows.append({"pitch_deg": task.labels["pitch_deg"], "motion": motion,
+                                         "frequency_per_rev": float(k), "n_modes": int(n),
+                                         "static_correction": bool(static), "rel_error": float(err[a, b, c, d]),
+                                         "n_kept": int(n_kept[c]), "omega_v": task.labels.get("omega_v"),
+                                         "configuration": task.labels.get("configuration")})
+        elif task.stage == "mrom":
+            art = store.read(task.stage, task.key)
+            z = art.arrays["multipliers_real"] + 1j * art.arrays["multipliers_imag"]
+            spectra += [{"pitch_deg": task.labels["pitch_deg"], "real": float(v.real), "imag": float(v.imag)}
+                        for v in z]
+    return {"mrom_error": pd.DataFrame(rows, columns=MROM_TABLES["mrom_error"]),
+            "_spectrum": pd.DataFrame(spectra, columns=["pitch_deg", "real", "imag"])}
+
+
+def write_mrom_figures(tables, study_dir: Path) -> list[Path]:
+    files = []
+    err = tables["mrom_error"]
+    fig, axes = plt.subplots(1, max(1, err["motion"].nunique()), figsize=(6.5 * max(1, err["motion"].nunique()), 4.6),
+                             constrained_layout=True, squeeze=False)
+    for ax, (motion, group) in zip(axes[0], err.groupby("motion", sort=False)):
+        for (pitch, k, static), g in group.groupby(["pitch_deg", "frequency_per_rev", "static_correction"], sort=False):
+            ax.semilogy(g["n_modes"], g["rel_error"], "-o" if static else ":s", ms=4,
+                        label=f"θ={pitch:g}°, k={k:g}/rev, {'with' if static else 'no'} static correction")
+        ax.set_xlabel("wake modes kept n_modes [-]")
+        ax.set_ylabel("relative error of Q_aero, ||Q_MROM − Q_direct|| / ||Q_direct|| [-]")
+        ax.set_title(f"harmonic {motion} (unit amplitude of the first {'torsion' if motion == 'pitch' else 'flap'} mode)")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=6)
+    fig.suptitle("MROM convergence against the direct wake")
+    path = study_dir / "mrom_error.png"
+    fig.savefig(path, dpi=110, metadata=_METADATA)
+    plt.close(fig)
+    files.append(path)
+
+    fig, ax = plt.subplots(figsize=(6, 6), constrained_layout=True)
+    t = np.linspace(0, 2 * np.pi, 400)
+    ax.plot(np.cos(t), np.sin(t), "k-", lw=0.8, label="unit circle |z| = 1")
+    for pitch, g in tables["_spectrum"].groupby("pitch_deg"):
+        ax.plot(g["real"], g["imag"], "o", ms=4, mfc="none", label=f"θ={pitch:g}° (stored basis)")
+    ax.set_xlabel("Re z [-] (multiplier per time step)")
+    ax.set_ylabel("Im z [-]")
+    ax.set_aspect("equal")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title("Wake-only system multipliers (largest |z| kept), rigid geometry")
+    path = study_dir / "wake_spectrum.png"
+    fig.savefig(path, dpi=110, metadata=_METADATA)
+    plt.close(fig)
+    files.append(path)
+    return files
