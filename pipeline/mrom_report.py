@@ -51,15 +51,18 @@ def write_mrom_figures(tables, study_dir: Path) -> list[Path]:
     fig, axes = plt.subplots(1, max(1, err["motion"].nunique()), figsize=(6.5 * max(1, err["motion"].nunique()), 4.6),
                              constrained_layout=True, squeeze=False)
     for ax, (motion, group) in zip(axes[0], err.groupby("motion", sort=False)):
+        cases = list(dict.fromkeys(zip(group["pitch_deg"], group["frequency_per_rev"])))
         for (pitch, k, static), g in group.groupby(["pitch_deg", "frequency_per_rev", "static_correction"], sort=False):
-            ax.semilogy(g["n_modes"], g["rel_error"], "-o" if static else ":s", ms=4,
+            ax.semilogy(g["n_kept"], g["rel_error"], "-o" if static else ":s", ms=4,
+                        color=plt.cm.viridis(cases.index((pitch, k)) / max(1, len(cases) - 1)),
                         label=f"θ={pitch:g}°, k={k:g}/rev, {'with' if static else 'no'} static correction")
-        ax.set_xlabel("wake modes kept n_modes [-]")
-        ax.set_ylabel("relative error of Q_aero, ||Q_MROM − Q_direct|| / ||Q_direct|| [-]")
-        ax.set_title(f"harmonic {motion} (unit amplitude of the first {'torsion' if motion == 'pitch' else 'flap'} mode)")
+        ax.set_xlabel("wake modes kept (conjugate pairs whole) [-]")
+        ax.set_ylabel("||Q_MROM − Q_direct|| / ||Q_direct|| [-]")
+        ax.set_title(f"harmonic {motion}: first {'torsion' if motion == 'pitch' else 'flap'} mode, unit amplitude",
+                     fontsize=10)
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=6)
-    fig.suptitle("MROM convergence against the direct wake")
+    fig.suptitle("MROM convergence: potential-dependent generalised aerodynamic force Q vs the direct wake")
     path = study_dir / "mrom_error.png"
     fig.savefig(path, dpi=110, metadata=_METADATA)
     plt.close(fig)
