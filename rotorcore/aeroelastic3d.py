@@ -18,6 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 
 from .aero.panel_aero import PanelAerodynamics, SteadyPanelLoads
 from .aero.strip import ProfileDrag
@@ -121,10 +122,15 @@ def modal_wake_space(lin: PanelLinearModel, basis: WakeEigenbasis, n_modes: int,
                           D_body=-w.body_from_wake(d), kutta_index=w.kutta_index)
 
 
+def _is_direct(space: WakeStateSpace) -> bool:
+    """The direct wake's output map is the (sparse) identity; a modal one is the dense X_r, whatever its size."""
+    return sp.issparse(space.C_wake)
+
+
 def _resolvent(lin, space):
-    if isinstance(space.A, np.ndarray) and space.A.shape[0] < lin.wake.n_wake:
-        return dense_resolvent(space.A)
-    return shifted_wake_resolvent(lin.wake)
+    if _is_direct(space):
+        return shifted_wake_resolvent(lin.wake)
+    return dense_resolvent(space.A)
 
 
 def panel_roots(lin: PanelLinearModel, blade, space: WakeStateSpace, coupling_steps: int = 10) -> list[StructuralRoot]:
@@ -145,11 +151,10 @@ def panel_time_response(lin: PanelLinearModel, blade, space: WakeStateSpace, eq:
     y0 = np.zeros_like(q0)
     u0 = lin.loads.a11_solve(lin.loads.rhs_q @ q0)
     u_k = u0[space.kutta_index]
-    a = space.A
-    if isinstance(a, np.ndarray) and a.shape[0] < lin.wake.n_wake:
-        x0 = np.linalg.solve(np.eye(a.shape[0]) - a, space.B @ u_k)
-    else:
+    if _is_direct(space):
         x0 = lin.wake.static_solve(lin.wake.kutta_injection @ u_k)
+    else:
+        x0 = np.linalg.solve(np.eye(space.A.shape[0]) - space.A, space.B @ u_k)
     q, y, _ = system.march(x0, q0, y0, n_steps)
     lag, flap, tors = blade.tip_deflections(q)
     return TimeResponse(psi=lin.dpsi * np.arange(n_steps + 1), q=q, q_dot=y, tip_lag=lag, tip_flap=flap,

@@ -185,10 +185,17 @@ def continuous_roots(z: np.ndarray, dpsi: float) -> np.ndarray:
 # Structural roots without a full eigen-decomposition: the wake eliminated exactly (Schur complement)
 # ------------------------------------------------------------------------------------------------------
 def dense_resolvent(a: np.ndarray):
-    """(z, rhs) -> (z I - A)^{-1} rhs for a small dense A (modal wake)."""
-    a = np.asarray(a)
-    eye = np.eye(a.shape[0])
-    return lambda z, rhs: np.linalg.solve(z * eye - a, rhs)
+    """(z, rhs) -> (z I - A)^{-1} rhs for a dense A (modal wake): complex Schur form A = Q U Q^H computed
+    once, then one triangular solve per call, O(n^2) instead of O(n^3)."""
+    u, q = sla.schur(np.asarray(a, dtype=complex), output="complex")
+    diag = np.diag(u)
+
+    def solve(z, rhs):
+        t = u * -1.0
+        t[np.diag_indices_from(t)] = z - diag
+        return q @ sla.solve_triangular(t, q.conj().T @ rhs)
+
+    return solve
 
 
 def shifted_wake_resolvent(wake):

@@ -110,3 +110,26 @@ def test_three_dimensional_equilibrium_converges(case):
         - ProfileDrag(params).generalized_forces(blade, aero.pitch, eq.q)
     assert np.max(np.abs(r)) < 1e-6
     assert eq.tip_flap > 0 and eq.tip_lag < 0 and eq.tip_torsion < 0
+
+
+def test_mrom_with_every_mode_reproduces_direct_roots_and_response(case):
+    """Full wake basis (of the rigid blade, projected on the deflected blade's T) = the direct model."""
+    from rotorcore.aeroelastic3d import (direct_wake_space, linearize_panel, modal_wake_space, panel_roots,
+                                         panel_time_response, solve_panel_equilibrium)
+    from rotorcore.mrom import wake_eigenbasis, wake_only_system
+    params, blade, aero, q0 = case
+    peq = solve_panel_equilibrium(blade, aero, initial=q0)
+    lin = linearize_panel(blade, aero, peq)
+    rigid = bem.assemble_panel_system(aero.surface(blade, np.zeros(blade.n_dof)), aero.wake,
+                                      last_row_factor=aero.settings.last_row_factor)
+    basis = wake_eigenbasis(wake_only_system(rigid.system), method="dense")
+    direct = panel_roots(lin, blade, direct_wake_space(lin), coupling_steps=5)
+    for sc in (True, False):
+        full = panel_roots(lin, blade, modal_wake_space(lin, basis, basis.n_available, static_correction=sc),
+                           coupling_steps=5)
+        for a, b in zip(direct, full):
+            assert (a.mode, a.order) == (b.mode, b.order)
+            assert abs(a.s - b.s) < 1e-6
+    rd = panel_time_response(lin, blade, direct_wake_space(lin), peq.equilibrium, 72)
+    rf = panel_time_response(lin, blade, modal_wake_space(lin, basis, basis.n_available), peq.equilibrium, 72)
+    assert np.max(np.abs(rd.tip_flap - rf.tip_flap)) < 1e-6 * np.max(np.abs(rd.tip_flap))
