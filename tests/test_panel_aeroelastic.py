@@ -46,15 +46,23 @@ def test_generalized_forces_are_the_virtual_work_of_the_panel_forces(case):
         params.density_ratio * np.pi * sl.thrust_coefficient / params.n_blades, rel=1e-10)
 
 
-def test_linearisation_matches_the_frozen_matrix_model(case):
-    """F_q + F_Phi dPhi/dq (steady wake, frozen influence matrices) against central differences of the same
-    frozen-matrix steady model: exact consistency of rhs_q, force_q and force_phi."""
+@pytest.fixture(scope="module")
+def linearised(case):
+    """Steady loads at q0, their linearisation, and the steady-wake system matrix A11 + (all rows = mu_K)."""
     params, blade, aero, q0 = case
     sl = aero.steady_loads(blade, q0)
     lin = aero.linearize(blade, q0, sl.solution.mu_body, sl.model)
+    a_steady = sl.model.system.A11.copy()
+    a_steady[:, sl.model.system.n_body:] += sl.model.kutta_sum
+    return sl, lin, a_steady
+
+
+def test_linearisation_matches_the_frozen_matrix_model(case, linearised):
+    """F_q + F_Phi dPhi/dq (steady wake, frozen influence matrices) against central differences of the same
+    frozen-matrix steady model: exact consistency of rhs_q, force_q and force_phi."""
+    params, blade, aero, q0 = case
+    sl, lin, a_steady = linearised
     sys0 = sl.model.system
-    a_steady = sys0.A11.copy()
-    a_steady[:, sys0.n_body:] += sl.model.kutta_sum
     jac = lin.force_q + lin.force_phi @ np.linalg.solve(a_steady, lin.rhs_q)
 
     def frozen_loads(q):
@@ -78,14 +86,10 @@ def test_linearisation_matches_the_frozen_matrix_model(case):
     assert np.linalg.norm(jac - full) < 0.1 * np.linalg.norm(full)
 
 
-def test_velocity_terms_are_linear_and_match_difference_quotients(case):
+def test_velocity_terms_are_linear_and_match_difference_quotients(case, linearised):
     params, blade, aero, q0 = case
-    sl = aero.steady_loads(blade, q0)
-    lin = aero.linearize(blade, q0, sl.solution.mu_body, sl.model)
+    sl, lin, a_steady = linearised
     # flap rate lowers the angle of attack: negative flap damping force (positive damping), quasi-steady
-    sys0 = sl.model.system
-    a_steady = sys0.A11.copy()
-    a_steady[:, sys0.n_body:] += sl.model.kutta_sum
     damping = lin.force_y + lin.force_phi @ np.linalg.solve(a_steady, lin.rhs_y)
     fl = blade.flap_slice
     assert np.all(np.diag(damping[fl, fl]) < 0)
