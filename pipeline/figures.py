@@ -169,11 +169,16 @@ def flutter_boundary(tables):
         return None
     fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
     found = flutter.dropna(subset=["critical_pitch_deg"])
-    for (mode, _, omega_w, omega_phi), group in found.groupby(["mode", "configuration", "omega_w", "omega_phi"],
-                                                              sort=False):
+    keys = ["mode", "configuration", "omega_w", "omega_phi", "aero_model", "method", "n_modes"]
+    show_model = flutter["aero_model"].nunique() > 1 or flutter["method"].nunique() > 1
+    markers = {"lag": "o", "flap": "s", "torsion": "^"}
+    for (mode, _, omega_w, omega_phi, model, method, n_modes), group in found.groupby(keys, sort=False):
         group = group.sort_values("omega_v")
-        ax.plot(group["omega_v"], group["critical_pitch_deg"], marker="o",
-                label=f"{mode} mode, ω_w={omega_w:g}, ω_φ={omega_phi:g}")
+        label = f"{mode} mode, ω_w={omega_w:g}, ω_φ={omega_phi:g}"
+        if show_model:
+            label += f", {model} {method}" + (f"-{int(n_modes)}" if method == "mrom" else "")
+        ax.plot(group["omega_v"], group["critical_pitch_deg"], marker=markers.get(mode, "o"),
+                ls="-" if len(group) > 1 else "none", label=label)
     if len(found):
         ax.legend(fontsize=7)
     else:
