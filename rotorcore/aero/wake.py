@@ -270,16 +270,16 @@ def keep_clear_of_blades(wake: WakeGeometry, surface, clearance: float,
     planform is widened chordwise by ``margin`` (default: half a chord) so that a panel between a marker
     ahead of the leading edge and one under the blade cannot cut through it.
 
-    Far-wake markers (if any) are checked too.  A wake panel crossing a body collocation point flips the potential there by its strength and ruins the
+    Far-wake markers (if any) are not checked: they move rigidly with the last dynamic marker of their line.
+    (Checking them too was tried: at zero thrust the undescended far-wake revolutions coincide, and pushing
+    them all 0.15 c above the blades gave C_T = 0.088 on the C-T rotor at 0 deg.)  A wake panel crossing a
+    body collocation point flips the potential there by its strength and ruins the
     solution; in potential flow the wake cannot pass through the blade, which a relaxation sweep does not
     guarantee.  surface : geometry.LiftingSurface (strip quarter-chord points, section frames, span axes).
     """
-    n_age = wake.markers.shape[1]
-    m = _with_far(wake)
+    m = wake.markers.copy()
     pts = m[:, 2:].reshape(-1, 3)
-    old = pts if previous is None else _with_far(previous)[:, 2:].reshape(-1, 3)
-    if old.shape != pts.shape:
-        old = pts
+    old = pts if previous is None else previous.markers[:, 2:].reshape(-1, 3)
     margin = 0.5 * surface.chord if margin is None else margin
     for k in range(surface.n_blades):
         axis = surface.span_axis[k]
@@ -296,12 +296,4 @@ def keep_clear_of_blades(wake: WakeGeometry, surface, clearance: float,
         if np.any(bad):
             pts[bad] += ((side[bad] * clearance - eta[bad])[:, None]) * normal[bad]
     m[:, 2:] = pts.reshape(m[:, 2:].shape)
-    far = None if wake.far_markers is None else m[:, n_age - 1:]
-    return WakeGeometry(markers=m[:, :n_age], dpsi=wake.dpsi, far_markers=far)
-
-
-def _with_far(wake: WakeGeometry) -> np.ndarray:
-    """(n_blades, n_ages + n_far, n_span + 1, 3): dynamic markers followed by the far-wake markers."""
-    if wake.far_markers is None:
-        return wake.markers.copy()
-    return np.concatenate([wake.markers, wake.far_markers[:, 1:]], axis=1)
+    return wake.with_markers(m)
