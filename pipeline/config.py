@@ -90,6 +90,8 @@ class WakeConfig:
     near_wake_blend_deg: Optional[float] = None
     last_row_decay: Optional[float] = None
     free_wake_iterations: Optional[int] = None
+    far_revolutions: Optional[float] = None
+    prescribed_rollup: Optional[bool] = None
 
 
 @dataclass

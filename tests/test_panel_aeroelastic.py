@@ -79,11 +79,18 @@ def test_linearisation_matches_the_frozen_matrix_model(case, linearised):
                           for e in np.eye(blade.n_dof)])
     assert np.linalg.norm(jac - fd) < 1e-5 * np.linalg.norm(fd)
 
-    # and the frozen-matrix model is close to re-assembling the panels at every deflection (paper §5)
+    # and the frozen-matrix model (paper §5) against re-assembling the panels at every deflection: the dominant
+    # aerodynamic coupling, flap load per unit twist, agrees to < 1 % (asserted 2 %); what the frozen matrices
+    # miss is the change of blade-wake distances with the deflection itself, mostly in the flap-flap and
+    # lag-flap stiffness (flap-flap 0.0063 frozen vs 0.0157 re-assembled at this coarse 16 x 6, 10 deg case).
+    # Whole-matrix difference measured: 5.8 % with the 2-revolution wake alone, 10.5 % with the 20-revolution
+    # steady far wake; held below 15 % so that a larger drift shows up.
     full = np.column_stack([(aero.steady_loads(blade, q0 + h * e).generalized_forces
                              - aero.steady_loads(blade, q0 - h * e).generalized_forces) / (2 * h)
                             for e in np.eye(blade.n_dof)])
-    assert np.linalg.norm(jac - full) < 0.1 * np.linalg.norm(full)
+    flap, twist = blade.flap_slice, blade.torsion_slice
+    np.testing.assert_allclose(jac[flap, twist], full[flap, twist], rtol=0.02)
+    assert np.linalg.norm(jac - full) < 0.15 * np.linalg.norm(full)
 
 
 def test_velocity_terms_are_linear_and_match_difference_quotients(case, linearised):

@@ -3,8 +3,10 @@
 # iterated on C_T). These map to rotorcore.aero.panel_aero.PanelSettings (pipeline/stages/_panel.py).
 kind: free
 revolutions: 2.0              # wake length (n_revolutions)
-core_radius_over_chord: 0.05  # not read: rotorcore's free wake uses its own core model
-relaxation: 0.5               # not read: rotorcore's free-wake relaxation is internal
+core_radius_over_chord: 0.05  # free-wake vortex core / chord
+relaxation: 0.5               # free-wake under-relaxation per sweep
 near_wake_blend_deg: 30.0     # wake age over which the near wake follows the deflected trailing edge
 last_row_decay: 1.0e-3        # last_row_factor = 1 - decay (1e-4 gives multipliers > 1 on the real rotor)
 free_wake_iterations: 12
+far_revolutions: 20.0         # steady far wake beyond the dynamic wake (steady solution only)
+prescribed_rollup: true       # Betz roll-up of the prescribed wake's outboard lines (0.15 c blade clearance)

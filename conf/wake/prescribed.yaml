@@ -1,8 +1,10 @@
 # Landgrebe prescribed hover wake iterated on C_T (fast: a few seconds at the default panels).
 kind: prescribed
 revolutions: 2.0
-core_radius_over_chord: 0.05  # not read
-relaxation: 0.5               # not read
+core_radius_over_chord: 0.05  # used by the free wake only
+relaxation: 0.5               # used by the free wake only
 near_wake_blend_deg: 30.0
 last_row_decay: 1.0e-3
-free_wake_iterations: 12      # not read by the prescribed wake
+free_wake_iterations: 12      # used by the free wake only
+far_revolutions: 20.0         # steady far wake beyond the dynamic wake (steady solution only)
+prescribed_rollup: true       # Betz roll-up of the prescribed wake's outboard lines (0.15 c blade clearance)

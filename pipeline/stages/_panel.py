@@ -1,7 +1,7 @@
 """Shared builders of the 3-D panel-model stages: settings, rigid-rotor parameters, artifacts <-> rotorcore objects.
 
 Config subsets of the panel stages carry ``aero`` (n_chordwise, n_spanwise, root_cutout, airfoil), ``wake``
-(kind, revolutions, near_wake_blend_deg, last_row_decay, free_wake_iterations) and ``dpsi_deg``; they map to
+(``WAKE_FIELDS``) and ``dpsi_deg``; they map to
 ``rotorcore.aero.panel_aero.PanelSettings`` as
 
     n_chord = n_chordwise, n_span = n_spanwise, dpsi = radians(dpsi_deg), n_revolutions = revolutions,
@@ -33,8 +33,9 @@ PANEL_MODULES = ("pipeline.stages._panel", "rotorcore.aero.panel_aero", "rotorco
                  "rotorcore.aero.kernels", "rotorcore.aero.loads")
 CHAIN_MODULES = (*PANEL_MODULES, "rotorcore.aeroelastic3d", "rotorcore.mrom", "rotorcore.coupled")
 
-# the wake fields that PanelSettings reads (core radius and relaxation are internal to rotorcore's free wake)
-WAKE_FIELDS = ("kind", "revolutions", "near_wake_blend_deg", "last_row_decay", "free_wake_iterations")
+# the wake fields that PanelSettings reads
+WAKE_FIELDS = ("kind", "revolutions", "near_wake_blend_deg", "last_row_decay", "free_wake_iterations",
+               "far_revolutions", "core_radius_over_chord", "relaxation", "prescribed_rollup")
 
 
 def wake_subset(wake: Mapping[str, Any], kind: str | None = None) -> dict[str, Any]:
@@ -68,6 +69,12 @@ def panel_settings(config: Mapping[str, Any]):
         kw["blend_age"] = math.radians(wake["near_wake_blend_deg"])
     if wake.get("free_wake_iterations") is not None:
         kw["free_wake_iterations"] = int(wake["free_wake_iterations"])
+    for key, field, cast in (("far_revolutions", "far_revolutions", float),
+                             ("core_radius_over_chord", "core_radius_over_chord", float),
+                             ("relaxation", "free_wake_relaxation", float),
+                             ("prescribed_rollup", "prescribed_rollup", bool)):
+        if wake.get(key) is not None:
+            kw[field] = cast(wake[key])
     return PanelSettings(**kw)
 
 

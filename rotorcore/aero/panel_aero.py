@@ -45,6 +45,13 @@ class PanelSettings:
         above 1 at 1 - 1e-4 (max |z| = 1.00006 at 28 x 10, 5 deg), an unstable wake
     blend_age : wake age over which the near wake follows the deflected trailing edge [rad]
     thickness_ratio : NACA 00xx thickness / chord
+    far_revolutions : steady far wake beyond the dynamic wake, used by the steady (equilibrium) solution only;
+        A12, the time march and the MROM see the first n_revolutions.  Without it the 2-revolution wake misses
+        the far-wake induction: Caradonna-Tung C_T +61 % (plain Landgrebe) against +1.3 % with the free wake and
+        20 far revolutions (benchmarks/validate_caradonna_tung.py)
+    core_radius_over_chord, free_wake_relaxation : free-wake vortex core / c and under-relaxation
+    prescribed_rollup : Betz roll-up of the outboard trailed lines onto the tip vortex in the prescribed wake
+        (with 0.15 c blade clearance); plain Landgrebe puts C-T C_T about 50 % high even with the far wake
     """
 
     n_chord: int = 28
@@ -57,6 +64,10 @@ class PanelSettings:
     blend_age: float = math.radians(30.0)
     thickness_ratio: float = 0.12
     free_wake_iterations: int = 12
+    far_revolutions: float = 20.0
+    core_radius_over_chord: float = 0.05
+    free_wake_relaxation: float = 0.5
+    prescribed_rollup: bool = True
 
     def __post_init__(self):
         if self.wake_model not in ("free", "prescribed"):
@@ -71,6 +82,12 @@ class PanelSettings:
             raise ValueError(f"PanelSettings.dpsi must lie in (0, 30 deg], got {math.degrees(self.dpsi)} deg")
         if self.n_revolutions <= 0:
             raise ValueError(f"PanelSettings.n_revolutions must be positive, got {self.n_revolutions!r}")
+        if self.far_revolutions < 0:
+            raise ValueError(f"PanelSettings.far_revolutions must be >= 0, got {self.far_revolutions!r}")
+        if not 0.0 < self.core_radius_over_chord < 1.0:
+            raise ValueError(f"PanelSettings.core_radius_over_chord must lie in (0, 1), got {self.core_radius_over_chord!r}")
+        if not 0.0 < self.free_wake_relaxation <= 1.0:
+            raise ValueError(f"PanelSettings.free_wake_relaxation must lie in (0, 1], got {self.free_wake_relaxation!r}")
 
 
 def rigid_surface(params: RotorParameters, settings: PanelSettings, pitch: float) -> geometry.LiftingSurface:
@@ -83,13 +100,18 @@ def rigid_surface(params: RotorParameters, settings: PanelSettings, pitch: float
 def hover_wake(params: RotorParameters, settings: PanelSettings, pitch: float) -> bem.HoverSolution:
     """Steady hover of the rigid pitched rotor with the configured wake (the wake the aeroelastic model freezes)."""
     surf = rigid_surface(params, settings, pitch)
+    rollup = dict(rollup=True, clearance=0.15) if settings.prescribed_rollup else {}
     if settings.wake_model == "prescribed":
         return bem.hover_prescribed_wake(surf, solidity=params.solidity, dpsi=settings.dpsi,
                                          n_revolutions=settings.n_revolutions,
-                                         last_row_factor=settings.last_row_factor)
+                                         last_row_factor=settings.last_row_factor,
+                                         far_revolutions=settings.far_revolutions, **rollup)
     return bem.hover_free_wake(surf, solidity=params.solidity, dpsi=settings.dpsi,
                                n_revolutions=settings.n_revolutions, last_row_factor=settings.last_row_factor,
-                               max_iterations=settings.free_wake_iterations)
+                               max_iterations=settings.free_wake_iterations,
+                               far_revolutions=settings.far_revolutions,
+                               core_radius=settings.core_radius_over_chord * params.chord_over_R,
+                               relaxation=settings.free_wake_relaxation)
 
 
 @dataclass(frozen=True)

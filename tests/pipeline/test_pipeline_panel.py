@@ -198,7 +198,10 @@ def test_hover_study_tables_figures_and_compressibility(tmp_path):
     outputs = tmp_path / "outputs"
     cfg = compose_config([f"paths.root={outputs}", "cluster=sync", "+study=caradonna_tung", "aero.n_chordwise=8",
                           "aero.n_spanwise=6", "solver.dpsi_deg=15", "wake.revolutions=1",
-                          "hover.wake_models=[prescribed]"])
+                          "hover.wake_models=[prescribed]",
+                          # plain Landgrebe without far wake: on this very coarse rotor the Betz roll-up with a
+                          # far wake gives a negative c_n at the root strip (tables are tested here, not physics)
+                          "wake.prescribed_rollup=false", "wake.far_revolutions=0"])
     manifest = run_study(cfg)
     assert {k: len(v) for k, v in statuses(manifest).items()} == {"geometry": 1, "hover": 1, "report": 1}
     folder = outputs / "studies" / "caradonna_tung"
