@@ -5,7 +5,7 @@ defaults:
   - schema
   - rotor: hingeless
   - aero: strip2d
-  - wake: free
+  - wake: prescribed   # the free wake of the rigid blade is not a valid frozen wake for the deflected one (see README)
   - structure: galerkin
   - mrom: default
   - hover: none

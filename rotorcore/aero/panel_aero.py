@@ -39,7 +39,13 @@ class PanelSettings:
     n_chord, n_span : panels around a section (even) and spanwise strips per blade
     root_cutout : inner end of the lifting surface / R
     dpsi : wake shedding step = time step [rad];  n_revolutions : wake length
-    wake_model : "free" (relaxed, started from Landgrebe) or "prescribed" (Landgrebe, C_T-iterated)
+    wake_model : "prescribed" (Landgrebe, C_T-iterated, default) or "free" (relaxed, started from Landgrebe).
+        The free wake is the better steady hover wake (Caradonna-Tung C_T +1.3 %, c_n within 7 %), but frozen
+        for the deflected blade it fails as the aeroelastic wake: its tip vortex passes the next blade a
+        fraction of a chord below the rigid blade's plane, the coned blade (tip flap 0.04 R at 8 deg) runs into
+        it, and the outer equilibrium loop does not converge (C_T of the frozen wake swinging 0.6-3.0e-3 between
+        iterates, soft in-plane rotor, 8 deg); the prescribed wake keeps 0.15 c blade clearance and converges
+        in 6 iterations
     last_row_factor : strength kept by the oldest wake row per step (1 - eps).  1 - 1e-3, not THEORY's
         1 - 1e-4: on the real rotor the Kutta feedback of the accumulated row pushes two multipliers of T
         above 1 at 1 - 1e-4 (max |z| = 1.00006 at 28 x 10, 5 deg), an unstable wake
@@ -59,7 +65,7 @@ class PanelSettings:
     root_cutout: float = 0.1
     dpsi: float = math.radians(5.0)
     n_revolutions: float = 2.0
-    wake_model: str = "free"
+    wake_model: str = "prescribed"
     last_row_factor: float = 1.0 - 1e-3
     blend_age: float = math.radians(30.0)
     thickness_ratio: float = 0.12
