@@ -53,6 +53,17 @@ class Stage(Protocol):
     def compute(self, config: Mapping[str, Any], upstream: Mapping[str, Artifact]) -> StageOutput: ...
 
 
+def importable(module: str, name: str | None = None) -> bool:
+    """True if ``module`` (and its attribute ``name``) imports: what a stage's ``available()`` asks."""
+    import importlib
+
+    try:
+        mod = importlib.import_module(module)
+    except ImportError:
+        return False
+    return name is None or hasattr(mod, name)
+
+
 def unavailable_output(reason: str) -> StageOutput:
     return StageOutput(arrays={}, meta={"available": False, "reason": reason})
 

@@ -14,7 +14,7 @@ iteration counts; the wake is direct (full) or the MROM on the leading n_modes o
 from __future__ import annotations
 
 from .. import codec
-from . import StageOutput, is_available, unavailable_output
+from . import StageOutput, importable, is_available, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero
 from ._panel import CHAIN_MODULES, basis_from_arrays, blade_model, linear_from_arrays, roots_output, wake_space
 
@@ -28,11 +28,7 @@ class EigenStage:
              "iterations": "-"}
 
     def available(self) -> bool:
-        try:
-            import rotorcore.stability  # noqa: F401
-        except ImportError:
-            return False
-        return True
+        return importable("rotorcore.stability")
 
     def compute(self, config, upstream) -> StageOutput:
         from rotorcore.linear import LinearSystem

@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from .. import codec
-from . import StageOutput, unavailable_output
+from . import StageOutput, importable, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero, deg
 from ._panel import CHAIN_MODULES, blade_model, panel_aero, wake_from_arrays
 
@@ -30,11 +30,7 @@ class EquilibriumStage:
              "thrust_coefficient": "-", "inflow_ratio": "-", "iterations": "-", "residual_norm": "-"}
 
     def available(self) -> bool:
-        try:
-            import rotorcore.equilibrium  # noqa: F401
-        except ImportError:
-            return False
-        return True
+        return importable("rotorcore.equilibrium")
 
     def compute(self, config, upstream) -> StageOutput:
         if config["aero"]["model"] == "panel3d":

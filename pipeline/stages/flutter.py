@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from . import StageOutput
+from . import StageOutput, importable
 from . import is_available
 from ._models import MODEL_MODULES, blade_and_aero, deg
 from ._panel import CHAIN_MODULES, equilibrium_chain, roots_output, wake_space
@@ -43,11 +43,7 @@ class FlutterStage:
              "evaluated_real": "per rev"}
 
     def available(self) -> bool:
-        try:
-            from rotorcore.stability import flutter_onset  # noqa: F401
-        except ImportError:
-            return False
-        return True
+        return importable("rotorcore.stability", "flutter_onset")
 
     def compute(self, config, upstream) -> StageOutput:
         if config["aero"]["model"] == "panel3d":

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from . import StageOutput
+from . import StageOutput, importable
 from ._panel import PANEL_MODULES, panel_settings, rigid_rotor, wake_arrays
 
 
@@ -27,11 +27,7 @@ class GeometryStage:
              "thrust_history": "-"}
 
     def available(self) -> bool:
-        try:
-            from rotorcore.aero.panel_aero import hover_wake  # noqa: F401
-        except ImportError:
-            return False
-        return True
+        return importable("rotorcore.aero.panel_aero", "hover_wake")
 
     def compute(self, config, upstream) -> StageOutput:
         from rotorcore.aero.panel_aero import hover_wake

@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from . import StageOutput
+from . import StageOutput, importable
 from ._panel import PANEL_MODULES, panel_settings, rigid_rotor
 
 SURFACES = ("upper", "lower")
@@ -33,11 +33,7 @@ class HoverStage:
              "chord_force": "-", "moment": "-", "x_over_c": "-", "cp": "-", "stations": "R"}
 
     def available(self) -> bool:
-        try:
-            from rotorcore.aero import loads  # noqa: F401
-        except ImportError:
-            return False
-        return True
+        return importable("rotorcore.aero", "loads")
 
     def compute(self, config, upstream) -> StageOutput:
         from rotorcore.aero import bem, kernels, loads

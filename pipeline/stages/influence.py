@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from . import StageOutput
+from . import StageOutput, importable
 from ._panel import PANEL_MODULES, panel_settings, rigid_rotor, system_arrays, wake_from_arrays
 
 
@@ -20,11 +20,7 @@ class InfluenceStage:
     units = {"A11": "-", "A12": "-", "S": "-", "n_strips": "-", "n_rows": "-", "last_row_factor": "-"}
 
     def available(self) -> bool:
-        try:
-            from rotorcore.aero import bem  # noqa: F401
-        except ImportError:
-            return False
-        return True
+        return importable("rotorcore.aero", "bem")
 
     def compute(self, config, upstream) -> StageOutput:
         from rotorcore.aero import bem

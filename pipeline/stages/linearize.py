@@ -7,7 +7,7 @@ Config subset: rotor, structure, aero. Upstream: ``equilibrium``. Datasets: the 
 from __future__ import annotations
 
 from .. import codec
-from . import StageOutput, is_available, unavailable_output
+from . import StageOutput, importable, is_available, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero, deg
 from ._panel import CHAIN_MODULES, blade_model, linear_arrays, panel_aero, wake_from_arrays
 
@@ -20,11 +20,7 @@ class LinearizeStage:
     units = {"M": "-", "C": "per rev", "K": "per rev^2", "dpsi": "rad"}
 
     def available(self) -> bool:
-        try:
-            import rotorcore.linear  # noqa: F401
-        except ImportError:
-            return False
-        return True
+        return importable("rotorcore.linear")
 
     def compute(self, config, upstream) -> StageOutput:
         from rotorcore.equilibrium import Equilibrium

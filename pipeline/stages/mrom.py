@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import StageOutput
+from . import StageOutput, importable
 from ._panel import PANEL_MODULES, complex_arrays, system_from_arrays
 
 
@@ -21,11 +21,7 @@ class MromStage:
              "left_real": "-", "left_imag": "-"}
 
     def available(self) -> bool:
-        try:
-            from rotorcore.mrom import wake_eigenbasis  # noqa: F401
-        except ImportError:
-            return False
-        return True
+        return importable("rotorcore.mrom", "wake_eigenbasis")
 
     def compute(self, config, upstream) -> StageOutput:
         from rotorcore.mrom import wake_eigenbasis, wake_only_system

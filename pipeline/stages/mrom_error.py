@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from . import StageOutput, is_available, unavailable_output
+from . import StageOutput, importable, is_available, unavailable_output
 from ._panel import CHAIN_MODULES, basis_from_arrays, blade_model, linear_from_arrays
 
 
@@ -32,11 +32,7 @@ class MromErrorStage:
     units = {"rel_error": "-", "n_kept": "-", "frequencies": "per rev"}
 
     def available(self) -> bool:
-        try:
-            from rotorcore.mrom import DirectWake  # noqa: F401
-        except ImportError:
-            return False
-        return True
+        return importable("rotorcore.mrom", "DirectWake")
 
     def compute(self, config, upstream) -> StageOutput:
         from rotorcore.aeroelastic3d import modal_wake_space

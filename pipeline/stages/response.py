@@ -11,7 +11,7 @@ from __future__ import annotations
 import time
 
 from .. import codec
-from . import StageOutput, is_available, unavailable_output
+from . import StageOutput, importable, is_available, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero, deg
 from ._panel import CHAIN_MODULES, basis_from_arrays, blade_model, linear_from_arrays, wake_space
 
@@ -24,11 +24,7 @@ class ResponseStage:
     units = {"psi": "rad", "tip_lag": "R, lead +", "tip_flap": "R, up +", "tip_torsion": "rad, nose-up +"}
 
     def available(self) -> bool:
-        try:
-            import rotorcore.response  # noqa: F401
-        except ImportError:
-            return False
-        return True
+        return importable("rotorcore.response")
 
     def compute(self, config, upstream) -> StageOutput:
         from rotorcore.equilibrium import Equilibrium
