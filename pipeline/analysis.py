@@ -14,7 +14,8 @@ def load_results(study: str, table: str | None = None,
                  root: str | os.PathLike[str] = "outputs") -> dict[str, pd.DataFrame] | pd.DataFrame:
     """The tidy tables of ``<root>/studies/<study>/`` as pandas DataFrames.
 
-    Without ``table``: a dict with keys equilibrium, eigenvalues, flutter_boundary, time_response, cpu_time
+    Without ``table``: a dict with keys equilibrium, eigenvalues, flutter_boundary, time_response, cpu_time,
+    response_fit
     (columns as documented in ``pipeline.report``); with ``table``: that one DataFrame. Raises
     FileNotFoundError naming the folder if the study has not been run, KeyError for an unknown table.
     """

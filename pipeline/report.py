@@ -27,7 +27,7 @@ from .plan import Plan
 from .stages import is_available
 from .store import ArtifactStore, atomic_write_bytes
 
-REPORT_VERSION = 4
+REPORT_VERSION = 5
 STAMP = "report.stamp.json"
 
 EQUILIBRIUM_COLUMNS = ["aero_model", "omega_v", "omega_w", "omega_phi", "pitch_deg", "tip_lag", "tip_flap",
@@ -38,8 +38,13 @@ FLUTTER_COLUMNS = ["aero_model", "omega_v", "omega_w", "omega_phi", "method", "n
                    "critical_pitch_deg"]
 RESPONSE_COLUMNS = ["pitch_deg", "method", "n_modes", "psi_deg", "tip_lag", "tip_flap", "tip_torsion_deg"]
 CPU_COLUMNS = ["stage", "method", "n_modes", "cpu_s", "wall_s"]
+RESPONSE_FIT_COLUMNS = ["pitch_deg", "method", "n_modes", "mode", "order", "real_per_rev", "imag_per_rev",
+                        "fit_real_per_rev", "fit_imag_per_rev", "real_rel_error", "imag_rel_error"]
 TABLES = {"equilibrium": EQUILIBRIUM_COLUMNS, "eigenvalues": EIGEN_COLUMNS,
-          "flutter_boundary": FLUTTER_COLUMNS, "time_response": RESPONSE_COLUMNS, "cpu_time": CPU_COLUMNS}
+          "flutter_boundary": FLUTTER_COLUMNS, "time_response": RESPONSE_COLUMNS, "cpu_time": CPU_COLUMNS,
+          "response_fit": RESPONSE_FIT_COLUMNS}
+#: matrix-pencil order of the response fit (structural roots plus room for the wake content)
+FIT_ORDER = 40
 _POINT = ["aero_model", "configuration", "omega_v", "omega_w", "omega_phi"]
 
 
@@ -60,6 +65,7 @@ def _frame(rows: list[dict[str, Any]], columns: list[str]) -> pd.DataFrame:
 def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
     """The study's tidy tables, from the artifacts of ``plan`` (rows in plan order)."""
     eq_rows, eig_rows, flutter_rows, response_rows, cpu = [], [], [], [], {}
+    histories = []
     for task in plan.ordered():
         art = store.read(task.stage, task.key)
         labels = task.labels
@@ -95,6 +101,9 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
             psi = art.arrays["psi"]
             frame = {"pitch_deg": labels["pitch_deg"], "method": labels["method"],
                      "n_modes": labels["n_modes"]}
+            if "q" in art.arrays:
+                histories.append(({**point, **frame, "static_correction": bool(labels.get("static_correction"))},
+                                  np.asarray(psi), np.asarray(art.arrays["q"])))
             for j in range(psi.size):
                 response_rows.append({**frame, "psi_deg": math.degrees(float(psi[j])),
                                       "tip_lag": float(art.arrays["tip_lag"][j]),
@@ -124,7 +133,38 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
             "eigenvalues": _frame(eig_rows, EIGEN_COLUMNS),
             "flutter_boundary": _frame(flutter_rows, FLUTTER_COLUMNS),
             "time_response": _frame(response_rows, RESPONSE_COLUMNS),
-            "cpu_time": _frame(cpu_rows, CPU_COLUMNS)}
+            "cpu_time": _frame(cpu_rows, CPU_COLUMNS),
+            "response_fit": _frame(_response_fit_rows(histories, eig_rows), RESPONSE_FIT_COLUMNS)}
+
+
+def _response_fit_rows(histories, eig_rows) -> list[dict[str, Any]]:
+    """Roots fitted to each time history (matrix pencil on q, first revolution dropped) next to the eigen
+    roots of the same point and wake model: the check that the march and the eigenanalysis agree."""
+    from rotorcore.modal_fit import fit_exponentials
+
+    rows = []
+    for frame, psi, q in histories:
+        if psi.size < 3:
+            continue
+        dpsi = float(psi[1] - psi[0])
+        skip = int(round(2 * math.pi / dpsi))
+        try:
+            fit = fit_exponentials(q[skip:], dpsi, order=FIT_ORDER)
+        except ValueError:
+            continue
+        keys = ("pitch_deg", "method", "n_modes", "static_correction", *_POINT)
+        for root in eig_rows:
+            if any(root.get(k) != frame.get(k) for k in keys):
+                continue
+            s = complex(root["real_per_rev"], root["imag_per_rev"])
+            f = fit.s[fit.nearest(s)]
+            rows.append({**{k: frame.get(k) for k in keys}, "mode": root["mode"], "order": root["order"],
+                         "real_per_rev": s.real, "imag_per_rev": s.imag,
+                         "fit_real_per_rev": float(f.real), "fit_imag_per_rev": float(f.imag),
+                         "real_rel_error": abs(f.real - s.real) / max(abs(s.real), 1e-12),
+                         "imag_rel_error": abs(f.imag - s.imag) / max(abs(s.imag), 1e-12),
+                         "fit_residual": fit.residual})
+    return rows
 
 
 # ----------------------------------------------------------------------------------------------- files
@@ -281,6 +321,15 @@ def _markdown(study_name: str, tables: dict[str, pd.DataFrame], figure_files: li
                   "Critical collective pitch (empty: no zero crossing of the damping in the swept range).", "",
                   _md_table(flutter, ["configuration", "omega_v", "omega_w", "omega_phi", "mode",
                                       "critical_pitch_deg"]), ""]
+    fit = tables.get("response_fit")
+    if fit is not None and len(fit):
+        worst = fit.loc[fit.groupby(["pitch_deg", "method", "n_modes"])["real_rel_error"].idxmax()]
+        parts += ["## Time response vs eigenvalues", "",
+                  "Roots fitted to each time history (matrix pencil on the generalised coordinates, first "
+                  "revolution dropped; `response_fit.csv`) against the eigen roots of the same wake model: "
+                  "the root with the largest growth-rate error per history.", "",
+                  _md_table(worst, ["pitch_deg", "method", "n_modes", "mode", "order", "real_per_rev",
+                                    "fit_real_per_rev", "real_rel_error", "imag_rel_error"]), ""]
     parts += ["## Figures", ""]
     for path in figure_files:
         parts += [f"![{path.stem}]({path.name})", ""]

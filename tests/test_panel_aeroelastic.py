@@ -144,3 +144,26 @@ def test_mrom_with_every_mode_reproduces_direct_roots_and_response(case):
     rd = panel_time_response(lin, blade, direct_wake_space(lin), peq.equilibrium, 72)
     rf = panel_time_response(lin, blade, modal_wake_space(lin, basis, basis.n_available), peq.equilibrium, 72)
     assert np.max(np.abs(rd.tip_flap - rf.tip_flap)) < 1e-6 * np.max(np.abs(rd.tip_flap))
+
+
+def test_time_response_agrees_with_the_tracked_roots(case):
+    """The coupled march (direct wake) carries exactly the tracked structural roots: a matrix-pencil fit of
+    the 10-revolution history (first revolution dropped, order 40 for the wake content) gives every
+    structural root within 1 % in growth rate and frequency (measured: worst 0.8 %, torsion 1, the weakest
+    component; lag 1 and flap 1 to 1e-4 or better)."""
+    from rotorcore.aeroelastic3d import (direct_wake_space, linearize_panel, panel_roots, panel_time_response,
+                                         solve_panel_equilibrium)
+    from rotorcore.modal_fit import fit_exponentials
+    params, blade, aero, q0 = case
+    peq = solve_panel_equilibrium(blade, aero, initial=q0)
+    lin = linearize_panel(blade, aero, peq)
+    space = direct_wake_space(lin)
+    roots = panel_roots(lin, blade, space, coupling_steps=5)
+    steps_per_rev = round(2 * math.pi / lin.dpsi)
+    resp = panel_time_response(lin, blade, space, peq.equilibrium, 10 * steps_per_rev)
+    fit = fit_exponentials(resp.q[steps_per_rev:], lin.dpsi, order=40)
+    assert fit.residual < 1e-5
+    for root in roots:
+        s = fit.s[fit.nearest(root.s)]
+        assert abs(s.imag - root.s.imag) < 0.01 * abs(root.s.imag), (root.mode, root.order, s, root.s)
+        assert abs(s.real - root.s.real) < 0.01 * abs(root.s.real), (root.mode, root.order, s, root.s)

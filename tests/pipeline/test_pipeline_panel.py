@@ -290,3 +290,19 @@ def test_mrom_convergence_is_exact_with_every_mode_and_static_correction_is_exac
     assert (steady.xs(False, level="static_correction")["rel_error"] > 1e-3).all()
     for name in MROM_FIGURES:
         assert (folder / f"{name}.png").stat().st_size > 10_000
+
+
+def test_response_fit_table_agrees_with_the_eigen_roots(run):
+    """Longer histories (8 revolutions) recompute only response and report; the matrix-pencil roots of the
+    direct-wake history match its eigen roots (the march and the eigenanalysis are the same system)."""
+    from pipeline.analysis import load_results
+
+    manifest = run_study(run["compose"]("solver.response_revolutions=8"))
+    st = statuses(manifest)
+    assert set(st["response"]) == {"computed"} and set(st["equilibrium"]) == {"cached"}
+    fit = load_results("smoke", root=run["outputs"])["response_fit"]
+    assert {"fit_real_per_rev", "fit_imag_per_rev", "real_rel_error", "imag_rel_error"} <= set(fit.columns)
+    direct = fit[fit["method"] == "direct"]
+    assert set(direct["mode"]) >= {"lag", "flap"}
+    lowest = direct[direct["order"] == 1]
+    assert (lowest["imag_rel_error"] < 0.01).all() and (lowest["real_rel_error"] < 0.01).all(), lowest

@@ -1,0 +1,39 @@
+"""Matrix-pencil fit of damped exponentials (rotorcore.modal_fit)."""
+
+import numpy as np
+import pytest
+
+from rotorcore.modal_fit import fit_exponentials
+
+
+def test_recovers_exact_exponentials_from_several_channels():
+    dpsi = np.deg2rad(5.0)
+    s_true = np.array([-0.02 + 1.3j, -0.3 + 0.9j, 0.01 + 4.2j])
+    n = np.arange(400)
+    rng = np.random.default_rng(3)
+    signal = np.zeros((n.size, 3))
+    for s in s_true:
+        a = rng.standard_normal(3) + 1j * rng.standard_normal(3)
+        signal += 2 * (a[None, :] * np.exp(s * dpsi * n)[:, None]).real
+    fit = fit_exponentials(signal, dpsi, order=6)
+    assert fit.residual < 1e-10
+    for s in s_true:
+        assert abs(fit.s[fit.nearest(s)] - s) < 1e-8
+
+
+def test_noise_limits_but_does_not_break_the_fit():
+    dpsi = np.deg2rad(5.0)
+    s_true = -0.05 + 1.1j
+    n = np.arange(720)
+    signal = np.exp(s_true * dpsi * n).real + 1e-4 * np.random.default_rng(0).standard_normal(n.size)
+    fit = fit_exponentials(signal, dpsi, order=2)
+    i = fit.nearest(s_true)
+    assert abs(fit.s[i].imag - s_true.imag) < 1e-3 * s_true.imag
+    assert abs(fit.s[i].real - s_true.real) < 1e-2 * abs(s_true.real)
+
+
+def test_too_short_a_history_is_refused():
+    with pytest.raises(ValueError, match="cannot resolve order"):
+        fit_exponentials(np.ones(10), 0.1, order=8)
+    with pytest.raises(ValueError, match="dpsi"):
+        fit_exponentials(np.ones(100), -1.0, order=2)
