@@ -25,7 +25,12 @@ class AeroModel(str, Enum):
 
 class Method(str, Enum):
     direct = "direct"
-    mrom = "mrom"
+    mrom = "mrom"            # the paper's wake eigenmodes (largest |z|)
+    balanced = "balanced"    # balanced truncation of the wake-only system (rotorcore.mrom_balanced)
+
+
+#: the reduced wake models (each needs a basis from the ``mrom`` stage and n_modes > 0)
+REDUCED_METHODS = (Method.mrom, Method.balanced)
 
 
 class ClusterKind(str, Enum):
@@ -329,8 +334,9 @@ def validate(cfg: DictConfig | Config) -> Config:
         if variant.omega_v is not None and sweep.omega_v is not None:
             fail(f"sweep.configurations[{i}].omega_v", "set omega_v either per configuration or in "
                  "sweep.omega_v, not both")
-    if obj.aero.model is AeroModel.strip2d and Method.mrom in sweep.methods:
-        fail("sweep.methods", "method 'mrom' needs aero=panel3d (the strip model has no wake modes)")
+    for method in REDUCED_METHODS:
+        if obj.aero.model is AeroModel.strip2d and method in sweep.methods:
+            fail("sweep.methods", f"method '{method.value}' needs aero=panel3d (the strip model has no wake)")
     if obj.aero.model is AeroModel.panel3d:
         for name in ("n_chordwise", "n_spanwise", "root_cutout"):
             if getattr(obj.aero, name) is None:

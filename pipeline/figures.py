@@ -176,7 +176,7 @@ def flutter_boundary(tables):
         group = group.sort_values("omega_v")
         label = f"{mode} mode, ω_w={omega_w:g}, ω_φ={omega_phi:g}"
         if show_model:
-            label += f", {model} {method}" + (f"-{int(n_modes)}" if method == "mrom" else "")
+            label += f", {model} {method}" + (f"-{int(n_modes)}" if method in ("mrom", "balanced") else "")
         ax.plot(group["omega_v"], group["critical_pitch_deg"], marker=markers.get(mode, "o"),
                 ls="-" if len(group) > 1 else "none", label=label)
     if len(found):

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .cache import stage_key, to_plain
-from .config import AeroModel, Config, Method, check_sharpe, rotor_variants
+from .config import REDUCED_METHODS, AeroModel, Config, Method, check_sharpe, rotor_variants
 from .fingerprint import code_fingerprint
 from .stages import STAGE_ORDER, Stage, StageUnavailable
 
@@ -99,7 +99,8 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
     methods = [Method(m) for m in cfg.sweep.methods]
     n_modes_list = sorted({int(n) for n in cfg.sweep.n_modes})
     mrom_modes = [n for n in n_modes_list if n > 0]
-    use_mrom = panel and Method.mrom in methods and bool(mrom_modes)
+    reduced = [m for m in methods if m in REDUCED_METHODS]
+    use_mrom = panel and bool(reduced) and bool(mrom_modes)
     models = [aero_model] + ([AeroModel.strip2d] if panel and cfg.sweep.compare_strip2d else [])
 
     # the MROM convergence part runs the aeroelastic chain up to the linearisation (and its roots) as well
@@ -123,7 +124,7 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
     reasons = {"geometry": f"aero={aero_model.value} has no panel geometry or wake",
                "influence": f"aero={aero_model.value} has no influence matrices",
                "mrom": (f"aero={aero_model.value} has no wake eigenmodes" if not panel else
-                        "no method 'mrom' with n_modes > 0 in the sweep"),
+                        "no method 'mrom' or 'balanced' with n_modes > 0 in the sweep"),
                "hover": "the study has no rigid-rotor hover part",
                "equilibrium": "the study has no aeroelastic part", "linearize": "the study has no aeroelastic part",
                "eigen": "the study has no aeroelastic part",
@@ -182,10 +183,14 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                     geometry = geometry_task({k: rotor[k] for k in _GEOMETRY_ROTOR_FIELDS}, wake, pitch, at)
                     influence = task("influence", {}, {"geometry": ("geometry", geometry.key)}, at)
                     panel_up[pitch] = {"geometry": ("geometry", geometry.key)}
-                    if use_mrom:
-                        basis = task("mrom", {"n_modes": max(mrom_modes), "method": "auto"},
-                                     {"influence": ("influence", influence.key)}, at)
-                        panel_up[pitch]["mrom"] = ("mrom", basis.key)
+                    for method in (reduced if use_mrom else []):
+                        # eigenbasis config unchanged from version 1 of the plan (its cache keys stay valid)
+                        basis_cfg = ({"n_modes": max(mrom_modes), "method": "auto"} if method is Method.mrom else
+                                     {"n_modes": max(mrom_modes), "method": "balanced",
+                                      "n_blades": int(rotor["n_blades"]), "phasing": cfg.aero.phasing})
+                        basis = task("mrom", basis_cfg, {"influence": ("influence", influence.key)},
+                                     {**at, "basis": method.value})
+                        panel_up[pitch][f"basis:{method.value}"] = ("mrom", basis.key)
                 geo_up = {r: v for r, v in panel_up.get(pitch, {}).items() if r == "geometry"} if is_panel else {}
                 eq = task("equilibrium", {**physics, "newton": newton, "pitch_deg": pitch}, geo_up, at)
                 lin = task("linearize", {**physics, **({"pitch_deg": pitch} if is_panel else {})},
@@ -195,18 +200,20 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                     task("mrom_error", {**physics, "motions": list(mc.motions),
                                         "frequencies_per_rev": [float(k) for k in mc.frequencies_per_rev],
                                         "n_modes": mrom_modes, "static_corrections": [bool(b) for b in mc.static_corrections]},
-                         {"linearize": ("linearize", lin.key), "mrom": panel_up[pitch]["mrom"]}, at)
+                         {"linearize": ("linearize", lin.key), "mrom": panel_up[pitch]["basis:mrom"]}, at)
                 for method in (methods if is_panel else [Method.direct]):
-                    for n_modes in (mrom_modes if method is Method.mrom else [0]):
+                    if method in REDUCED_METHODS and not use_mrom:
+                        continue
+                    for n_modes in (mrom_modes if method in REDUCED_METHODS else [0]):
                         variant = {"method": method.value, "n_modes": n_modes,
-                                   "static_correction": bool(cfg.mrom.static_correction) if method is Method.mrom
-                                   else False}
+                                   "static_correction": bool(cfg.mrom.static_correction)
+                                   if method in REDUCED_METHODS else False}
                         if is_panel:
                             variant["dpsi_deg"] = dpsi_deg
                         labels = {**at, **variant}
                         up = {"linearize": ("linearize", lin.key), "equilibrium": ("equilibrium", eq.key)}
-                        if method is Method.mrom:
-                            up["mrom"] = panel_up[pitch]["mrom"]
+                        if method in REDUCED_METHODS:
+                            up["mrom"] = panel_up[pitch][f"basis:{method.value}"]
                         if pitch in eigen_pitches:
                             eig = task("eigen", {**physics, **variant}, up, labels)
                             eigen_keys.setdefault((method.value, n_modes), {})[pitch] = eig.key
@@ -225,7 +232,7 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                     continue
                 # 3-D: bracket on the sweep grid (the eigen results), then Brent on the pitch (flutter stage)
                 for (method_name, n_modes), keys in eigen_keys.items():
-                    static = bool(cfg.mrom.static_correction) if method_name == "mrom" else False
+                    static = bool(cfg.mrom.static_correction) if method_name != "direct" else False
                     task("flutter", {**physics, "method": method_name, "n_modes": n_modes,
                                      "static_correction": static, "mode": mode_name,
                                      "pitch_grid_deg": sorted(keys), "pitch_xtol_deg": 0.01},

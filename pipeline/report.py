@@ -114,6 +114,8 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
                                                                     and labels.get("aero_model") == "panel3d")
         group = (task.stage, labels.get("method", "direct") if method_specific else "shared",
                  int(labels.get("n_modes", 0)) if method_specific else 0, labels.get("aero_model"))
+        if task.stage == "mrom":                      # the basis belongs to its reduced method
+            group = (task.stage, labels.get("basis", "mrom"), 0, labels.get("aero_model"))
         timing = store.timing(task.stage, task.key)
         entry = cpu.setdefault(group, {"cpu_s": 0.0, "wall_s": 0.0, "n_tasks": 0})
         entry["cpu_s"] += float(timing.get("cpu_s", math.nan))
@@ -125,7 +127,7 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
     for row in cpu_rows:  # CPU time relative to the direct wake, same stage and model (paper Table 2)
         direct = next((r for r in cpu_rows if r["stage"] == row["stage"] and r["aero_model"] == row["aero_model"]
                        and r["method"] == "direct"), None)
-        if direct is not None and row["method"] in ("direct", "mrom"):
+        if direct is not None and row["method"] in ("direct", "mrom", "balanced"):
             row["ratio_to_direct"] = row["cpu_s"] / direct["cpu_s"] if direct["cpu_s"] > 0 else math.nan
             if "march_cpu_s" in row and "march_cpu_s" in direct and direct["march_cpu_s"] > 0:
                 row["march_ratio_to_direct"] = row["march_cpu_s"] / direct["march_cpu_s"]

@@ -31,7 +31,8 @@ from ..cache import canonical_json
 PANEL_MODULES = ("pipeline.stages._panel", "rotorcore.aero.panel_aero", "rotorcore.aero.bem",
                  "rotorcore.aero.wake", "rotorcore.aero.discrete", "rotorcore.aero.geometry",
                  "rotorcore.aero.kernels", "rotorcore.aero.loads")
-CHAIN_MODULES = (*PANEL_MODULES, "rotorcore.aeroelastic3d", "rotorcore.mrom", "rotorcore.coupled")
+CHAIN_MODULES = (*PANEL_MODULES, "rotorcore.aeroelastic3d", "rotorcore.mrom", "rotorcore.mrom_balanced",
+                 "rotorcore.coupled")
 
 # the wake fields that PanelSettings reads
 WAKE_FIELDS = ("kind", "revolutions", "near_wake_blend_deg", "last_row_decay", "free_wake_iterations",
@@ -128,7 +129,14 @@ def complex_from(arrays: Mapping[str, np.ndarray], name: str) -> np.ndarray:
 
 
 def basis_from_arrays(arrays: Mapping[str, np.ndarray], method: str):
+    """The stored wake basis: a BalancedBasis (method "balanced") or a WakeEigenbasis."""
     from rotorcore.mrom import WakeEigenbasis
+
+    if method == "balanced":
+        from rotorcore.mrom_balanced import BalancedBasis
+
+        return BalancedBasis(right=np.array(arrays["right"]), left=np.array(arrays["left"]),
+                             hankel=np.array(arrays["hankel"]), transition=np.array(arrays["transition"]))
 
     return WakeEigenbasis(multipliers=complex_from(arrays, "multipliers"), right=complex_from(arrays, "right"),
                           left=complex_from(arrays, "left"), method=method)
@@ -195,7 +203,7 @@ def wake_space(lin, method: str, n_modes: int, static_correction: bool, basis=No
     if method == "direct":
         return direct_wake_space(lin)
     if basis is None:
-        raise ValueError("method 'mrom' needs the wake eigenbasis")
+        raise ValueError(f"method {method!r} needs a wake basis from the mrom stage")
     return modal_wake_space(lin, basis, int(n_modes), static_correction=bool(static_correction))
 
 
@@ -209,9 +217,11 @@ def roots_output(roots) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     return arrays, {"mode": [str(r.mode) for r in roots]}
 
 
-def equilibrium_chain(config: Mapping[str, Any], pitch_deg: float, basis_n_modes: int | None = None):
+def equilibrium_chain(config: Mapping[str, Any], pitch_deg: float, basis_n_modes: int | None = None,
+                      basis_kind: str = "mrom"):
     """Everything from the rigid hover wake to the linear model at one pitch, in one process (used by the
-    flutter search between grid points). Returns (blade, lin, basis or None); raises EquilibriumError."""
+    flutter search between grid points). Returns (blade, lin, basis or None); raises EquilibriumError.
+    basis_kind : "mrom" (eigenbasis, the mrom stage's "auto") or "balanced" (as the mrom stage builds it)."""
     from rotorcore.aero.panel_aero import hover_wake
     from rotorcore.aeroelastic3d import linearize_panel, solve_panel_equilibrium
     from rotorcore.mrom import wake_eigenbasis, wake_only_system
@@ -224,6 +234,11 @@ def equilibrium_chain(config: Mapping[str, Any], pitch_deg: float, basis_n_modes
     peq = solve_panel_equilibrium(blade, aero)
     lin = linearize_panel(blade, aero, peq, phasing=config.get("phasing", "collective"))
     basis = None
-    if basis_n_modes:
+    if basis_n_modes and basis_kind == "balanced":
+        from rotorcore.mrom_balanced import balanced_basis
+
+        basis = balanced_basis(wake_only_system(hw.model.system), int(basis_n_modes),
+                               n_blades=int(config["rotor"]["n_blades"]), phasing=config.get("phasing", "collective"))
+    elif basis_n_modes:
         basis = wake_eigenbasis(wake_only_system(hw.model.system), n_modes=int(basis_n_modes), method="auto")
     return blade, lin, basis

@@ -1,7 +1,7 @@
 """Stage ``eigen``: aeroelastic eigenvalues s (per rev) with mode family and damping ratio.
 
-Config subset: rotor, structure, aero, method (direct | mrom), n_modes, static_correction (+ panel settings
-with aero=panel3d). Upstream: ``linearize`` (and ``mrom`` for method = mrom). Datasets: ``s`` complex
+Config subset: rotor, structure, aero, method (direct | mrom | balanced), n_modes, static_correction (+ panel
+settings with aero=panel3d). Upstream: ``linearize`` (and ``mrom``, the basis, for mrom and balanced). Datasets: ``s`` complex
 [per rev (s/Omega)], ``order`` (1 = lowest root of its family), ``damping_ratio`` = -Re s / |s|; the mode
 families ("lag" | "flap" | "torsion" | "other") are in ``meta["mode"]``.
 
@@ -42,7 +42,7 @@ class EigenStage:
             _, blade = blade_model(config)
             lin = linear_from_arrays(upstream["linearize"].arrays, blade, config["phasing"])
             basis = (basis_from_arrays(upstream["mrom"].arrays, upstream["mrom"].meta.get("method", ""))
-                     if config["method"] == "mrom" else None)
+                     if config["method"] != "direct" else None)
             space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis)
             arrays, meta = roots_output(panel_roots(lin, blade, space))
             return StageOutput(arrays=arrays, meta={**meta, "n_wake_states": int(space.A.shape[0])})

@@ -86,13 +86,14 @@ class FlutterStage:
             return StageOutput(arrays={**arrays, "critical_pitch": np.asarray(math.radians(high))},
                                meta={"found": True, "n_evaluations": 0})
         evaluated: dict[float, float] = {low: f_low, high: f_high}
-        n_modes = int(config["n_modes"]) if config["method"] == "mrom" else None
+        n_modes = int(config["n_modes"]) if config["method"] != "direct" else None
 
         def real_part(pitch_deg: float) -> float:
             if pitch_deg in evaluated:
                 return evaluated[pitch_deg]
             try:
-                blade, lin, basis = equilibrium_chain(config, pitch_deg, basis_n_modes=n_modes)
+                blade, lin, basis = equilibrium_chain(config, pitch_deg, basis_n_modes=n_modes,
+                                                      basis_kind=config["method"])
             except EquilibriumError as exc:
                 raise RuntimeError(f"flutter search: no equilibrium at {pitch_deg:.4g} deg inside the bracket "
                                    f"[{low:g}, {high:g}] deg: {exc}") from exc

@@ -1,8 +1,13 @@
-"""Stage ``mrom``: left/right eigenbasis of the wake-only system, paper Eqs. (8)-(9), on the rigid geometry.
+"""Stage ``mrom``: the reduced wake basis of the wake-only system (paper Eqs. 8-9) on the rigid geometry.
 
-Config subset: n_modes (the largest of the sweep), method ("auto": dense below rotorcore's dense limit,
-shift-invert Arnoldi above). Upstream: ``influence``. Datasets: ``multipliers`` (k,), ``right`` and
-``left`` (n_wake, k) as ``*_real`` / ``*_imag`` (T X = X diag(z), Y^T X = I; largest |z| first).
+Two kinds, chosen by the config subset's ``method``:
+- "auto" (method ``mrom`` of the sweep, the paper's): left/right eigenvectors, dense below rotorcore's dense
+  limit, shift-invert Arnoldi above.  Datasets ``multipliers`` (k,), ``right`` and ``left`` (n_wake, k) as
+  ``*_real`` / ``*_imag`` (T X = X diag(z), Y^T X = I; largest |z| first).
+- "balanced" (method ``balanced``): square-root balanced truncation restricted to the blade phasing
+  (``rotorcore.mrom_balanced``; config adds n_blades and phasing).  Datasets ``right``, ``left`` (n_wake, k)
+  real with left^T right = I, ``hankel`` (all Hankel singular values), ``transition`` (k, k).
+Config subset: n_modes (the largest of the sweep). Upstream: ``influence``.
 """
 
 from __future__ import annotations
@@ -16,9 +21,10 @@ from ._panel import PANEL_MODULES, complex_arrays, system_from_arrays
 class MromStage:
     name = "mrom"
     version = 1
-    code_modules = ("pipeline.stages.mrom", "rotorcore.mrom", *PANEL_MODULES)
+    code_modules = ("pipeline.stages.mrom", "rotorcore.mrom", "rotorcore.mrom_balanced", *PANEL_MODULES)
     units = {"multipliers_real": "-", "multipliers_imag": "-", "right_real": "-", "right_imag": "-",
-             "left_real": "-", "left_imag": "-"}
+             "left_real": "-", "left_imag": "-", "right": "-", "left": "-", "hankel": "potential per Kutta input",
+             "transition": "-"}
 
     def available(self) -> bool:
         return importable("rotorcore.mrom", "wake_eigenbasis")
@@ -27,6 +33,15 @@ class MromStage:
         from rotorcore.mrom import wake_eigenbasis, wake_only_system
 
         wake = wake_only_system(system_from_arrays(upstream["influence"].arrays))
+        if config["method"] == "balanced":
+            from rotorcore.mrom_balanced import balanced_basis
+
+            basis = balanced_basis(wake, int(config["n_modes"]), n_blades=int(config["n_blades"]),
+                                   phasing=config["phasing"])
+            arrays = {"right": basis.right, "left": basis.left, "hankel": basis.hankel,
+                      "transition": basis.transition}
+            return StageOutput(arrays=arrays, meta={"method": "balanced", "n_kept": int(basis.n_available),
+                                                    "error_bound": basis.error_bound(basis.n_available)})
         basis = wake_eigenbasis(wake, n_modes=int(config["n_modes"]), method=config["method"])
         arrays = {**complex_arrays("multipliers", basis.multipliers), **complex_arrays("right", basis.right),
                   **complex_arrays("left", basis.left)}

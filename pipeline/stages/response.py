@@ -55,7 +55,7 @@ class ResponseStage:
         _, blade = blade_model(config)
         lin = linear_from_arrays(upstream["linearize"].arrays, blade, config["phasing"])
         basis = (basis_from_arrays(upstream["mrom"].arrays, upstream["mrom"].meta.get("method", ""))
-                 if config["method"] == "mrom" else None)
+                 if config["method"] != "direct" else None)
         eq = codec.to_dataclass(Equilibrium, upstream["equilibrium"])
         n_steps = round(config["revolutions"] * 360.0 / config["dpsi_deg"])
         cpu0 = time.process_time()

@@ -246,7 +246,7 @@ def test_panel_flutter_search_brackets_on_the_grid_then_brent(monkeypatch):
         def __init__(self, s):
             self.s, self.z, self.mode, self.order, self.iterations = s, np.exp(s), "lag", 1, 1
 
-    def fake_chain(config, pitch_deg, basis_n_modes=None):
+    def fake_chain(config, pitch_deg, basis_n_modes=None, basis_kind="mrom"):
         return None, pitch_deg, None
 
     monkeypatch.setattr(flutter, "equilibrium_chain", fake_chain)
@@ -306,3 +306,23 @@ def test_response_fit_table_agrees_with_the_eigen_roots(run):
     assert set(direct["mode"]) >= {"lag", "flap"}
     lowest = direct[direct["order"] == 1]
     assert (lowest["imag_rel_error"] < 0.01).all() and (lowest["real_rel_error"] < 0.01).all(), lowest
+
+
+def test_balanced_wake_with_every_direction_reproduces_the_direct_roots(run):
+    """method 'balanced' (rotorcore.mrom_balanced, collective subspace) with every balanced direction kept
+    is the direct wake for collective motion; on the unstable coarse wake (|z| = 1.004 with the default last
+    row) it stops with a message saying why instead of writing a basis."""
+    with pytest.raises(Exception, match="not stable"):
+        run_study(run["compose"]("sweep.methods=[direct,balanced]", "sweep.response_pitch_deg=[]"))
+    manifest = run_study(run["compose"]("wake.last_row_decay=0.02", "sweep.methods=[direct,mrom,balanced]",
+                                        "sweep.n_modes=[4,10000]", "sweep.response_pitch_deg=[]"))
+    assert len(statuses(manifest)["mrom"]) == 2          # one eigenbasis, one balanced basis
+    eig = pd.read_csv(run["outputs"] / "studies" / "smoke" / "eigenvalues.csv")
+    direct = eig[eig["method"] == "direct"].set_index(["mode", "order"])
+    full = eig[(eig["method"] == "balanced") & (eig["n_modes"] == 10000)].set_index(["mode", "order"])
+    assert len(full) == len(direct) and set(eig["method"]) == {"direct", "mrom", "balanced"}
+    for key, row in direct.iterrows():
+        assert full.loc[key, "real_per_rev"] == pytest.approx(row["real_per_rev"], abs=1e-6)
+        assert full.loc[key, "imag_per_rev"] == pytest.approx(row["imag_per_rev"], abs=1e-6)
+    cpu = pd.read_csv(run["outputs"] / "studies" / "smoke" / "cpu_time.csv")
+    assert set(cpu[cpu["stage"] == "mrom"]["method"]) == {"mrom", "balanced"}

@@ -1,0 +1,157 @@
+"""Balanced truncation of the wake-only system: a reduced wake that is not built from eigenvectors.
+
+Why: the wake-only transition T (rotorcore.mrom) is close to a delay line (each strip's shed strength is
+convected row by row for two revolutions) with a dense rank-n_kutta Kutta feedback.  Its eigenvectors are
+global along the wake and strongly non-normal (condition numbers up to 1e6), so the paper's truncation to the
+r eigenmodes of largest |z| keeps modes whose contributions cancel, and the error does not fall steadily with
+r (tests/test_mrom.py, benchmarks/bench_mrom.py).  Balanced truncation (Moore 1981; square-root form,
+Tombs & Laub 1987) keeps instead the r state directions that are at once most reachable from the Kutta
+input and most visible in the body potential, with the a-priori bound on the transfer-function error
+
+    || G - G_r ||_inf <= 2 (sigma_{r+1} + ... + sigma_n)       (sigma = Hankel singular values).
+
+System (same blocks as rotorcore.mrom):  Phi_w^{n+1} = T Phi_w^n + P_K u_K^n,   y^n = -A11^{-1} A12 Phi_w^n
+(the wake part of the body/Kutta potential).  Gramians from the Stein equations
+    P = T P T^T + P_K P_K^T,          Q = T^T Q T + C^T C,     C = -A11^{-1} A12,
+factors P = L_p L_p^T, Q = L_q L_q^T, SVD L_q^T L_p = U S V^T, and the biorthogonal projection
+    V_r = L_p V_r S_r^{-1/2} (right),   W_r = L_q U_r S_r^{-1/2} (left),   W_r^T V_r = I,   Z_r = W_r^T T V_r.
+
+``BalancedBasis.real_form`` has the signature of ``WakeEigenbasis.real_form``, so ``mrom.ModalWake`` and
+``aeroelastic3d.modal_wake_space`` take either; with the static correction Phi_w = H u + V_r c the steady
+state stays exact for any r (the same algebra as for eigenvectors: only W_r^T V_r = I is used).
+
+Cost: two dense Stein solves by Smith's squared iteration, O(n^3) per doubling, about 15 doublings for the
+hover wake (|z|max ~ 0.999); with the blade-phasing restriction n = n_wake / N_b (1,440 at the paper's
+panelling: ~10 s on one core).  The long 0.25-deg wakes would need a low-rank (ADI / Krylov) gramian: not
+written, so this is for the default discretisation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as la
+
+from .mrom import WakeOnlySystem
+
+
+@dataclass(frozen=True, eq=False)
+class BalancedBasis:
+    """Right/left balanced directions of the wake-only system, strongest first.
+
+    right, left : (n_wake, k) real with left^T right = I;  hankel : (n,) all Hankel singular values,
+    decreasing;  transition : (k, k) left^T T right of the system the basis was built from;
+    method : "balanced".
+    """
+
+    right: np.ndarray
+    left: np.ndarray
+    hankel: np.ndarray
+    transition: np.ndarray
+    method: str = "balanced"
+
+    @property
+    def n_available(self) -> int:
+        return self.right.shape[1]
+
+    def n_kept(self, n_modes: int) -> int:
+        return int(min(max(n_modes, 0), self.n_available))
+
+    def real_form(self, n_modes: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(V_r, W_r, Z_r = W_r^T T V_r), shapes (n_wake, r), (n_wake, r), (r, r), r = n_kept(n_modes)."""
+        r = self.n_kept(n_modes)
+        return self.right[:, :r], self.left[:, :r], self.transition[:r, :r]
+
+    def error_bound(self, n_modes: int) -> float:
+        """2 (sigma_{r+1} + ... + sigma_n): bound on the H-infinity error of the r-state model (no static
+        correction), in the units of the output map."""
+        return float(2.0 * self.hankel[self.n_kept(n_modes):].sum())
+
+
+def _stein(a: np.ndarray, q: np.ndarray, tol: float = 1e-13, max_doublings: int = 60) -> np.ndarray:
+    """X = a X a^T + q for a Schur-stable a, by Smith's squared iteration X <- X + a_k X a_k^T, a_k <- a_k^2
+    (X after k steps sums the first 2^k terms of the series q + a q a^T + ...); 3 products per doubling.
+    Raises ValueError if it does not converge (a not stable)."""
+    x = np.array(q, dtype=float, copy=True)
+    ak = np.array(a, dtype=float, copy=True)
+    for _ in range(max_doublings):
+        with np.errstate(over="ignore", invalid="ignore"):
+            inc = ak @ x @ ak.T
+        x += inc
+        size = np.abs(x).max()
+        if not np.isfinite(size):
+            break
+        if np.abs(inc).max() <= tol * size:
+            return 0.5 * (x + x.T)
+        with np.errstate(over="ignore", invalid="ignore"):
+            ak = ak @ ak
+    raise ValueError("the Stein equation of the wake gramian did not converge (is the wake-only system stable, "
+                     "all |z| < 1?)")
+
+
+def _psd_factor(x: np.ndarray, rel_tol: float = 1e-14) -> np.ndarray:
+    """L with L L^T = x for a symmetric positive semi-definite x (eigen-factor; tiny/negative modes dropped)."""
+    w, v = la.eigh(x)
+    keep = w > rel_tol * max(w.max(), 1e-300)
+    return v[:, keep] * np.sqrt(w[keep])
+
+
+def phasing_subspace(n_blades: int, n_per_blade: int, phasing: str | None) -> np.ndarray | None:
+    """Orthonormal basis E (N_b n, n) of the wake (or Kutta) vectors with a blade phasing: "collective" (the
+    same strengths on every blade), "differential" (two blades, opposite strengths) or None (no restriction).
+    Vectors are blade-major (blade 0's n values first), the layout of rotorcore.aero.discrete."""
+    if phasing is None:
+        return None
+    if phasing == "collective":
+        signs = np.ones(n_blades)
+    elif phasing == "differential":
+        if n_blades != 2:
+            raise ValueError(f"differential phasing needs 2 blades, got {n_blades}")
+        signs = np.array([1.0, -1.0])
+    else:
+        raise ValueError(f"phasing must be 'collective', 'differential' or None, got {phasing!r}")
+    return np.kron(signs[:, None] / np.sqrt(n_blades), np.eye(n_per_blade))
+
+
+def balanced_basis(wake: WakeOnlySystem, n_modes: int | None = None, *, n_blades: int = 1,
+                   phasing: str | None = None, output: np.ndarray | None = None) -> BalancedBasis:
+    """Square-root balanced truncation of the wake-only system (dense; n_wake up to a few thousand).
+
+    n_modes : directions kept (default: all with a Hankel singular value above 1e-12 of the largest).
+    n_blades, phasing : restrict the state to the blade phasing of the perturbation ("collective": every
+        blade's wake the same; "differential": two blades opposite).  The rotor's symmetry maps that subspace
+        onto itself, so nothing is lost for that phasing, the gramians are N_b^3 times cheaper, and no state
+        is spent on wake patterns the perturbation cannot excite (with the paper's eigenmode selection about
+        half of the leading modes of a 2-bladed rotor are differential).
+    output : (n_out, n_wake) output map C (default: the body/Kutta potential of the wake, -A11^-1 A12).
+    Raises ValueError if T is not Schur-stable (the gramians do not exist then).
+    """
+    t = wake.transition_matrix()
+    b = wake.kutta_injection.toarray()
+    c = -wake.body_from_wake(np.eye(wake.n_wake)) if output is None else np.asarray(output, dtype=float)
+    if wake.n_wake % n_blades or wake.n_kutta % n_blades:
+        raise ValueError(f"n_wake = {wake.n_wake} and n_kutta = {wake.n_kutta} must divide by n_blades = {n_blades}")
+    e = phasing_subspace(n_blades, wake.n_wake // n_blades, phasing)
+    if e is not None:
+        e_k = phasing_subspace(n_blades, wake.n_kutta // n_blades, phasing)
+        t_s, b_s, c_s = e.T @ t @ e, e.T @ b @ e_k, c @ e
+    else:
+        t_s, b_s, c_s = t, b, c
+    try:
+        p = _stein(t_s, b_s @ b_s.T)
+        q = _stein(t_s.T, c_s.T @ c_s)
+    except ValueError:
+        radius = float(np.abs(la.eigvals(t_s)).max())
+        raise ValueError(f"no balanced wake basis: the wake-only system is not stable (max |z| = {radius:.6f} "
+                         ">= 1; a larger last-row decay, e.g. wake.last_row_decay, moves the accumulated last "
+                         "row inside the unit circle)") from None
+    lp, lq = _psd_factor(p), _psd_factor(q)
+    u, s, vt = la.svd(lq.T @ lp, full_matrices=False)
+    k = int(np.sum(s > 1e-12 * s[0])) if n_modes is None else int(min(n_modes, s.size))
+    scale = 1.0 / np.sqrt(s[:k])
+    right = (lp @ vt[:k].T) * scale
+    left = (lq @ u[:, :k]) * scale
+    if e is not None:
+        right, left = e @ right, e @ left
+    return BalancedBasis(right=right, left=left, hankel=s, transition=left.T @ wake.apply(right))

@@ -1,0 +1,116 @@
+"""Balanced truncation of the wake-only system (rotorcore.mrom_balanced) on the small real rotor panel
+system (2 blades x 4 strips x 8 chordwise, 10 deg wake step, two revolutions: n_wake = 288)."""
+
+import numpy as np
+import pytest
+import scipy.linalg as la
+
+from rotorcore.mrom import DirectWake, ModalWake, wake_eigenbasis, wake_only_system
+from rotorcore.mrom_balanced import _stein, balanced_basis, phasing_subspace
+
+
+@pytest.fixture(scope="module")
+def rotor():
+    from rotorcore.aero.bem import assemble_panel_system
+    from rotorcore.aero.geometry import rotor_blades
+    from rotorcore.aero.wake import landgrebe_hover_wake
+
+    surface = rotor_blades(n_blades=2, n_chord=8, n_span=4, collective=np.deg2rad(8.0))
+    geometry = landgrebe_hover_wake(surface.te_points, thrust_coefficient=0.004, solidity=0.05,
+                                    dpsi=np.deg2rad(10.0), n_revolutions=2.0)
+    model = assemble_panel_system(surface, geometry, last_row_factor=1.0 - 1e-3)
+    wake = wake_only_system(model.system)
+    radius = np.hypot(model.panels.centroids[:, 0], model.panels.centroids[:, 1])
+    sigma = model.panels.normals[:, 2] * radius          # flap-like source distribution, the same on both blades
+    u = wake.body_input(model.system.body_rhs(sigma))
+    return model, wake, u
+
+
+def test_stein_solution_matches_scipy():
+    rng = np.random.default_rng(1)
+    a = rng.standard_normal((30, 30))
+    a *= 0.97 / np.abs(la.eigvals(a)).max()
+    q = rng.standard_normal((30, 3))
+    q = q @ q.T
+    np.testing.assert_allclose(_stein(a, q), la.solve_discrete_lyapunov(a, q), rtol=1e-9, atol=1e-11)
+    with pytest.raises(ValueError, match="did not converge"):
+        _stein(1.01 * a / 0.97, q)
+
+
+def test_phasing_subspace_is_orthonormal_and_blade_major():
+    e = phasing_subspace(3, 4, "collective")
+    np.testing.assert_allclose(e.T @ e, np.eye(4), atol=1e-15)
+    np.testing.assert_allclose(e[:4], e[8:], atol=0)
+    d = phasing_subspace(2, 4, "differential")
+    np.testing.assert_allclose(d[:4], -d[4:], atol=0)
+    with pytest.raises(ValueError, match="2 blades"):
+        phasing_subspace(3, 4, "differential")
+    with pytest.raises(ValueError, match="phasing"):
+        phasing_subspace(2, 4, "sideways")
+
+
+def test_full_balanced_basis_is_exact_and_biorthogonal(rotor):
+    """Every direction kept: W^T V = I and the frequency response equals the direct wake's (collective
+    input, collective subspace: exact because the rotor's symmetry keeps the subspace invariant)."""
+    model, wake, u = rotor
+    basis = balanced_basis(wake, n_blades=2, phasing="collective")
+    assert basis.n_available == wake.n_wake // 2
+    np.testing.assert_allclose(basis.left.T @ basis.right, np.eye(basis.n_available), atol=1e-8)
+    assert np.all(np.diff(basis.hankel) <= 1e-12 * basis.hankel[0])
+    direct = DirectWake(wake)
+    full = ModalWake(wake, basis, basis.n_available, static_correction=False)
+    for omega in (0.0, 0.5, 2.0):
+        z = np.exp(1j * omega * np.deg2rad(10.0))
+        ref = direct.frequency_response(z, u)
+        assert np.abs(full.frequency_response(z, u) - ref).max() < 1e-8 * np.abs(ref).max()
+
+
+def test_static_correction_is_exact_at_steady_state(rotor):
+    model, wake, u = rotor
+    basis = balanced_basis(wake, 12, n_blades=2, phasing="collective")
+    ref = DirectWake(wake).frequency_response(1.0, u)
+    for r in (2, 6, 12):
+        m = ModalWake(wake, basis, r, static_correction=True)
+        assert np.abs(m.frequency_response(1.0, u) - ref).max() < 1e-10 * np.abs(ref).max()
+
+
+def test_error_within_the_hankel_bound_and_better_than_eigenmodes(rotor):
+    """Without static correction the body-potential error over the unit circle stays below
+    2 (sigma_{r+1} + ...) times the input size (the balanced-truncation bound); and at r = 8 the balanced
+    model (static correction) is closer to the direct wake than the paper's largest-|z| eigenmodes for
+    harmonic input at 0.5, 1 and 2/rev.  Measured (max error of the wake-induced body potential over its
+    max): balanced 0.48 / 0.52 / 0.82, eigenmodes 1.58 / 2.11 / 1.44 -- on this coarse system neither is
+    accurate at r = 8 (r = 32: 0.10-0.17 vs 0.69-4.7), so the test asserts the ranking only."""
+    model, wake, u = rotor
+    basis = balanced_basis(wake, n_blades=2, phasing="collective")
+    eig = wake_eigenbasis(wake, method="dense")
+    direct = DirectWake(wake)
+    u_k = np.linalg.norm(wake.kutta_input(u))
+    worst_bt, worst_eig = 0.0, 0.0
+    for r in (4, 8, 16):
+        m = ModalWake(wake, basis, r, static_correction=False)
+        for omega in np.linspace(0.0, 18.0, 37):        # up to the Nyquist rate of the 10 deg step
+            z = np.exp(1j * omega * np.deg2rad(10.0))
+            err = np.linalg.norm(m.frequency_response(z, u) - direct.frequency_response(z, u))
+            assert err <= basis.error_bound(r) * u_k * (1 + 1e-6), (r, omega)
+    bt8 = ModalWake(wake, basis, 8, static_correction=True)
+    eig8 = ModalWake(wake, eig, 8, static_correction=True)
+    for omega in (0.5, 1.0, 2.0):
+        z = np.exp(1j * omega * np.deg2rad(10.0))
+        ref = direct.frequency_response(z, u) - u
+        scale = np.abs(ref).max()
+        worst_bt = max(worst_bt, np.abs(bt8.frequency_response(z, u) - u - ref).max() / scale)
+        worst_eig = max(worst_eig, np.abs(eig8.frequency_response(z, u) - u - ref).max() / scale)
+    assert worst_bt < 0.5 * worst_eig, (worst_bt, worst_eig)
+
+
+def test_unstable_wake_is_refused(rotor):
+    from rotorcore.aero.bem import assemble_panel_system
+    model, _, _ = rotor
+    # the same rotor with the shared 1 - 1e-4 last row has multipliers just above 1 (tests/test_mrom.py)
+    unstable = wake_only_system(assemble_panel_system(model.surface, model.wake, last_row_factor=1.0 - 1e-4).system) \
+        if hasattr(model, "surface") and hasattr(model, "wake") else None
+    if unstable is None:
+        pytest.skip("panel model does not keep its surface and wake")
+    with pytest.raises(ValueError, match=r"not stable \(max \|z\| = 1\.0"):
+        balanced_basis(unstable, n_blades=2, phasing="collective")
