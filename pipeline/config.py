@@ -348,9 +348,10 @@ def validate(cfg: DictConfig | Config) -> Config:
             fail("aero.phasing", f"must be 'collective' or 'differential', got {obj.aero.phasing!r}")
     if StudyPart.mrom_convergence in obj.parts:
         mc = obj.mrom_convergence
-        if obj.aero.model is not AeroModel.panel3d or Method.mrom not in sweep.methods \
+        if obj.aero.model is not AeroModel.panel3d or not any(m in sweep.methods for m in REDUCED_METHODS) \
                 or not any(n > 0 for n in sweep.n_modes):
-            fail("parts", "mrom_convergence needs aero=panel3d, method 'mrom' and n_modes > 0 in the sweep")
+            fail("parts", "mrom_convergence needs aero=panel3d, method 'mrom' or 'balanced' and n_modes > 0 in "
+                 "the sweep")
         if not mc.motions or any(m not in ("pitch", "plunge") for m in mc.motions):
             fail("mrom_convergence.motions", f"must list 'pitch' and/or 'plunge', got {list(mc.motions)}")
         if not mc.frequencies_per_rev or any(not (_finite(k) and k >= 0) for k in mc.frequencies_per_rev):

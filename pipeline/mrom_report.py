@@ -35,14 +35,20 @@ def build_mrom_tables(plan, store) -> dict[str, pd.DataFrame]:
                                          "frequency_per_rev": float(k), "n_modes": int(n),
                                          "static_correction": bool(static), "rel_error": float(err[a, b, c, d]),
                                          "n_kept": int(n_kept[c]), "omega_v": task.labels.get("omega_v"),
-                                         "configuration": task.labels.get("configuration")})
+                                         "configuration": task.labels.get("configuration"),
+                                         "method": task.labels.get("method", "mrom")})
         elif task.stage == "mrom":
             art = store.read(task.stage, task.key)
-            z = art.arrays["multipliers_real"] + 1j * art.arrays["multipliers_imag"]
-            spectra += [{"pitch_deg": task.labels["pitch_deg"], "real": float(v.real), "imag": float(v.imag)}
-                        for v in z]
-    return {"mrom_error": pd.DataFrame(rows, columns=MROM_TABLES["mrom_error"]),
-            "_spectrum": pd.DataFrame(spectra, columns=["pitch_deg", "real", "imag"])}
+            if "multipliers_real" in art.arrays:
+                z = art.arrays["multipliers_real"] + 1j * art.arrays["multipliers_imag"]
+                kind = "mrom"
+            else:                       # balanced basis: the multipliers of its reduced transition
+                z = np.linalg.eigvals(np.asarray(art.arrays["transition"]))
+                kind = "balanced"
+            spectra += [{"pitch_deg": task.labels["pitch_deg"], "real": float(v.real), "imag": float(v.imag),
+                         "basis": kind} for v in z]
+    return {"mrom_error": pd.DataFrame(rows, columns=MROM_TABLES["mrom_error"] + ["method"]),
+            "_spectrum": pd.DataFrame(spectra, columns=["pitch_deg", "real", "imag", "basis"])}
 
 
 def write_mrom_figures(tables, study_dir: Path) -> list[Path]:
@@ -52,11 +58,15 @@ def write_mrom_figures(tables, study_dir: Path) -> list[Path]:
                              constrained_layout=True, squeeze=False)
     for ax, (motion, group) in zip(axes[0], err.groupby("motion", sort=False)):
         cases = list(dict.fromkeys(zip(group["pitch_deg"], group["frequency_per_rev"])))
-        for (pitch, k, static), g in group.groupby(["pitch_deg", "frequency_per_rev", "static_correction"], sort=False):
-            ax.semilogy(g["n_kept"], g["rel_error"], "-o" if static else ":s", ms=4,
+        for (method, pitch, k, static), g in group.groupby(["method", "pitch_deg", "frequency_per_rev",
+                                                            "static_correction"], sort=False):
+            style = {(True, "mrom"): "-o", (False, "mrom"): ":s", (True, "balanced"): "--^",
+                     (False, "balanced"): "-.v"}[(bool(static), method)]
+            ax.semilogy(g["n_kept"], g["rel_error"], style, ms=4,
                         color=plt.cm.viridis(cases.index((pitch, k)) / max(1, len(cases) - 1)),
-                        label=f"θ={pitch:g}°, k={k:g}/rev, {'with' if static else 'no'} static correction")
-        ax.set_xlabel("wake modes kept (conjugate pairs whole) [-]")
+                        label=f"{'eigenmodes' if method == 'mrom' else 'balanced'}, θ={pitch:g}°, k={k:g}/rev, "
+                              f"{'with' if static else 'no'} static corr.")
+        ax.set_xlabel("wake states kept (eigenmodes: conjugate pairs whole) [-]")
         ax.set_ylabel("||Q_MROM − Q_direct|| / ||Q_direct|| [-]")
         ax.set_title(f"harmonic {motion}: first {'torsion' if motion == 'pitch' else 'flap'} mode, unit amplitude",
                      fontsize=10)
@@ -71,14 +81,16 @@ def write_mrom_figures(tables, study_dir: Path) -> list[Path]:
     fig, ax = plt.subplots(figsize=(6, 6), constrained_layout=True)
     t = np.linspace(0, 2 * np.pi, 400)
     ax.plot(np.cos(t), np.sin(t), "k-", lw=0.8, label="unit circle |z| = 1")
-    for pitch, g in tables["_spectrum"].groupby("pitch_deg"):
-        ax.plot(g["real"], g["imag"], "o", ms=4, mfc="none", label=f"θ={pitch:g}° (stored basis)")
+    for (kind, pitch), g in tables["_spectrum"].groupby(["basis", "pitch_deg"]):
+        ax.plot(g["real"], g["imag"], "o" if kind == "mrom" else "x", ms=4, mfc="none",
+                label=f"θ={pitch:g}° ({'stored eigenbasis' if kind == 'mrom' else 'balanced reduced model'})")
     ax.set_xlabel("Re z [-] (multiplier per time step)")
     ax.set_ylabel("Im z [-]")
     ax.set_aspect("equal")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
-    ax.set_title("Wake-only system multipliers (largest |z| kept), rigid geometry")
+    ax.set_title("Wake-only multipliers (largest |z| kept) and balanced-model multipliers, rigid geometry",
+                 fontsize=9)
     path = study_dir / "wake_spectrum.png"
     fig.savefig(path, dpi=110, metadata=_METADATA)
     plt.close(fig)

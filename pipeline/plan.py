@@ -197,10 +197,15 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                            {"equilibrium": ("equilibrium", eq.key), **geo_up}, at)
                 if convergence and is_panel and pitch in eigen_pitches:
                     mc = cfg.mrom_convergence
-                    task("mrom_error", {**physics, "motions": list(mc.motions),
-                                        "frequencies_per_rev": [float(k) for k in mc.frequencies_per_rev],
-                                        "n_modes": mrom_modes, "static_corrections": [bool(b) for b in mc.static_corrections]},
-                         {"linearize": ("linearize", lin.key), "mrom": panel_up[pitch]["basis:mrom"]}, at)
+                    for method in reduced:
+                        # (the eigenbasis task config keeps its version-1 form, without a method entry)
+                        extra = {} if method is Method.mrom else {"method": method.value}
+                        task("mrom_error", {**physics, "motions": list(mc.motions),
+                                            "frequencies_per_rev": [float(k) for k in mc.frequencies_per_rev],
+                                            "n_modes": mrom_modes,
+                                            "static_corrections": [bool(b) for b in mc.static_corrections], **extra},
+                             {"linearize": ("linearize", lin.key), "mrom": panel_up[pitch][f"basis:{method.value}"]},
+                             {**at, "method": method.value})
                 for method in (methods if is_panel else [Method.direct]):
                     if method in REDUCED_METHODS and not use_mrom:
                         continue

@@ -279,12 +279,12 @@ def _key_results(tables: dict[str, pd.DataFrame]) -> pd.DataFrame:
         return pd.DataFrame(rows)
     for _, group in eq[eq["converged"].astype(bool)].groupby(_POINT, sort=False):
         top = group.loc[group["pitch_deg"].idxmax()]
-        row = {name: top[name] for name in ("configuration", "omega_v", "omega_w", "omega_phi")}
+        row = {name: top[name] for name in ("aero_model", "configuration", "omega_v", "omega_w", "omega_phi")}
         row.update({"pitch_deg": top["pitch_deg"], "tip_flap": top["tip_flap"], "tip_lag": top["tip_lag"],
                     "tip_torsion_deg": top["tip_torsion_deg"], "thrust_coefficient": top["thrust_coefficient"]})
         if len(eig):
             lag = eig[(eig["mode"] == "lag") & (eig["order"] == 1) & (eig["method"] == "direct")]
-            for name in ("configuration", "omega_v", "omega_w", "omega_phi"):
+            for name in ("aero_model", "configuration", "omega_v", "omega_w", "omega_phi"):
                 lag = lag[lag[name] == top[name]]
             if len(lag):
                 row["min_lag_damping"] = float((-lag["real_per_rev"]).min())
@@ -321,8 +321,8 @@ def _markdown(study_name: str, tables: dict[str, pd.DataFrame], figure_files: li
     if len(flutter):
         parts += ["## Flutter boundary", "",
                   "Critical collective pitch (empty: no zero crossing of the damping in the swept range).", "",
-                  _md_table(flutter, ["configuration", "omega_v", "omega_w", "omega_phi", "mode",
-                                      "critical_pitch_deg"]), ""]
+                  _md_table(flutter, ["aero_model", "configuration", "omega_v", "omega_w", "omega_phi", "method",
+                                      "n_modes", "mode", "critical_pitch_deg"]), ""]
     fit = tables.get("response_fit")
     if fit is not None and len(fit):
         worst = fit.loc[fit.groupby(["pitch_deg", "method", "n_modes"])["real_rel_error"].idxmax()]

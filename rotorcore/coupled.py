@@ -104,17 +104,56 @@ class CoupledSystem:
         z, v = sla.eig(right, left)
         return z, v
 
-    def march(self, x0: np.ndarray, q0: np.ndarray, y0: np.ndarray, n_steps: int):
-        """Advance n_steps; returns (q (n+1, n_dof), y (n+1, n_dof), x_final)."""
+    def _structural_lu(self):
+        """LU of the structural rows at n+1 including the body-potential terms that depend on (q, y)^{n+1}."""
         n = self.n_dof
-        a_mat = self.wake_A
-        apply_a = (lambda v: a_mat @ v)
-        apply_ps = (lambda v: self.body_x @ v)
-        # structural rows at n+1 including the body-potential terms that depend on (q, y)^{n+1}
         lhs = self.struct_left.copy()
         lhs[n:, :n] -= self.g_plus @ self.body_q
         lhs[n:, n:] -= self.g_plus @ self.body_y
-        lu = sla.lu_factor(lhs)
+        return sla.lu_factor(lhs)
+
+    def one_step_matrix(self) -> np.ndarray:
+        """Phi with X^{n+1} = Phi X^n, X = [x, q, y], for a dense (modal) wake: the step of ``march`` as one
+        (n_x + 2 n_dof) square matrix.  With x^{n+1} = A x + W s, s = [q, y], W = [B U_q, B U_y]:
+            s^{n+1} = L^-1 [ E (G- P_s + G+ P_s A) x + (R_s + E (G- P + G+ P_s W)) s ],
+        E = [0; I] placing the load rows, P = [P_q, P_y]."""
+        if not isinstance(self.wake_A, np.ndarray) or not isinstance(self.body_x, np.ndarray):
+            raise TypeError("one_step_matrix needs a dense wake model (the direct wake is an operator)")
+        n, n_x = self.n_dof, self.n_wake_state
+        lu = self._structural_lu()
+        a = self.wake_A
+        w = np.hstack([self.wake_in_q, self.wake_in_y])                    # (n_x, 2n)
+        p = np.hstack([self.body_q, self.body_y])                          # (n_b, 2n)
+        g_minus_ps = self.g_minus @ self.body_x                            # (n, n_x)
+        g_plus_ps = self.g_plus @ self.body_x
+        from_x = np.zeros((2 * n, n_x))
+        from_x[n:] = g_minus_ps + g_plus_ps @ a
+        from_s = self.struct_right.copy()
+        from_s[n:] += self.g_minus @ p + g_plus_ps @ w
+        phi = np.zeros((n_x + 2 * n, n_x + 2 * n))
+        phi[:n_x, :n_x], phi[:n_x, n_x:] = a, w
+        phi[n_x:, :n_x] = sla.lu_solve(lu, from_x)
+        phi[n_x:, n_x:] = sla.lu_solve(lu, from_s)
+        return phi
+
+    def march(self, x0: np.ndarray, q0: np.ndarray, y0: np.ndarray, n_steps: int):
+        """Advance n_steps; returns (q (n+1, n_dof), y (n+1, n_dof), x_final).
+
+        A dense (modal) wake is marched with the precomputed ``one_step_matrix`` (one small product per step);
+        the direct wake (operators) step by step: wake update, body potential, structural solve."""
+        n = self.n_dof
+        if isinstance(self.wake_A, np.ndarray) and isinstance(self.body_x, np.ndarray):
+            phi = self.one_step_matrix()
+            states = np.empty((n_steps + 1, phi.shape[0]))
+            states[0] = np.concatenate([np.asarray(x0, dtype=float), q0, y0])
+            for k in range(n_steps):
+                states[k + 1] = phi @ states[k]
+            n_x = self.n_wake_state
+            return states[:, n_x:n_x + n].copy(), states[:, n_x + n:].copy(), states[-1, :n_x].copy()
+        a_mat = self.wake_A
+        apply_a = (lambda v: a_mat @ v)
+        apply_ps = (lambda v: self.body_x @ v)
+        lu = self._structural_lu()
         q = np.empty((n_steps + 1, n))
         y = np.empty((n_steps + 1, n))
         q[0], y[0] = q0, y0

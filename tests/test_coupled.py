@@ -74,11 +74,14 @@ def test_uncoupled_structural_multipliers_are_crank_nicolson_images(setup):
         assert np.min(np.abs(z - zt)) < 1e-8
 
 
-def test_march_equals_pencil_recursion(setup):
+@pytest.mark.parametrize("dense", [True, False])
+def test_march_equals_pencil_recursion(setup, dense):
+    """Both march paths: dense blocks (the precomputed one-step matrix) and operators (step by step)."""
     blade, structure, wake, aero = setup
     h = math.radians(5)
-    sys = assemble_coupled(structure, aero, DirectWake(wake).state_space(), h)
-    left, right = sys.pencil()
+    sys = assemble_coupled(structure, aero, DirectWake(wake).state_space(dense=dense), h)
+    assert isinstance(sys.wake_A, np.ndarray) == dense
+    left, right = assemble_coupled(structure, aero, DirectWake(wake).state_space(dense=True), h).pencil()
     rng = np.random.default_rng(3)
     x0 = rng.standard_normal(sys.n_wake_state)
     q0, y0 = rng.standard_normal(blade.n_dof), rng.standard_normal(blade.n_dof)

@@ -3,8 +3,9 @@
 # model against 2-D strip theory the soft in-plane equilibrium (Figs 5-7), the stiff in-plane lag damping
 # (Fig 8), the roots and flutter onset of the omega_v = 1.2 / omega_phi = 2.5 blade with the direct wake and
 # the MROM with 4 and 20 modes (Figs 9-10), its time responses at 11 and 13 deg (Figs 11-16) and their CPU
-# times (Table 2). Long at the default discretisation (hours on 2 cores); it shares the stage cache with
-# the single studies.
+# times (Table 2); the balanced-truncation wake (4 and 20 states) alongside the paper's MROM. About 25 min
+# cold on 2 cores at the default discretisation, seconds when cached; it shares the stage cache with the
+# single studies.
 defaults:
   - override /aero: panel3d
   - override /hover: caradonna_tung
@@ -16,7 +17,7 @@ sweep:
   pitch_deg: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0]
   omega_v: null
   n_modes: [4, 20]
-  methods: [direct, mrom]
+  methods: [direct, mrom, balanced]
   configurations:
     - {label: soft_inplane, omega_v: 0.7, omega_w: 1.15, omega_phi: 5.0}
     - {label: stiff_inplane, omega_v: 1.5, omega_w: 1.15, omega_phi: 5.0}

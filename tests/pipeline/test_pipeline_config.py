@@ -80,12 +80,12 @@ def test_malformed_override_exits_nonzero_in_one_line_and_writes_nothing(tmp_pat
 
 
 @pytest.mark.parametrize("study, counts", [
-    # 3-D (15 pitches: panel + strip comparison); eigen: direct, MROM-4, MROM-20 + strip; flutter: 3 families x
-    # (3 panel methods + strip)
-    ("flutter_boundary", {"geometry": 15, "influence": 15, "mrom": 15, "equilibrium": 30, "linearize": 30,
-                          "eigen": 60, "flutter": 12}),
+    # 3-D (15 pitches: panel + strip comparison); bases: eigen + balanced per pitch; eigen: direct, MROM-4,
+    # MROM-20, balanced-4, balanced-20 + strip; flutter: 3 families x (5 panel methods + strip)
+    ("flutter_boundary", {"geometry": 15, "influence": 15, "mrom": 30, "equilibrium": 30, "linearize": 30,
+                          "eigen": 90, "flutter": 18}),
     ("caradonna_tung", {"geometry": 2, "hover": 2, "equilibrium": 0}),
-    ("cpu_time", {"geometry": 1, "mrom": 1, "eigen": 3, "response": 3}),
+    ("cpu_time", {"geometry": 1, "mrom": 2, "eigen": 5, "response": 5}),
     ("hodges_ormiston_2d", {"equilibrium": 48, "linearize": 48, "eigen": 48, "response": 6, "flutter": 9}),
     ("smoke", {"equilibrium": 3, "linearize": 3, "eigen": 3, "response": 1, "flutter": 1}),
 ])
