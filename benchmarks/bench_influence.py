@@ -104,6 +104,17 @@ def main(argv=None):
         source_doublet_influence, body, body.centroids, self_panel=np.arange(n_body), far_field_factor=np.inf
     )
     total = t_bb + t_wb
+    # the C1 far-field blend (kernels.FAR_FIELD_BLEND) against the abrupt switch it replaced, same run
+    import rotorcore.aero.kernels as kernels_module
+    blend = kernels_module.FAR_FIELD_BLEND
+    kernels_module.FAR_FIELD_BLEND = 0.0
+    try:
+        _, t_bb_abrupt = timed(source_doublet_influence, body, body.centroids, self_panel=np.arange(n_body))
+        _, t_wb_abrupt = timed(doublet_potential, wake, body.centroids)
+    finally:
+        kernels_module.FAR_FIELD_BLEND = blend
+    print(f"far-field blend {blend:.0%}: all matrices {total:.3f} s vs {t_bb_abrupt + t_wb_abrupt:.3f} s with the abrupt "
+          f"switch (ratio {total / (t_bb_abrupt + t_wb_abrupt):.2f})")
     print(f"body panels {n_body}, wake panels {n_wake}")
     print(f"body on body  S+C : {t_bb:7.3f} s   {n_body**2 / t_bb:10.3e} pairs/s (far field disabled: {t_bb_exact:.3f} s)")
     print(f"wake on body  C   : {t_wb:7.3f} s   {n_body * n_wake / t_wb:10.3e} pairs/s")

@@ -45,6 +45,52 @@ def _curves(frame: pd.DataFrame, extra: tuple[str, ...] = ()):
         yield label, group
 
 
+_METHOD_COLORS = {"direct": "tab:blue", "mrom": "tab:orange", "balanced": "tab:green"}
+
+
+def _model_label(row) -> str:
+    """'2-D strip', '3-D direct', '3-D MROM-20', '3-D balanced-4'."""
+    if row["aero_model"] == "strip2d":
+        return "2-D strip theory"
+    method = row.get("method", "direct")
+    if method == "direct":
+        return "3-D panel, direct wake"
+    name = "MROM" if method == "mrom" else "balanced"
+    return f"3-D panel, {name}-{int(row['n_modes'])}"
+
+
+def _style(row) -> dict:
+    """Line style of a wake model: 2-D black dashed; direct blue; MROM orange, balanced green (solid for the
+    largest state count of the frame, dotted below it)."""
+    if row["aero_model"] == "strip2d":
+        return {"color": "k", "ls": "--", "marker": "x"}
+    method = row.get("method", "direct")
+    style = {"color": _METHOD_COLORS.get(method, "tab:purple"), "ls": "-", "marker": "o"}
+    if method != "direct" and int(row.get("n_modes", 0)) < int(row.get("_max_modes", 0)):
+        style.update(ls=":", marker="s")
+    return style
+
+
+def _by_configuration(frame: pd.DataFrame):
+    """(title, rows) per structural configuration, in table order."""
+    for _, group in frame.groupby(["configuration", "omega_v", "omega_w", "omega_phi"], sort=False, dropna=False):
+        row = group.iloc[0]
+        title = f"ω_v={row['omega_v']:g}, ω_w={row['omega_w']:g}, ω_φ={row['omega_phi']:g}"
+        if row["configuration"] not in ("rotor", None) and isinstance(row["configuration"], str):
+            title = f"{row['configuration']}: {title}"
+        yield title, group
+
+
+def _model_curves(frame: pd.DataFrame):
+    """(label, style, rows) per wake model (aero_model, method, n_modes) within one configuration."""
+    keys = [k for k in ("aero_model", "method", "n_modes") if k in frame.columns]
+    max_modes = int(frame["n_modes"].max()) if "n_modes" in frame.columns and len(frame) else 0
+    for _, group in frame.groupby(keys, sort=False, dropna=False):
+        row = dict(group.iloc[0])
+        row["_max_modes"] = max_modes
+        yield _model_label(row), _style(row), group
+
+
 def _first_roots(eig: pd.DataFrame) -> pd.DataFrame:
     if not len(eig) or "order" not in eig.columns:
         return eig.iloc[0:0]
@@ -72,94 +118,111 @@ def tip_deflections(tables):
 
 
 def lag_damping(tables):
+    """One panel per configuration (paper Fig. 8): 2-D strip theory and the 3-D wake models."""
     eig = tables["eigenvalues"]
     lag = _first_roots(eig)
     lag = lag[lag["mode"] == "lag"]
     if not len(lag):
         return None
-    fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
-    for label, group in _curves(lag, ("method", "n_modes")):
-        ax.plot(group["pitch_deg"], -group["real_per_rev"], marker="o", ms=3, label=label)
-    ax.axhline(0.0, color="k", lw=0.8)
-    ax.set_xlabel(PITCH_LABEL)
-    ax.set_ylabel("lag damping −Re(s)/Ω [per rev] (+ = stable)")
-    ax.set_title("Lead-lag damping of the first lag mode")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
+    configs = list(_by_configuration(lag))
+    fig, axes = plt.subplots(1, len(configs), figsize=(5.2 * len(configs), 4.3), squeeze=False,
+                             constrained_layout=True)
+    for ax, (title, group) in zip(axes[0], configs):
+        for label, style, curve in _model_curves(group):
+            ax.plot(curve["pitch_deg"], -curve["real_per_rev"], ms=3, lw=1.2, label=label, **style)
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.set_xlabel(PITCH_LABEL)
+        ax.set_ylabel("lag damping −Re(s)/Ω [per rev] (+ = stable)")
+        ax.set_title(title, fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle("Lead-lag damping of the first lag mode")
     return fig
 
 
 def eigenvalues_vs_pitch(tables):
+    """Rows: Re and Im of the first lag/flap/torsion roots, two rows per configuration (paper Figs 9-10)."""
     roots = _first_roots(tables["eigenvalues"])
     if not len(roots):
         return None
-    fig, axes = plt.subplots(2, 3, figsize=(13, 7), sharex=True, constrained_layout=True)
-    for j, family in enumerate(FAMILIES):
-        fam = roots[roots["mode"] == family]
-        if len(fam):
-            for label, group in _curves(fam, ("method", "n_modes")):
-                axes[0, j].plot(group["pitch_deg"], group["real_per_rev"], marker="o", ms=3, label=label)
-                axes[1, j].plot(group["pitch_deg"], group["imag_per_rev"], marker="o", ms=3, label=label)
-        axes[0, j].set_title(f"first {family} mode")
-        axes[0, j].axhline(0.0, color="k", lw=0.8)
-        axes[0, j].set_ylabel("Re(s)/Ω [per rev] (> 0 unstable)")
-        axes[1, j].set_ylabel("Im(s)/Ω [per rev]")
-        axes[1, j].set_xlabel(PITCH_LABEL)
-        for ax in axes[:, j]:
-            ax.grid(alpha=0.3)
-    axes[0, 0].legend(fontsize=7)
+    configs = list(_by_configuration(roots))
+    fig, axes = plt.subplots(2 * len(configs), 3, figsize=(13, 3.4 * 2 * len(configs)), sharex=True,
+                             squeeze=False, constrained_layout=True)
+    for c, (title, config_rows) in enumerate(configs):
+        for j, family in enumerate(FAMILIES):
+            ax_re, ax_im = axes[2 * c, j], axes[2 * c + 1, j]
+            for label, style, curve in _model_curves(config_rows[config_rows["mode"] == family]):
+                ax_re.plot(curve["pitch_deg"], curve["real_per_rev"], ms=3, lw=1.1, label=label, **style)
+                ax_im.plot(curve["pitch_deg"], curve["imag_per_rev"], ms=3, lw=1.1, label=label, **style)
+            ax_re.set_title(f"{title}\nfirst {family} mode", fontsize=9)
+            ax_re.axhline(0.0, color="k", lw=0.8)
+            ax_re.set_ylabel("Re(s)/Ω [per rev] (> 0 unstable)")
+            ax_im.set_ylabel("Im(s)/Ω [per rev]")
+            for ax in (ax_re, ax_im):
+                ax.grid(alpha=0.3)
+        axes[2 * c, 0].legend(fontsize=7)
+    for j in range(3):
+        axes[-1, j].set_xlabel(PITCH_LABEL)
     fig.suptitle("Aeroelastic eigenvalues vs collective pitch")
     return fig
 
 
 def root_locus(tables):
+    """One row per configuration, one column per mode family; collective increasing along each line."""
     roots = _first_roots(tables["eigenvalues"])
     if not len(roots):
         return None
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4.4), constrained_layout=True)
-    for ax, family in zip(axes, FAMILIES):
-        fam = roots[roots["mode"] == family]
-        if len(fam):
-            for label, group in _curves(fam, ("method", "n_modes")):
-                line, = ax.plot(group["real_per_rev"], group["imag_per_rev"], marker="o", ms=3, label=label)
-                first, last = group.iloc[0], group.iloc[-1]
+    configs = list(_by_configuration(roots))
+    fig, axes = plt.subplots(len(configs), 3, figsize=(13, 4.2 * len(configs)), squeeze=False,
+                             constrained_layout=True)
+    for c, (title, config_rows) in enumerate(configs):
+        for ax, family in zip(axes[c], FAMILIES):
+            for label, style, curve in _model_curves(config_rows[config_rows["mode"] == family]):
+                ax.plot(curve["real_per_rev"], curve["imag_per_rev"], ms=3, lw=1.1, label=label, **style)
+                first, last = curve.iloc[0], curve.iloc[-1]
                 ax.plot(first["real_per_rev"], first["imag_per_rev"], marker="s", ms=6, mfc="none",
-                        color=line.get_color())
+                        color=style["color"], ls="none")
                 ax.annotate(f"{last['pitch_deg']:g}°", (last["real_per_rev"], last["imag_per_rev"]),
-                            fontsize=7, color=line.get_color(), xytext=(3, 3), textcoords="offset points")
-        ax.axvline(0.0, color="k", lw=0.8)
-        ax.set_xlabel("Re(s)/Ω [per rev] (> 0 unstable)")
-        ax.set_ylabel("Im(s)/Ω [per rev]")
-        ax.set_title(f"first {family} mode")
-        ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7)
+                            fontsize=7, color=style["color"], xytext=(3, 3), textcoords="offset points")
+            ax.axvline(0.0, color="k", lw=0.8)
+            ax.set_xlabel("Re(s)/Ω [per rev] (> 0 unstable)")
+            ax.set_ylabel("Im(s)/Ω [per rev]")
+            ax.set_title(f"{title}\nfirst {family} mode", fontsize=9)
+            ax.grid(alpha=0.3)
+        axes[c, 0].legend(fontsize=7)
     fig.suptitle("Root locus with collective pitch (square: lowest pitch, label: highest)")
     return fig
 
 
 def time_response(tables):
-    """Rows: lag, flap, torsion; one column per collective pitch (the paper's Figs 11-13 and 14-16)."""
+    """Rows: lag, flap, torsion; one column per configuration and collective (the paper's Figs 11-16)."""
     response = tables["time_response"]
     if not len(response):
         return None
-    pitches = sorted(response["pitch_deg"].unique())
-    fig, axes = plt.subplots(3, len(pitches), figsize=(6 * len(pitches), 8), sharex=True, squeeze=False,
+    if "configuration" not in response.columns:            # tables written before the point columns
+        columns = [("", pitch, response[response["pitch_deg"] == pitch])
+                   for pitch in sorted(response["pitch_deg"].unique())]
+    else:
+        columns = [(title, pitch, group[group["pitch_deg"] == pitch])
+                   for title, group in _by_configuration(response)
+                   for pitch in sorted(group["pitch_deg"].unique())]
+    fig, axes = plt.subplots(3, len(columns), figsize=(5.5 * len(columns), 8), sharex=True, squeeze=False,
                              constrained_layout=True)
     specs = [("tip_lag", "tip lag v̂/R [-] (lead +)"), ("tip_flap", "tip flap ŵ/R [-] (up +)"),
              ("tip_torsion_deg", "tip torsion φ̂ [deg] (nose-up +)")]
-    for j, pitch in enumerate(pitches):
-        at = response[response["pitch_deg"] == pitch]
+    for j, (title, pitch, at) in enumerate(columns):
         for i, (column, ylabel) in enumerate(specs):
             ax = axes[i, j]
-            for label, group in _curves(at, ("method", "n_modes")):
-                ax.plot(group["psi_deg"] / 360.0, group[column], lw=1.0, label=label)
+            for label, style, curve in _model_curves(at):
+                style = {**style, "marker": None}
+                ax.plot(curve["psi_deg"] / 360.0, curve[column], lw=1.0, label=label, **style)
             ax.set_ylabel(ylabel)
             ax.axhline(0.0, color="0.6", lw=0.6)
             ax.grid(alpha=0.3)
-        axes[0, j].set_title(f"θ = {pitch:g}°")
+        axes[0, j].set_title(f"{title}\nθ = {pitch:g}°" if title else f"θ = {pitch:g}°", fontsize=9)
         axes[-1, j].set_xlabel("azimuth ψ [rev]")
         axes[0, j].legend(fontsize=7)
-    fig.suptitle("Time response of the perturbation about equilibrium")
+    fig.suptitle("Time response of the perturbation about equilibrium (10 % of the equilibrium at ψ = 0)")
     return fig
 
 

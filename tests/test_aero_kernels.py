@@ -187,17 +187,35 @@ def test_point_singularity_limits_and_far_field_switch():
     assert np.all(rel_err[2] < 1e-5)
     # The neglected terms are quadrupole ones: relative error ~ (D / r)^2 (ratio 4 between 10 D and 20 D).
     assert np.all((rel_err[0] / rel_err[1] > 3.5) & (rel_err[0] / rel_err[1] < 4.5))
-    # Default kernel: point singularities beyond 5 diameters, exact inside.
-    pts = c + D * np.outer([4.9, 5.1], direction)
+    # Default kernel: exact inside 5 diameters, point singularities beyond 6, a C1 blend in between.
+    pts = c + D * np.outer([4.9, 6.1], direction)
     s_def, d_def = source_doublet_influence(panels, pts)
     s_ex, d_ex = source_doublet_influence(panels, pts, **EXACT)
     assert s_def[0, 0] == s_ex[0, 0] and d_def[0, 0] == d_ex[0, 0]
-    r = 5.1 * D
+    r = 6.1 * D
     assert s_def[1, 0] == pytest.approx(-A / (FOUR_PI * r), rel=1e-14)
     assert d_def[1, 0] == pytest.approx(A * cos_n / (FOUR_PI * r**2), rel=1e-14)
     # and its error there is of the size of the quadrupole estimate, (D / r)^2 / 24 for the source of a
     # square (the panel is close to one); allow a factor 2 for its shape
-    assert abs(s_def[1, 0] / s_ex[1, 0] - 1.0) < 2.0 * (1.0 / 5.1) ** 2 / 24.0
+    assert abs(s_def[1, 0] / s_ex[1, 0] - 1.0) < 2.0 * (1.0 / 6.1) ** 2 / 24.0
+
+
+def test_far_field_blend_is_continuous_in_the_geometry():
+    """Across the blend shell (5 to 6 diameters) the default influence moves smoothly from the exact value
+    to the point singularity: no jump at either radius, and difference quotients of neighbouring points stay
+    of the size of the exact kernel's derivative (an abrupt switch gave a jump of ~1 % of the coefficient)."""
+    panels = panel_set(PLANAR)
+    c, D = panels.centroids[0], panels.diameters[0]
+    direction = np.array([0.3, -0.5, 0.8])
+    direction /= np.linalg.norm(direction)
+    ratios = np.linspace(4.8, 6.2, 1401)                          # steps of 1e-3 D
+    s_def, d_def = source_doublet_influence(panels, c + D * np.outer(ratios, direction))
+    s_ex, d_ex = source_doublet_influence(panels, c + D * np.outer(ratios, direction), **EXACT)
+    for dflt, ex in ((s_def[:, 0], s_ex[:, 0]), (d_def[:, 0], d_ex[:, 0])):
+        slope_exact = np.abs(np.diff(ex)).max()
+        assert np.abs(np.diff(dflt)).max() < 1.5 * slope_exact
+        # and the blend stays between the exact and point values' error bound
+        assert np.abs(dflt / ex - 1.0).max() < 2.0 * (1.0 / 5.0) ** 2
 
 
 @pytest.mark.parametrize("corners", [PLANAR, warped(0.05), TRIANGLE], ids=["planar", "warped", "triangle"])

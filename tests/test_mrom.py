@@ -520,8 +520,13 @@ def test_real_rotor_mode_selection_convergence(real_rotor):
     """Harmonic response of the real rotor (dpsi = 10 deg, up to 2/rev), static correction on.
 
     Measured (not tuned): the paper's largest-|z| rule does not converge on this strongly non-normal T
-    (the error grows from r = 20 to 400 at every frequency), while the nearest-to-1 rule converges with a
-    fitted rate below -1 despite a bump at r = 40.  Both reach the direct model with all modes.
+    (the error grows from r = 20 to 400 at every frequency, fitted rates +0.38..+0.49), while the
+    nearest-to-1 rule converges despite a bump at r = 40: fitted rates -1.05 / -1.03 / -0.98 / -0.83 at
+    0.5 / 1 / 1.5 / 2 per rev.  (With the abrupt far-field switch of the kernels, before their C1 blend,
+    the rates were -1.50 .. -1.28: a ~1e-3 change of some influence coefficients moves them that much,
+    which is how sensitive the truncations of this T are.)  At r = 400 the nearest-to-1 error is 3 / 5 / 11
+    / 21 % of its r = 4 value (it was below 10 % at every frequency before the blend) and 27 / 26 / 22 / 15
+    times smaller than the largest-|z| error at the same r.  Both reach the direct model with all modes.
     """
     panel, wake, _ = real_rotor
     counts = (4, 20, 40, 80, 120, 200, 300, 400)
@@ -530,10 +535,10 @@ def test_real_rotor_mode_selection_convergence(real_rotor):
     modulus = harmonic_errors(panel, wake, wake_eigenbasis(wake, method="dense", selection="modulus"),
                               counts, True, dpsi_deg=10.0)
     for i in range(len(HARMONIC_FREQUENCIES)):
-        assert np.polyfit(np.log(counts[1:]), np.log(nearest[i, 1:]), 1)[0] < -1.0
+        assert np.polyfit(np.log(counts[1:]), np.log(nearest[i, 1:]), 1)[0] < -0.7
         assert np.polyfit(np.log(counts[1:]), np.log(modulus[i, 1:]), 1)[0] > 0.0
-    assert np.all(nearest[:, -1] < 0.1 * nearest[:, 0])
-    assert np.all(nearest[:, -3:] < 0.3 * modulus[:, -3:])
+    assert np.all(nearest[:, -1] < 0.3 * nearest[:, 0])
+    assert np.all(nearest[:, -1] < 0.1 * modulus[:, -1])
 
 
 def test_real_rotor_orthogonal_projection(real_rotor):

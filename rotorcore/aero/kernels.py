@@ -35,7 +35,10 @@ Choices where THEORY.md is silent
 * The source is the exact Hess-Smith / Katz-Plotkin potential of the panel projected on its mean plane (the
   plane through the corner mean, normal n); its error for a warped panel is first order in the warp.
 * Collocation point (``centroids``) = area centroid of the projected panel.
-* Panel diameter = the longer diagonal; the far-field test is |P - centroid| > far_field_factor * diameter.
+* Panel diameter = the longer diagonal; the far-field test is |P - centroid| > far_field_factor * diameter,
+  with a C1 (smoothstep) blend of the exact and point influences over the next 20 % of that radius, so that
+  the coefficients are continuous in the geometry (an abrupt switch left jumps of ~1 % of a pair's
+  coefficient that stalled the 3-D equilibrium iteration at a step of 5e-6).
 * Vortex segments are regularised with the Vatistas n = 2 core (Bhagwat & Leishman), multiplying the
   induced velocity of each straight segment by h^2 / sqrt(r_c^4 + h^4), h = distance to the segment's line.
 
@@ -56,6 +59,9 @@ from dataclasses import dataclass
 import numpy as np
 
 FOUR_PI = 4.0 * np.pi
+#: width of the shell beyond the far-field radius over which the exact and point-singularity influences are
+#: blended (fraction of that radius)
+FAR_FIELD_BLEND = 0.2
 
 # Target number of (point, panel) pairs per block; the per-pair work arrays are a few dozen float64 values,
 # so this bounds the working memory to ~ a few hundred MB.
@@ -270,7 +276,12 @@ def _influence(panels, points, self_panel, far_field_factor, block_size, with_so
 
     source = np.empty((n_points, n_panels)) if with_source else None
     doublet = np.empty((n_points, n_panels))
-    far_radius_sq = (far_field_factor * panels.diameters) ** 2 if np.isfinite(far_field_factor) else None
+    far_radius = far_field_factor * panels.diameters if np.isfinite(far_field_factor) else None
+    # exact inside far_radius, point singularity beyond (1 + FAR_FIELD_BLEND) far_radius, a C1 blend between:
+    # the influence coefficients are then continuous functions of the geometry (no jumps when a deflected
+    # blade moves a pair across the threshold; Newton / fixed-point iterations and difference quotients on
+    # re-assembled matrices stay smooth)
+    far_radius_sq = (far_radius * (1.0 + FAR_FIELD_BLEND)) ** 2 if far_radius is not None else None
     cen, nrm = panels.centroids, panels.normals
     for start, stop in _block_ranges(n_points, n_panels, block_size, _PAIRS_PER_BLOCK):
         p = points[start:stop]
@@ -297,6 +308,14 @@ def _influence(panels, points, self_panel, far_field_factor, block_size, with_so
             rel_points = np.stack([dx[ii, jj], dy[ii, jj], dz[ii, jj]])
             on_panel = self_panel[rows[ii]] == jj
             s_near, c_near = _near_field(panels, jj, rel_points, on_panel, with_source)
+            if far_radius is not None and FAR_FIELD_BLEND > 0.0:
+                t = np.clip((np.sqrt(r_sq[ii, jj]) / far_radius[jj] - 1.0) / FAR_FIELD_BLEND, 0.0, 1.0)
+                t[on_panel] = 0.0
+                shell = t > 0.0                               # (the point values are inf/nan at r = 0)
+                w = 1.0 - t[shell] ** 2 * (3.0 - 2.0 * t[shell])   # 1 at far_radius, 0 at the outer radius
+                c_near[shell] = w * c_near[shell] + (1.0 - w) * doublet_block[ii[shell], jj[shell]]
+                if with_source:
+                    s_near[shell] = w * s_near[shell] + (1.0 - w) * source_block[ii[shell], jj[shell]]
             doublet_block[ii, jj] = c_near
             if with_source:
                 source_block[ii, jj] = s_near
