@@ -1,13 +1,14 @@
 """Benchmark: cost per time step of the direct wake vs MROM-4/20/40 (static correction), and cost of the basis.
 
-Run from the repository root:  python benchmarks/bench_mrom.py [--fine] [--real] [--lm] [--convergence]
+Run from the repository root:  python benchmarks/bench_mrom.py [--fine] [--real] [--real-fine] [--lm] [--convergence]
 
 BLAS is capped at one thread before numpy is imported, and every ratio is measured within this one run.
 Systems: synthetic rotor-like panel systems (tests/test_mrom.py::synthetic_rotor_system) of the paper's
 discretisation, 2 blades x 10 strips x 28 chordwise panels, two revolutions of wake:
     default  dpsi = 5 deg,    n_wake = 2 x 10 x 144  = 2,880
     fine     dpsi = 0.25 deg, n_wake = 2 x 10 x 2880 = 57,600  (--fine)
---real adds the real BEM rotor (rotorcore.aero.bem, Landgrebe wake, 8 deg collective, last row 1 - 1e-3) at 5 deg.
+--real adds the real BEM rotor (rotorcore.aero.bem, Landgrebe wake, 8 deg collective, last row 1 - 1e-3) at 5 deg,
+--real-fine the same rotor at the paper's 0.25 deg step (2 x 10 x 2880 = 57,600 wake panels).
 --lm also times the which="LM" Arnoldi basis (slow on long wakes; capped by --lm-maxiter).
 
 One "step" is ``advance``: what a time march of each model does per azimuth step, given u^n = A11^{-1} w_b^n:
@@ -196,6 +197,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--fine", action="store_true", help="also run n_wake = 57,600 (dpsi = 0.25 deg)")
     parser.add_argument("--real", action="store_true", help="also run the real BEM rotor at dpsi = 5 deg")
+    parser.add_argument("--real-fine", action="store_true",
+                        help="also run the real BEM rotor at dpsi = 0.25 deg (57,600 wake panels)")
     parser.add_argument("--lm", action="store_true", help="also time the which='LM' Arnoldi basis")
     parser.add_argument("--lm-maxiter", type=int, default=3000, help="ARPACK restarts cap for --lm")
     parser.add_argument("--convergence", action="store_true",
@@ -210,6 +213,14 @@ def main(argv=None):
         results["real"] = bench_system("real BEM rotor (bem.py, Landgrebe wake), dpsi = 5 deg", real_rotor_panel(5.0),
                                        n_direct_steps=200, lm=args.lm, lm_maxiter=args.lm_maxiter, dpsi_deg=5.0,
                                        accuracy=True)
+    if args.real_fine:
+        t0 = time.perf_counter()
+        panel = real_rotor_panel(0.25)
+        print(f"\nreal rotor at 0.25 deg: panel system (A11, A12 of {panel.A12.shape}) assembled in "
+              f"{time.perf_counter() - t0:.1f} s")
+        results["real fine"] = bench_system("real BEM rotor (bem.py, Landgrebe wake), dpsi = 0.25 deg", panel,
+                                            n_direct_steps=20, lm=False, lm_maxiter=args.lm_maxiter,
+                                            dpsi_deg=0.25, accuracy=True)
     if args.fine:
         results["fine"] = bench_system("synthetic, dpsi = 0.25 deg",
                                        synthetic_rotor_system(n_span=10, n_chord=28, n_rows=2880, dpsi_deg=0.25),

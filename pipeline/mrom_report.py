@@ -27,6 +27,7 @@ def build_mrom_tables(plan, store) -> dict[str, pd.DataFrame]:
             if not art.meta.get("available", True):
                 continue
             err, n_kept = art.arrays["rel_error"], art.arrays["n_kept"]
+            lift_err = art.arrays.get("lift_rel_error", np.full(np.shape(err), np.nan))
             for a, motion in enumerate(art.meta["motions"]):
                 for b, k in enumerate(task.config["frequencies_per_rev"]):
                     for c, n in enumerate(task.config["n_modes"]):
@@ -36,7 +37,8 @@ def build_mrom_tables(plan, store) -> dict[str, pd.DataFrame]:
                                          "static_correction": bool(static), "rel_error": float(err[a, b, c, d]),
                                          "n_kept": int(n_kept[c]), "omega_v": task.labels.get("omega_v"),
                                          "configuration": task.labels.get("configuration"),
-                                         "method": task.labels.get("method", "mrom")})
+                                         "method": task.labels.get("method", "mrom"),
+                                         "lift_rel_error": float(lift_err[a, b, c, d])})
         elif task.stage == "mrom":
             art = store.read(task.stage, task.key)
             if "multipliers_real" in art.arrays:
@@ -47,32 +49,39 @@ def build_mrom_tables(plan, store) -> dict[str, pd.DataFrame]:
                 kind = "balanced"
             spectra += [{"pitch_deg": task.labels["pitch_deg"], "real": float(v.real), "imag": float(v.imag),
                          "basis": kind} for v in z]
-    return {"mrom_error": pd.DataFrame(rows, columns=MROM_TABLES["mrom_error"] + ["method"]),
+    return {"mrom_error": pd.DataFrame(rows, columns=MROM_TABLES["mrom_error"] + ["method", "lift_rel_error"]),
             "_spectrum": pd.DataFrame(spectra, columns=["pitch_deg", "real", "imag", "basis"])}
 
 
 def write_mrom_figures(tables, study_dir: Path) -> list[Path]:
     files = []
     err = tables["mrom_error"]
-    fig, axes = plt.subplots(1, max(1, err["motion"].nunique()), figsize=(6.5 * max(1, err["motion"].nunique()), 4.6),
+    metrics = [("rel_error", "||Q_red − Q_direct|| / ||Q_direct|| [-] (generalised force)")]
+    if "lift_rel_error" in err and err["lift_rel_error"].notna().any():
+        metrics.append(("lift_rel_error", "max |L_red − L_direct| / max |L_direct| [-] (sectional lift)"))
+    n_motion = max(1, err["motion"].nunique())
+    fig, axes = plt.subplots(len(metrics), n_motion, figsize=(6.5 * n_motion, 4.6 * len(metrics)),
                              constrained_layout=True, squeeze=False)
-    for ax, (motion, group) in zip(axes[0], err.groupby("motion", sort=False)):
-        cases = list(dict.fromkeys(zip(group["pitch_deg"], group["frequency_per_rev"])))
-        for (method, pitch, k, static), g in group.groupby(["method", "pitch_deg", "frequency_per_rev",
-                                                            "static_correction"], sort=False):
-            style = {(True, "mrom"): "-o", (False, "mrom"): ":s", (True, "balanced"): "--^",
-                     (False, "balanced"): "-.v"}[(bool(static), method)]
-            ax.semilogy(g["n_kept"], g["rel_error"], style, ms=4,
-                        color=plt.cm.viridis(cases.index((pitch, k)) / max(1, len(cases) - 1)),
-                        label=f"{'eigenmodes' if method == 'mrom' else 'balanced'}, θ={pitch:g}°, k={k:g}/rev, "
-                              f"{'with' if static else 'no'} static corr.")
-        ax.set_xlabel("wake states kept (eigenmodes: conjugate pairs whole) [-]")
-        ax.set_ylabel("||Q_MROM − Q_direct|| / ||Q_direct|| [-]")
-        ax.set_title(f"harmonic {motion}: first {'torsion' if motion == 'pitch' else 'flap'} mode, unit amplitude",
-                     fontsize=10)
-        ax.grid(alpha=0.3, which="both")
-        ax.legend(fontsize=6)
-    fig.suptitle("MROM convergence: potential-dependent generalised aerodynamic force Q vs the direct wake")
+    for row, (metric, ylabel) in enumerate(metrics):
+        for ax, (motion, group) in zip(axes[row], err.groupby("motion", sort=False)):
+            cases = list(dict.fromkeys(zip(group["pitch_deg"], group["frequency_per_rev"])))
+            for (method, pitch, k, static), g in group.groupby(["method", "pitch_deg", "frequency_per_rev",
+                                                                "static_correction"], sort=False):
+                style = {(True, "mrom"): "-o", (False, "mrom"): ":s", (True, "balanced"): "--^",
+                         (False, "balanced"): "-.v"}[(bool(static), method)]
+                ax.semilogy(g["n_kept"], g[metric], style, ms=4,
+                            color=plt.cm.viridis(cases.index((pitch, k)) / max(1, len(cases) - 1)),
+                            label=f"{'eigenmodes' if method == 'mrom' else 'balanced'}, θ={pitch:g}°, k={k:g}/rev, "
+                                  f"{'with' if static else 'no'} static corr.")
+            ax.axhline(0.02, color="r", lw=0.8, ls="--")
+            ax.set_xlabel("wake states kept (eigenmodes: conjugate pairs whole) [-]")
+            ax.set_ylabel(ylabel)
+            ax.set_title(f"harmonic {motion}: first {'torsion' if motion == 'pitch' else 'flap'} mode, unit "
+                         "amplitude (red: 2 %)", fontsize=10)
+            ax.grid(alpha=0.3, which="both")
+            if row == 0:
+                ax.legend(fontsize=5)
+    fig.suptitle("Reduced wake vs the direct wake: wake-dependent generalised force Q and sectional lift L")
     path = study_dir / "mrom_error.png"
     fig.savefig(path, dpi=110, metadata=_METADATA)
     plt.close(fig)

@@ -33,6 +33,9 @@ class PanelLoadLinearization:
     force_phi, force_phi_rate : (n_dof, n_b)  d Q / d Phi_b and d Q / d Phi_b' (surface velocity and the
         unsteady Bernoulli term)
     a11_solve : callable, b -> A11^{-1} b for (n_b,) or (n_b, k)
+    strip_lift_phi, strip_lift_phi_rate : (n_span, n_b) or None  the same sensitivities of the sectional lift
+        of blade 0 (the vertical pressure force of each spanwise strip, per rho Omega^2 R^4 / m R like Q):
+        for the sectional-lift error of a reduced wake (mrom_convergence); not used by the coupled system
     """
 
     rhs_q: np.ndarray
@@ -42,6 +45,8 @@ class PanelLoadLinearization:
     force_phi: np.ndarray
     force_phi_rate: np.ndarray
     a11_solve: object
+    strip_lift_phi: np.ndarray | None = None
+    strip_lift_phi_rate: np.ndarray | None = None
 
 
 @dataclass(frozen=True)

@@ -167,3 +167,30 @@ def test_time_response_agrees_with_the_tracked_roots(case):
         s = fit.s[fit.nearest(root.s)]
         assert abs(s.imag - root.s.imag) < 0.01 * abs(root.s.imag), (root.mode, root.order, s, root.s)
         assert abs(s.real - root.s.real) < 0.01 * abs(root.s.real), (root.mode, root.order, s, root.s)
+
+
+def test_sectional_lift_sensitivities(case, linearised):
+    """strip_lift_phi / _rate: per spanwise strip of blade 0, the vertical pressure force; the steady strip
+    lifts from the panel solution differentiate to strip_lift_phi (Bernoulli is quadratic in mu, so a
+    central difference is exact), they sum to the blade's vertical force, and the unsteady term is
+    rho R^2 / m * A n_z on the strip's panels."""
+    params, blade, aero, q0 = case
+    sl, lin, _ = linearised
+    surf, panels = sl.model.surface, sl.model.panels
+    vb = bem.rotor_surface_velocity(panels.centroids)
+    strips = np.unique(surf.strip[(surf.strip >= 0) & (surf.blade == 0)])
+    assert lin.strip_lift_phi.shape == (strips.size, sl.model.system.A11.shape[0])
+
+    def strip_lift(mu):
+        p = loads.surface_pressure(surf, panels.centroids, panels.normals, mu, vb)
+        f = loads.panel_forces(panels.areas, panels.normals, p)
+        return np.array([params.density_ratio * f[(surf.strip == j) & (surf.blade == 0), 2].sum() for j in strips])
+
+    mu0 = sl.solution.mu_body
+    dmu = np.random.default_rng(5).standard_normal(mu0.size) * 1e-2
+    fd = (strip_lift(mu0 + dmu) - strip_lift(mu0 - dmu)) / 2
+    np.testing.assert_allclose(lin.strip_lift_phi[:, :mu0.size] @ dmu, fd, rtol=1e-9, atol=1e-12 * np.abs(fd).max())
+    on = np.flatnonzero((surf.blade == 0) & (surf.strip == strips[2]))
+    np.testing.assert_allclose(lin.strip_lift_phi_rate[2, on], params.density_ratio * panels.areas[on]
+                               * panels.normals[on, 2], rtol=1e-12)
+    assert np.all(lin.strip_lift_phi_rate[np.arange(strips.size) != 2][:, on] == 0)

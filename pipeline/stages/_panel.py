@@ -165,6 +165,8 @@ def panel_aero(config: Mapping[str, Any], params, pitch: float, wake):
 
 # ------------------------------------------------------------------------------------------- linear model
 LOAD_FIELDS = ("rhs_q", "rhs_y", "force_q", "force_y", "force_phi", "force_phi_rate")
+#: optional load fields (absent from artifacts written before linearize version 3)
+OPTIONAL_LOAD_FIELDS = ("strip_lift_phi", "strip_lift_phi_rate")
 
 
 def linear_arrays(lin) -> dict[str, np.ndarray]:
@@ -173,6 +175,9 @@ def linear_arrays(lin) -> dict[str, np.ndarray]:
            "pitch": np.asarray(lin.structure.pitch), "dpsi": np.asarray(lin.dpsi)}
     for name in LOAD_FIELDS:
         out[name] = getattr(lin.loads, name)
+    for name in OPTIONAL_LOAD_FIELDS:
+        if getattr(lin.loads, name, None) is not None:
+            out[name] = getattr(lin.loads, name)
     out.update(system_arrays(lin.wake.panel, prefix="eq_"))
     return out
 
@@ -191,6 +196,7 @@ def linear_from_arrays(arrays: Mapping[str, np.ndarray], blade, phasing: str):
     system = system_from_arrays(arrays, prefix="eq_")
     lu = sla.lu_factor(system.A11)
     loads = PanelLoadLinearization(**{name: np.array(arrays[name]) for name in LOAD_FIELDS},
+                                   **{name: np.array(arrays[name]) for name in OPTIONAL_LOAD_FIELDS if name in arrays},
                                    a11_solve=lambda b: sla.lu_solve(lu, b))
     return PanelLinearModel(structure=structure, loads=loads, wake=wake_only_system(system),
                             dpsi=float(arrays["dpsi"]), structure_roots=eigenanalysis(structure, blade),

@@ -14,7 +14,7 @@ from ._panel import CHAIN_MODULES, blade_model, linear_arrays, panel_aero, wake_
 
 class LinearizeStage:
     name = "linearize"
-    version = 2
+    version = 3
     code_modules = ("pipeline.stages.linearize", "rotorcore.linear", "rotorcore.equilibrium", *MODEL_MODULES,
                     *CHAIN_MODULES)
     units = {"M": "-", "C": "per rev", "K": "per rev^2", "dpsi": "rad"}

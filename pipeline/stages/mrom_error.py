@@ -10,9 +10,14 @@ and the discrete-time harmonic body potential Phi_b of the linear wake model fol
 ``(z I - A) x = B u_K``, ``Phi_b = u + C_body x + D_body u_K`` (direct: ``DirectWake.frequency_response``;
 MROM: the blocks of ``rotorcore.aeroelastic3d.modal_wake_space``). The compared quantity is the
 potential-dependent generalised aerodynamic force Q = (force_phi + (z - 1)/dpsi force_phi_rate) Phi_b
-(n_dof,), and ``rel_error`` = ||Q_mrom - Q_direct|| / ||Q_direct|| (2-norm over the degrees of freedom).
+(n_dof,), and ``rel_error`` = ||Q_mrom - Q_direct|| / ||Q_direct|| (2-norm over the degrees of freedom);
+and the potential-dependent sectional lift of blade 0, L = (strip_lift_phi + (z - 1)/dpsi
+strip_lift_phi_rate) Phi_b (one value per spanwise strip): ``lift_rel_error`` = max_j |L_mrom - L_direct|_j /
+max_j |L_direct|_j.  Both leave out the part of the loads that does not depend on the wake (the same in both
+models), so they are stricter than relative errors of the total loads.
 
-Datasets: ``rel_error`` (n_motion, n_frequency, n_modes, n_static), ``n_kept`` (n_modes,), ``frequencies``.
+Datasets: ``rel_error``, ``lift_rel_error`` (n_motion, n_frequency, n_modes, n_static), ``n_kept``
+(n_modes,), ``frequencies``.
 """
 
 from __future__ import annotations
@@ -27,9 +32,9 @@ from ._panel import CHAIN_MODULES, basis_from_arrays, blade_model, linear_from_a
 
 class MromErrorStage:
     name = "mrom_error"
-    version = 1
+    version = 2
     code_modules = ("pipeline.stages.mrom_error", *CHAIN_MODULES)
-    units = {"rel_error": "-", "n_kept": "-", "frequencies": "per rev"}
+    units = {"rel_error": "-", "lift_rel_error": "-", "n_kept": "-", "frequencies": "per rev"}
 
     def available(self) -> bool:
         return importable("rotorcore.mrom", "DirectWake")
@@ -51,6 +56,8 @@ class MromErrorStage:
         statics = [bool(s) for s in config["static_corrections"]]
         spaces = {(n, s): modal_wake_space(lin, basis, n, static_correction=s) for n in n_modes for s in statics}
         err = np.full((len(config["motions"]), len(config["frequencies_per_rev"]), len(n_modes), len(statics)), np.nan)
+        lift_err = np.full_like(err, np.nan)
+        has_lift = getattr(loads, "strip_lift_phi", None) is not None
         for a, motion in enumerate(config["motions"]):
             q_hat = np.zeros(blade.n_dof)
             q_hat[coordinate[motion]] = 1.0
@@ -58,7 +65,11 @@ class MromErrorStage:
                 z = complex(math.cos(k * dpsi), math.sin(k * dpsi))
                 u = loads.a11_solve((loads.rhs_q + 1j * k * loads.rhs_y) @ q_hat)
                 force = loads.force_phi + (z - 1.0) / dpsi * loads.force_phi_rate
-                q_direct = force @ direct.frequency_response(z, u)
+                phi_direct = direct.frequency_response(z, u)
+                q_direct = force @ phi_direct
+                if has_lift:
+                    lift = loads.strip_lift_phi + (z - 1.0) / dpsi * loads.strip_lift_phi_rate
+                    lift_direct = lift @ phi_direct
                 for c, n in enumerate(n_modes):
                     for d, s in enumerate(statics):
                         sp = spaces[(n, s)]
@@ -66,8 +77,11 @@ class MromErrorStage:
                         x = np.linalg.solve(z * np.eye(sp.A.shape[0]) - sp.A, sp.B @ u_k)
                         phi_b = u + sp.C_body @ x + sp.D_body @ u_k
                         err[a, b, c, d] = np.linalg.norm(force @ phi_b - q_direct) / np.linalg.norm(q_direct)
+                        if has_lift:
+                            lift_err[a, b, c, d] = (np.abs(lift @ phi_b - lift_direct).max()
+                                                    / np.abs(lift_direct).max())
         n_kept = np.array([spaces[(n, statics[0])].A.shape[0] for n in n_modes])
-        return StageOutput(arrays={"rel_error": err, "n_kept": n_kept,
+        return StageOutput(arrays={"rel_error": err, "lift_rel_error": lift_err, "n_kept": n_kept,
                                    "frequencies": np.asarray(config["frequencies_per_rev"], dtype=float)},
                            meta={"motions": list(config["motions"])})
 

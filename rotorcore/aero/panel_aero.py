@@ -278,6 +278,13 @@ class PanelAerodynamics:
         vb0, disp0 = self._kinematics(blade, q0, zero, surf0, panels0)
         scale = max(1.0, float(np.max(np.abs(mu_body0))))
         f_mu = np.zeros((n, sys0.A11.shape[0]))
+        # sectional lift of blade 0: the vertical force of each spanwise strip (a unit z "displacement" of
+        # that strip's panels projects the pressure forces on it)
+        strips = np.unique(surf0.strip[(surf0.strip >= 0) & (surf0.blade == 0)])
+        lift_dir = np.zeros((strips.size, surf0.n_panels, 3))
+        for i, j in enumerate(strips):
+            lift_dir[i, (surf0.strip == j) & (surf0.blade == 0), 2] = 1.0
+        lift_mu = np.zeros((strips.size, sys0.A11.shape[0]))
         eps = 1e-3 * scale
         for k in range(n_body):
             dm = np.zeros(n_body)
@@ -285,11 +292,15 @@ class PanelAerodynamics:
             pp = loads.surface_pressure(surf0, panels0.centroids, panels0.normals, mu_body0 + dm, vb0)
             pm = loads.surface_pressure(surf0, panels0.centroids, panels0.normals, mu_body0 - dm, vb0)
             f_mu[:, k] = self._project(disp0, panels0, (pp - pm) / (2 * eps), surf0)
+            lift_mu[:, k] = self._project(lift_dir, panels0, (pp - pm) / (2 * eps), surf0)
         # d/dmu_dot: p contains -dmu/dpsi on strip panels (caps carry no pressure), force -p A n on blade 0
         loaded = ((surf0.strip >= 0) & (surf0.blade == 0)).astype(float)
         f_mudot = np.zeros_like(f_mu)
         f_mudot[:, :n_body] = self.params.density_ratio * loaded * panels0.areas * np.einsum(
             "ink,nk->in", disp0, panels0.normals)
+        lift_mudot = np.zeros_like(lift_mu)
+        lift_mudot[:, :n_body] = self.params.density_ratio * loaded * panels0.areas * np.einsum(
+            "ink,nk->in", lift_dir, panels0.normals)
         # phasing: blade-1 perturbations carry the opposite sign
         dsig_q *= sign[:, None]
         dsig_y *= sign[:, None]
@@ -297,4 +308,5 @@ class PanelAerodynamics:
         rhs_y = -np.vstack([sys0.source_influence @ dsig_y, np.zeros((sys0.n_kutta, n))])
         lu = sla.lu_factor(sys0.A11)
         return PanelLoadLinearization(rhs_q=rhs_q, rhs_y=rhs_y, force_q=f_q, force_y=f_y, force_phi=f_mu,
-                                      force_phi_rate=f_mudot, a11_solve=lambda b: sla.lu_solve(lu, b))
+                                      force_phi_rate=f_mudot, a11_solve=lambda b: sla.lu_solve(lu, b),
+                                      strip_lift_phi=lift_mu, strip_lift_phi_rate=lift_mudot)

@@ -283,11 +283,13 @@ def test_mrom_convergence_is_exact_with_every_mode_and_static_correction_is_exac
     assert list(err.columns[:6]) == MROM_TABLES["mrom_error"][:6]
     assert len(err) == 2 * 2 * 2 * 2  # motions x frequencies x n_modes x static correction
     # every wake mode kept: the reduced frequency response is the direct one
-    assert (err.loc[err["n_modes"] == 10000, "rel_error"] < 1e-9).all()
-    # static correction: the steady (k = 0) response is exact whatever the mode count; without it, it is not
-    steady = err[(err["frequency_per_rev"] == 0) & (err["n_modes"] == 4)].set_index(["motion", "static_correction"])
-    assert (steady.xs(True, level="static_correction")["rel_error"] < 1e-9).all()
-    assert (steady.xs(False, level="static_correction")["rel_error"] > 1e-3).all()
+    for metric in ("rel_error", "lift_rel_error"):       # generalised force and sectional lift
+        assert (err.loc[err["n_modes"] == 10000, metric] < 1e-9).all()
+        # static correction: the steady (k = 0) response is exact whatever the mode count; without it, not
+        steady = err[(err["frequency_per_rev"] == 0) & (err["n_modes"] == 4)].set_index(["motion",
+                                                                                        "static_correction"])
+        assert (steady.xs(True, level="static_correction")[metric] < 1e-9).all()
+        assert (steady.xs(False, level="static_correction")[metric] > 1e-3).all()
     for name in MROM_FIGURES:
         assert (folder / f"{name}.png").stat().st_size > 10_000
 
