@@ -41,7 +41,7 @@ class BalancedBasis:
     """Right/left balanced directions of the wake-only system, strongest first.
 
     right, left : (n_wake, k) real with left^T right = I;  hankel : (n,) all Hankel singular values,
-    decreasing;  transition : (k, k) left^T T right of the system the basis was built from;
+    decreasing (of T / scale);  transition : (k, k) left^T T right of the system the basis was built from;
     method : "balanced".
     """
 
@@ -50,6 +50,8 @@ class BalancedBasis:
     hankel: np.ndarray
     transition: np.ndarray
     method: str = "balanced"
+    spectral_radius: float = float("nan")    # max |z| of the (phasing-restricted) wake-only system
+    scale: float = 1.0                       # gamma of the scaled gramians (1: the plain balanced truncation)
 
     @property
     def n_available(self) -> int:
@@ -115,7 +117,8 @@ def phasing_subspace(n_blades: int, n_per_blade: int, phasing: str | None) -> np
 
 
 def balanced_basis(wake: WakeOnlySystem, n_modes: int | None = None, *, n_blades: int = 1,
-                   phasing: str | None = None, output: np.ndarray | None = None) -> BalancedBasis:
+                   phasing: str | None = None, output: np.ndarray | None = None,
+                   stability_margin: float = 1e-3) -> BalancedBasis:
     """Square-root balanced truncation of the wake-only system (dense; n_wake up to a few thousand).
 
     n_modes : directions kept (default: all with a Hankel singular value above 1e-12 of the largest).
@@ -125,7 +128,9 @@ def balanced_basis(wake: WakeOnlySystem, n_modes: int | None = None, *, n_blades
         is spent on wake patterns the perturbation cannot excite (with the paper's eigenmode selection about
         half of the leading modes of a 2-bladed rotor are differential).
     output : (n_out, n_wake) output map C (default: the body/Kutta potential of the wake, -A11^-1 A12).
-    Raises ValueError if T is not Schur-stable (the gramians do not exist then).
+    stability_margin : if max |z| >= 1 - margin, the gramians are those of T / gamma, gamma = max|z| / (1 -
+        margin) (recorded as ``BalancedBasis.scale``; 1 for a stable wake).
+    Raises ValueError if the gramians do not converge.
     """
     t = wake.transition_matrix()
     b = wake.kutta_injection.toarray()
@@ -138,14 +143,18 @@ def balanced_basis(wake: WakeOnlySystem, n_modes: int | None = None, *, n_blades
         t_s, b_s, c_s = e.T @ t @ e, e.T @ b @ e_k, c @ e
     else:
         t_s, b_s, c_s = t, b, c
+    # gramians exist only for a Schur-stable T; if the accumulated last row of a low-thrust wake puts a few
+    # multipliers just outside the unit circle (|z| ~ 1.0002-1.003 at 1-2 deg with the default decay), balance
+    # the scaled system T / gamma with gamma = max|z| / (1 - stability_margin) instead (alpha-shifted balanced
+    # truncation): V, W stay a valid biorthogonal projection of the real T, exact with every direction kept.
+    radius = float(np.abs(la.eigvals(t_s)).max()) if t_s.shape[0] <= 4000 else 0.0
+    gamma = radius / (1.0 - stability_margin) if radius >= 1.0 - stability_margin else 1.0
     try:
-        p = _stein(t_s, b_s @ b_s.T)
-        q = _stein(t_s.T, c_s.T @ c_s)
+        p = _stein(t_s / gamma, b_s @ b_s.T)
+        q = _stein(t_s.T / gamma, c_s.T @ c_s)
     except ValueError:
-        radius = float(np.abs(la.eigvals(t_s)).max())
-        raise ValueError(f"no balanced wake basis: the wake-only system is not stable (max |z| = {radius:.6f} "
-                         ">= 1; a larger last-row decay, e.g. wake.last_row_decay, moves the accumulated last "
-                         "row inside the unit circle)") from None
+        raise ValueError(f"no balanced wake basis: the gramians of the wake-only system did not converge "
+                         f"(max |z| = {radius:.6f}, scaled by {gamma:.6f})") from None
     lp, lq = _psd_factor(p), _psd_factor(q)
     u, s, vt = la.svd(lq.T @ lp, full_matrices=False)
     k = int(np.sum(s > 1e-12 * s[0])) if n_modes is None else int(min(n_modes, s.size))
@@ -154,4 +163,5 @@ def balanced_basis(wake: WakeOnlySystem, n_modes: int | None = None, *, n_blades
     left = (lq @ u[:, :k]) * scale
     if e is not None:
         right, left = e @ right, e @ left
-    return BalancedBasis(right=right, left=left, hankel=s, transition=left.T @ wake.apply(right))
+    return BalancedBasis(right=right, left=left, hankel=s, transition=left.T @ wake.apply(right),
+                         spectral_radius=radius, scale=gamma)

@@ -107,13 +107,29 @@ def test_error_within_the_hankel_bound_and_better_than_eigenmodes(rotor):
     assert worst_bt < 0.5 * worst_eig, (worst_bt, worst_eig)
 
 
-def test_unstable_wake_is_refused(rotor):
+def test_unstable_wake_is_balanced_after_scaling(rotor):
+    """The same rotor with the shared 1 - 1e-4 last row has multipliers just above 1 (tests/test_mrom.py):
+    the gramians of T do not exist, those of T / gamma do; the basis is still exact with every direction."""
     from rotorcore.aero.bem import assemble_panel_system
-    model, _, _ = rotor
-    # the same rotor with the shared 1 - 1e-4 last row has multipliers just above 1 (tests/test_mrom.py)
-    unstable = wake_only_system(assemble_panel_system(model.surface, model.wake, last_row_factor=1.0 - 1e-4).system) \
-        if hasattr(model, "surface") and hasattr(model, "wake") else None
-    if unstable is None:
-        pytest.skip("panel model does not keep its surface and wake")
-    with pytest.raises(ValueError, match=r"not stable \(max \|z\| = 1\.0"):
-        balanced_basis(unstable, n_blades=2, phasing="collective")
+    from rotorcore.aero.geometry import rotor_blades
+    from rotorcore.aero.wake import landgrebe_hover_wake
+
+    surface = rotor_blades(n_blades=2, n_chord=8, n_span=4, collective=np.deg2rad(8.0))
+    geometry = landgrebe_hover_wake(surface.te_points, thrust_coefficient=0.004, solidity=0.05,
+                                    dpsi=np.deg2rad(10.0), n_revolutions=2.0)
+    model = assemble_panel_system(surface, geometry, last_row_factor=1.0 - 1e-4)
+    wake = wake_only_system(model.system)
+    _, _, u = rotor
+    with pytest.raises(ValueError, match="did not converge"):
+        _stein(wake.transition_matrix(), np.eye(wake.n_wake))
+    basis = balanced_basis(wake, n_blades=2, phasing="collective")
+    assert basis.spectral_radius > 1.0 and basis.scale == pytest.approx(basis.spectral_radius / (1 - 1e-3))
+    u = wake.body_input(model.system.body_rhs(model.panels.normals[:, 2]))
+    full = ModalWake(wake, basis, basis.n_available, static_correction=True)
+    for omega in (0.5, 2.0):
+        z = np.exp(1j * omega * np.deg2rad(10.0))
+        ref = DirectWake(wake).frequency_response(z, u)
+        # (measured 1.6e-7: the directions below the 1e-12 Hankel / 1e-14 gramian cut-offs are dropped)
+        assert np.abs(full.frequency_response(z, u) - ref).max() < 1e-6 * np.abs(ref).max()
+    stable = balanced_basis(rotor[1], n_blades=2, phasing="collective")
+    assert stable.scale == 1.0 and stable.spectral_radius < 1.0

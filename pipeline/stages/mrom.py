@@ -41,7 +41,8 @@ class MromStage:
             arrays = {"right": basis.right, "left": basis.left, "hankel": basis.hankel,
                       "transition": basis.transition}
             return StageOutput(arrays=arrays, meta={"method": "balanced", "n_kept": int(basis.n_available),
-                                                    "error_bound": basis.error_bound(basis.n_available)})
+                                                    "max_abs_multiplier": basis.spectral_radius,
+                                                    "gramian_scale": basis.scale})
         basis = wake_eigenbasis(wake, n_modes=int(config["n_modes"]), method=config["method"])
         arrays = {**complex_arrays("multipliers", basis.multipliers), **complex_arrays("right", basis.right),
                   **complex_arrays("left", basis.left)}
