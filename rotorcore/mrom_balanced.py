@@ -128,8 +128,8 @@ def balanced_basis(wake: WakeOnlySystem, n_modes: int | None = None, *, n_blades
         is spent on wake patterns the perturbation cannot excite (with the paper's eigenmode selection about
         half of the leading modes of a 2-bladed rotor are differential).
     output : (n_out, n_wake) output map C (default: the body/Kutta potential of the wake, -A11^-1 A12).
-    stability_margin : if max |z| >= 1 - margin, the gramians are those of T / gamma, gamma = max|z| / (1 -
-        margin) (recorded as ``BalancedBasis.scale``; 1 for a stable wake).
+    stability_margin : if max |z| >= 1, the gramians are those of T / gamma, gamma = max|z| / (1 - margin)
+        (recorded as ``BalancedBasis.scale``; 1 for a stable wake).
     Raises ValueError if the gramians do not converge.
     """
     t = wake.transition_matrix()
@@ -148,7 +148,7 @@ def balanced_basis(wake: WakeOnlySystem, n_modes: int | None = None, *, n_blades
     # the scaled system T / gamma with gamma = max|z| / (1 - stability_margin) instead (alpha-shifted balanced
     # truncation): V, W stay a valid biorthogonal projection of the real T, exact with every direction kept.
     radius = float(np.abs(la.eigvals(t_s)).max()) if t_s.shape[0] <= 4000 else 0.0
-    gamma = radius / (1.0 - stability_margin) if radius >= 1.0 - stability_margin else 1.0
+    gamma = radius / (1.0 - stability_margin) if radius >= 1.0 else 1.0
     try:
         p = _stein(t_s / gamma, b_s @ b_s.T)
         q = _stein(t_s.T / gamma, c_s.T @ c_s)
