@@ -25,7 +25,7 @@ import pandas as pd
 from .cache import stage_key
 from .plan import Plan
 from .stages import is_available
-from .store import ArtifactStore, atomic_write_bytes
+from .store import ArtifactStore, CorruptArtifact, atomic_write_bytes
 
 REPORT_VERSION = 5
 STAMP = "report.stamp.json"
@@ -230,6 +230,10 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
         written += mrom_files
         figure_files = figure_files + mrom_files
     text = _markdown(study_name, tables, figure_files, summary)
+    unstable = _unstable_wakes(plan, store)
+    if unstable:
+        head, sep, tail = text.partition("## Figures")
+        text = head + "\n".join(unstable) + "\n\n" + sep + tail
     if hover_tables is not None:
         from . import hover_report
 
@@ -240,6 +244,28 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
     stamp = {"key": key, "files": {p.name: _sha256(p) for p in written}}
     atomic_write_bytes(study_dir / STAMP, (json.dumps(stamp, indent=1, sort_keys=True) + "\n").encode())
     return written
+
+
+def _unstable_wakes(plan: Plan, store: ArtifactStore) -> list[str]:
+    """Markdown lines naming the pitches whose rigid-geometry wake-only system has a multiplier |z| >= 1."""
+    rows = []
+    for task in plan.by_stage("mrom"):
+        try:
+            radius = float(store.read(task.stage, task.key).meta.get("max_abs_multiplier", math.nan))
+        except (OSError, CorruptArtifact):
+            continue
+        if radius >= 1.0:
+            rows.append((task.labels.get("pitch_deg"), task.labels.get("basis", "mrom"), radius))
+    if not rows:
+        return []
+    seen = sorted({(p, r) for p, _, r in rows})
+    return ["## Warning: unstable wake-only system", "",
+            "At these collectives the rigid-blade wake-only system (Eq. 8) has a multiplier outside the unit "
+            "circle: the accumulated last wake row (wake.last_row_decay) feeds back on itself through the body "
+            "more strongly than it decays. The direct wake then carries a slowly growing spurious wake root "
+            "(|z|^n over the time response); the structural roots tracked here are not affected by it, but time "
+            "responses at these pitches are. A larger wake.last_row_decay removes it.", "",
+            *[f"- θ = {p:g}°: max |z| = {r:.6f}" for p, r in seen]]
 
 
 def _metrics(tables: dict[str, pd.DataFrame]) -> dict[str, Any]:

@@ -13,8 +13,11 @@ input and most visible in the body potential, with the a-priori bound on the tra
 System (same blocks as rotorcore.mrom):  Phi_w^{n+1} = T Phi_w^n + P_K u_K^n,   y^n = -A11^{-1} A12 Phi_w^n
 (the wake part of the body/Kutta potential).  Gramians from the Stein equations
     P = T P T^T + P_K P_K^T,          Q = T^T Q T + C^T C,     C = -A11^{-1} A12,
-factors P = L_p L_p^T, Q = L_q L_q^T, SVD L_q^T L_p = U S V^T, and the biorthogonal projection
-    V_r = L_p V_r S_r^{-1/2} (right),   W_r = L_q U_r S_r^{-1/2} (left),   W_r^T V_r = I,   Z_r = W_r^T T V_r.
+factors P = L_p L_p^T, Q = L_q L_q^T, SVD L_q^T L_p = U S E^T, and the biorthogonal projection on the r
+leading singular pairs
+    V_r = L_p E_r S_r^{-1/2} (right),   W_r = L_q U_r S_r^{-1/2} (left),   W_r^T V_r = I,   Z_r = W_r^T T V_r.
+With the blade-phasing restriction (``phasing``) all of this is done on E_b^T T E_b, E_b the orthonormal
+basis of the wake vectors with that phasing, and V_r, W_r are lifted back with E_b.
 
 ``BalancedBasis.real_form`` has the signature of ``WakeEigenbasis.real_form``, so ``mrom.ModalWake`` and
 ``aeroelastic3d.modal_wake_space`` take either; with the static correction Phi_w = H u + V_r c the steady

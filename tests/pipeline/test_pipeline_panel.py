@@ -312,19 +312,27 @@ def test_response_fit_table_agrees_with_the_eigen_roots(run):
 
 def test_balanced_wake_with_every_direction_reproduces_the_direct_roots(run):
     """method 'balanced' (rotorcore.mrom_balanced, collective subspace) with every balanced direction kept
-    is the direct wake for collective motion; on the unstable coarse wake (|z| = 1.004 with the default last
-    row) it stops with a message saying why instead of writing a basis."""
-    with pytest.raises(Exception, match="not stable"):
-        run_study(run["compose"]("sweep.methods=[direct,balanced]", "sweep.response_pitch_deg=[]"))
-    manifest = run_study(run["compose"]("wake.last_row_decay=0.02", "sweep.methods=[direct,mrom,balanced]",
-                                        "sweep.n_modes=[4,10000]", "sweep.response_pitch_deg=[]"))
-    assert len(statuses(manifest)["mrom"]) == 2          # one eigenbasis, one balanced basis
-    eig = pd.read_csv(run["outputs"] / "studies" / "smoke" / "eigenvalues.csv")
-    direct = eig[eig["method"] == "direct"].set_index(["mode", "order"])
-    full = eig[(eig["method"] == "balanced") & (eig["n_modes"] == 10000)].set_index(["mode", "order"])
-    assert len(full) == len(direct) and set(eig["method"]) == {"direct", "mrom", "balanced"}
-    for key, row in direct.iterrows():
-        assert full.loc[key, "real_per_rev"] == pytest.approx(row["real_per_rev"], abs=1e-6)
-        assert full.loc[key, "imag_per_rev"] == pytest.approx(row["imag_per_rev"], abs=1e-6)
-    cpu = pd.read_csv(run["outputs"] / "studies" / "smoke" / "cpu_time.csv")
-    assert set(cpu[cpu["stage"] == "mrom"]["method"]) == {"mrom", "balanced"}
+    is the direct wake for collective motion, on the coarse wake as it is (|z| = 1.004 with the default last
+    row: scaled gramians) and with a stable last row (decay 0.02: plain balanced truncation)."""
+    for decay in ([], ["wake.last_row_decay=0.02"]):
+        manifest = run_study(run["compose"](*decay, "sweep.methods=[direct,mrom,balanced]",
+                                            "sweep.n_modes=[4,10000]", "sweep.response_pitch_deg=[]"))
+        assert len(statuses(manifest)["mrom"]) == 2          # one eigenbasis, one balanced basis
+        eig = pd.read_csv(run["outputs"] / "studies" / "smoke" / "eigenvalues.csv")
+        direct = eig[eig["method"] == "direct"].set_index(["mode", "order"])
+        full = eig[(eig["method"] == "balanced") & (eig["n_modes"] == 10000)].set_index(["mode", "order"])
+        assert len(full) == len(direct) and set(eig["method"]) == {"direct", "mrom", "balanced"}
+        for key, row in direct.iterrows():
+            assert full.loc[key, "real_per_rev"] == pytest.approx(row["real_per_rev"], abs=1e-6), (decay, key)
+            assert full.loc[key, "imag_per_rev"] == pytest.approx(row["imag_per_rev"], abs=1e-6), (decay, key)
+        cpu = pd.read_csv(run["outputs"] / "studies" / "smoke" / "cpu_time.csv")
+        assert set(cpu[cpu["stage"] == "mrom"]["method"]) == {"mrom", "balanced"}
+
+
+def test_report_warns_about_an_unstable_wake_only_system(run):
+    """The coarse 1-revolution wake with the default last-row decay has |z| = 1.004 (measured): report.md
+    names the pitch and says what it affects."""
+    run_study(run["compose"]())          # the module's base run again (cached): its report
+    text = (run["outputs"] / "studies" / "smoke" / "report.md").read_text()
+    assert "## Warning: unstable wake-only system" in text
+    assert "θ = 6°: max |z| = 1.00" in text
