@@ -27,7 +27,7 @@ from .plan import Plan
 from .stages import is_available
 from .store import ArtifactStore, CorruptArtifact, atomic_write_bytes
 
-REPORT_VERSION = 5
+REPORT_VERSION = 6
 STAMP = "report.stamp.json"
 
 EQUILIBRIUM_COLUMNS = ["aero_model", "omega_v", "omega_w", "omega_phi", "pitch_deg", "tip_lag", "tip_flap",
