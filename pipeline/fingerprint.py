@@ -1,4 +1,4 @@
-"""Code fingerprints: sha256 of the source files a stage's result depends on.
+"""Code fingerprints: sha256 of the code (not the comments or docstrings) a stage's result depends on.
 
 A stage lists the modules that compute its result (``code_modules``: its own adapter and the rotorcore
 modules it calls); the fingerprint covers those files and, transitively, every ``rotorcore`` module they
@@ -72,9 +72,25 @@ def module_closure(modules: Iterable[str], followed: tuple[str, ...] = FOLLOWED_
     return seen
 
 
+def _code_text(path: Path) -> bytes:
+    """The module's code without comments, docstrings and layout: ``ast.dump`` of its syntax tree with every
+    docstring removed.  Editing a comment or a docstring keeps the fingerprint (and every cached result);
+    changing a statement, a constant or a default changes it.  (The dump format belongs to the Python
+    version, so a different interpreter recomputes once.)"""
+    tree = ast.parse(path.read_bytes(), filename=str(path))
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
+            body = node.body
+            if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant) \
+                    and isinstance(body[0].value.value, str):
+                node.body = body[1:] or [ast.Pass()]
+    return ast.dump(tree, annotate_fields=False, include_attributes=False).encode()
+
+
 def code_fingerprint(modules: Iterable[str], followed: tuple[str, ...] = FOLLOWED_PACKAGES) -> str:
-    """Hex sha256 over (module name, source bytes) of ``module_closure(modules)``, sorted by name."""
+    """Hex sha256 over (module name, code without comments and docstrings) of ``module_closure(modules)``,
+    sorted by name."""
     digest = hashlib.sha256()
     for name, path in sorted(module_closure(modules, followed).items()):
-        digest.update(name.encode() + b"\0" + path.read_bytes() + b"\0")
+        digest.update(name.encode() + b"\0" + _code_text(path) + b"\0")
     return digest.hexdigest()

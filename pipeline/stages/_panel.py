@@ -31,8 +31,9 @@ from ..cache import canonical_json
 PANEL_MODULES = ("pipeline.stages._panel", "rotorcore.aero.panel_aero", "rotorcore.aero.bem",
                  "rotorcore.aero.wake", "rotorcore.aero.discrete", "rotorcore.aero.geometry",
                  "rotorcore.aero.kernels", "rotorcore.aero.loads")
-CHAIN_MODULES = (*PANEL_MODULES, "rotorcore.aeroelastic3d", "rotorcore.mrom", "rotorcore.mrom_balanced",
-                 "rotorcore.coupled")
+CHAIN_MODULES = (*PANEL_MODULES, "rotorcore.aeroelastic3d", "rotorcore.mrom", "rotorcore.coupled")
+#: what the stages that build a reduced wake from a stored basis also run
+BASIS_MODULES = ("rotorcore.mrom_balanced",)
 
 # the wake fields that PanelSettings reads
 WAKE_FIELDS = ("kind", "revolutions", "near_wake_blend_deg", "last_row_decay", "free_wake_iterations",

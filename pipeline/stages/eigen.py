@@ -1,8 +1,9 @@
 """Stage ``eigen``: aeroelastic eigenvalues s (per rev) with mode family and damping ratio.
 
 Config subset: rotor, structure, aero, method (direct | mrom | balanced), n_modes, static_correction (+ panel
-settings with aero=panel3d). Upstream: ``linearize`` (and ``mrom``, the basis, for mrom and balanced). Datasets: ``s`` complex
-[per rev (s/Omega)], ``order`` (1 = lowest root of its family), ``damping_ratio`` = -Re s / |s|; the mode
+settings with aero=panel3d). Upstream: ``linearize`` (and ``mrom``, the basis, for mrom and balanced).
+Datasets: ``s`` complex [per rev (s/Omega)], ``order`` (1 = lowest root of its family), ``damping_ratio`` =
+-Re s / |s|; the mode
 families ("lag" | "flap" | "torsion" | "other") are in ``meta["mode"]``.
 
 Strip model: the fields of ``rotorcore.stability.Roots``. Panel model: the structural roots of the coupled
@@ -16,14 +17,15 @@ from __future__ import annotations
 from .. import codec
 from . import StageOutput, importable, is_available, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero
-from ._panel import CHAIN_MODULES, basis_from_arrays, blade_model, linear_from_arrays, roots_output, wake_space
+from ._panel import (BASIS_MODULES, CHAIN_MODULES, basis_from_arrays, blade_model, linear_from_arrays, roots_output,
+                     wake_space)
 
 
 class EigenStage:
     name = "eigen"
     version = 2
     code_modules = ("pipeline.stages.eigen", "rotorcore.stability", "rotorcore.linear", *MODEL_MODULES,
-                    *CHAIN_MODULES)
+                    *CHAIN_MODULES, *BASIS_MODULES)
     units = {"s": "per rev (s/Omega)", "z": "per time step", "order": "-", "damping_ratio": "-",
              "iterations": "-"}
 

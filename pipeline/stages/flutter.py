@@ -22,7 +22,7 @@ import numpy as np
 from . import StageOutput, importable
 from . import is_available
 from ._models import MODEL_MODULES, blade_and_aero, deg
-from ._panel import CHAIN_MODULES, equilibrium_chain, roots_output, wake_space
+from ._panel import BASIS_MODULES, CHAIN_MODULES, equilibrium_chain, roots_output, wake_space
 
 
 def first_root_real(s: np.ndarray, modes, order, family: str) -> float:
@@ -38,7 +38,8 @@ def first_root_real(s: np.ndarray, modes, order, family: str) -> float:
 class FlutterStage:
     name = "flutter"
     version = 2
-    code_modules = ("pipeline.stages.flutter", "rotorcore.stability", *MODEL_MODULES, *CHAIN_MODULES)
+    code_modules = ("pipeline.stages.flutter", "rotorcore.stability", *MODEL_MODULES, *CHAIN_MODULES,
+                    *BASIS_MODULES)
     units = {"critical_pitch": "rad", "grid_pitch": "rad", "grid_real": "per rev", "evaluated_pitch": "rad",
              "evaluated_real": "per rev"}
 

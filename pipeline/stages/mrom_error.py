@@ -27,13 +27,13 @@ import math
 import numpy as np
 
 from . import StageOutput, importable, is_available, unavailable_output
-from ._panel import CHAIN_MODULES, basis_from_arrays, blade_model, linear_from_arrays
+from ._panel import BASIS_MODULES, CHAIN_MODULES, basis_from_arrays, blade_model, linear_from_arrays
 
 
 class MromErrorStage:
     name = "mrom_error"
     version = 2
-    code_modules = ("pipeline.stages.mrom_error", *CHAIN_MODULES)
+    code_modules = ("pipeline.stages.mrom_error", *CHAIN_MODULES, *BASIS_MODULES)
     units = {"rel_error": "-", "lift_rel_error": "-", "n_kept": "-", "frequencies": "per rev"}
 
     def available(self) -> bool:

@@ -13,14 +13,15 @@ import time
 from .. import codec
 from . import StageOutput, importable, is_available, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero, deg
-from ._panel import CHAIN_MODULES, basis_from_arrays, blade_model, linear_from_arrays, wake_space
+from ._panel import (BASIS_MODULES, CHAIN_MODULES, basis_from_arrays, blade_model, linear_from_arrays,
+                     wake_space)
 
 
 class ResponseStage:
     name = "response"
     version = 2
     code_modules = ("pipeline.stages.response", "rotorcore.response", "rotorcore.linear", "rotorcore.equilibrium",
-                    *MODEL_MODULES, *CHAIN_MODULES)
+                    *MODEL_MODULES, *CHAIN_MODULES, *BASIS_MODULES)
     units = {"psi": "rad", "tip_lag": "R, lead +", "tip_flap": "R, up +", "tip_torsion": "rad, nose-up +"}
 
     def available(self) -> bool:

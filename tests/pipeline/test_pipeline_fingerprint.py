@@ -35,6 +35,16 @@ def test_fingerprint_changes_with_a_dependency_only(demo_package):
     assert code_fingerprint(["fpdemo.solver"], followed=("fpdemo",)) != before
 
 
+def test_comments_and_docstrings_do_not_change_the_fingerprint(demo_package):
+    before = code_fingerprint(["fpdemo.solver"], followed=("fpdemo",))
+    (demo_package / "kernels.py").write_text('"""Kernels."""\n# a comment\n\ndef kernel():\n    """The kernel."""\n'
+                                             '    from fpdemo import constants  # why\n\n    return constants.C\n')
+    assert code_fingerprint(["fpdemo.solver"], followed=("fpdemo",)) == before
+    (demo_package / "kernels.py").write_text("def kernel():\n    from fpdemo import constants\n"
+                                             "    return 2 * constants.C\n")
+    assert code_fingerprint(["fpdemo.solver"], followed=("fpdemo",)) != before
+
+
 def test_physics_stage_fingerprint_covers_the_modules_it_calls():
     from pipeline.stages import default_registry
 
