@@ -258,7 +258,7 @@ def _unstable_wakes(plan: Plan, store: ArtifactStore) -> list[str]:
             rows.append((task.labels.get("pitch_deg"), task.labels.get("basis", "mrom"), radius))
     if not rows:
         return []
-    seen = sorted({(p, r) for p, _, r in rows})
+    seen = sorted({(p, round(r, 6)) for p, _, r in rows})     # one line per pitch (both bases agree)
     return ["## Warning: unstable wake-only system", "",
             "At these collectives the rigid-blade wake-only system (Eq. 8) has a multiplier outside the unit "
             "circle: the accumulated last wake row (wake.last_row_decay) feeds back on itself through the body "

@@ -146,10 +146,11 @@ def balanced_basis(wake: WakeOnlySystem, n_modes: int | None = None, *, n_blades
         t_s, b_s, c_s = e.T @ t @ e, e.T @ b @ e_k, c @ e
     else:
         t_s, b_s, c_s = t, b, c
-    # gramians exist only for a Schur-stable T; if the accumulated last row of a low-thrust wake puts a few
-    # multipliers just outside the unit circle (|z| ~ 1.0002-1.003 at 1-2 deg with the default decay), balance
-    # the scaled system T / gamma with gamma = max|z| / (1 - stability_margin) instead (alpha-shifted balanced
-    # truncation): V, W stay a valid biorthogonal projection of the real T, exact with every direction kept.
+    # gramians exist only for a Schur-stable T; if the accumulated last row of a wake puts a few multipliers
+    # just outside the unit circle (Table-1 rotor, default decay: |z| = 1.0033 at 1 deg, 1.0002 at 4 deg),
+    # balance the scaled system T / gamma with gamma = max|z| / (1 - stability_margin) instead (alpha-shifted
+    # balanced truncation): V, W stay a valid biorthogonal projection of the real T, exact with every
+    # direction kept.
     radius = float(np.abs(la.eigvals(t_s)).max()) if t_s.shape[0] <= 4000 else 0.0
     gamma = radius / (1.0 - stability_margin) if radius >= 1.0 else 1.0
     try:

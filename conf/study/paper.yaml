@@ -3,7 +3,7 @@
 # model against 2-D strip theory the soft in-plane equilibrium (Figs 5-7), the stiff in-plane lag damping
 # (Fig 8), the roots and flutter onset of the omega_v = 1.2 / omega_phi = 2.5 blade with the direct wake and
 # the MROM with 4 and 20 modes (Figs 9-10), its time responses at 11 and 13 deg (Figs 11-16) and their CPU
-# times (Table 2); the balanced-truncation wake (4 and 20 states) alongside the paper's MROM. About 25 min
+# times (Table 2); the balanced-truncation wake (4 and 20 states) alongside the paper's MROM. About 18 min
 # cold on 2 cores at the default discretisation, seconds when cached; it shares the stage cache with the
 # single studies.
 defaults:
