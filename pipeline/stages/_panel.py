@@ -231,7 +231,7 @@ def equilibrium_chain(config: Mapping[str, Any], pitch_deg: float, basis_n_modes
     basis_kind : "mrom" (eigenbasis, the mrom stage's "auto") or "balanced" (as the mrom stage builds it)."""
     from rotorcore.aero.panel_aero import hover_wake
     from rotorcore.aeroelastic3d import linearize_panel, solve_panel_equilibrium
-    from rotorcore.mrom import wake_eigenbasis, wake_only_system
+    from rotorcore.mrom import wake_only_system
 
     pitch = math.radians(pitch_deg)
     params, blade = blade_model(config)
@@ -241,11 +241,20 @@ def equilibrium_chain(config: Mapping[str, Any], pitch_deg: float, basis_n_modes
     peq = solve_panel_equilibrium(blade, aero)
     lin = linearize_panel(blade, aero, peq, phasing=config.get("phasing", "collective"))
     basis = None
-    if basis_n_modes and basis_kind == "balanced":
+    if basis_n_modes:
+        basis = build_basis(wake_only_system(hw.model.system), "balanced" if basis_kind == "balanced" else "auto",
+                            int(basis_n_modes), int(config["rotor"]["n_blades"]),
+                            config.get("phasing", "collective"))
+    return blade, lin, basis
+
+
+def build_basis(wake, method: str, n_modes: int, n_blades: int, phasing: str):
+    """The reduced-wake basis the ``mrom`` stage stores: method "balanced" (rotorcore.mrom_balanced, on the
+    blade-phasing subspace) or an eigenbasis method of ``rotorcore.mrom.wake_eigenbasis`` ("auto", ...)."""
+    if method == "balanced":
         from rotorcore.mrom_balanced import balanced_basis
 
-        basis = balanced_basis(wake_only_system(hw.model.system), int(basis_n_modes),
-                               n_blades=int(config["rotor"]["n_blades"]), phasing=config.get("phasing", "collective"))
-    elif basis_n_modes:
-        basis = wake_eigenbasis(wake_only_system(hw.model.system), n_modes=int(basis_n_modes), method="auto")
-    return blade, lin, basis
+        return balanced_basis(wake, n_modes, n_blades=n_blades, phasing=phasing)
+    from rotorcore.mrom import wake_eigenbasis
+
+    return wake_eigenbasis(wake, n_modes=n_modes, method=method)

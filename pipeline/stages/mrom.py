@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import StageOutput, importable
-from ._panel import PANEL_MODULES, complex_arrays, system_from_arrays
+from ._panel import PANEL_MODULES, build_basis, complex_arrays, system_from_arrays
 
 
 class MromStage:
@@ -30,20 +30,17 @@ class MromStage:
         return importable("rotorcore.mrom", "wake_eigenbasis")
 
     def compute(self, config, upstream) -> StageOutput:
-        from rotorcore.mrom import wake_eigenbasis, wake_only_system
+        from rotorcore.mrom import wake_only_system
 
         wake = wake_only_system(system_from_arrays(upstream["influence"].arrays))
+        basis = build_basis(wake, config["method"], int(config["n_modes"]), int(config.get("n_blades", 1)),
+                            config.get("phasing"))
         if config["method"] == "balanced":
-            from rotorcore.mrom_balanced import balanced_basis
-
-            basis = balanced_basis(wake, int(config["n_modes"]), n_blades=int(config["n_blades"]),
-                                   phasing=config["phasing"])
             arrays = {"right": basis.right, "left": basis.left, "hankel": basis.hankel,
                       "transition": basis.transition}
             return StageOutput(arrays=arrays, meta={"method": "balanced", "n_kept": int(basis.n_available),
                                                     "max_abs_multiplier": basis.spectral_radius,
                                                     "gramian_scale": basis.scale})
-        basis = wake_eigenbasis(wake, n_modes=int(config["n_modes"]), method=config["method"])
         arrays = {**complex_arrays("multipliers", basis.multipliers), **complex_arrays("right", basis.right),
                   **complex_arrays("left", basis.left)}
         return StageOutput(arrays=arrays, meta={"method": basis.method, "n_kept": int(basis.n_available),

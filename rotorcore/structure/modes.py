@@ -18,6 +18,7 @@ mode shapes of the Galerkin model, so the model's zero-pitch in-vacuo frequencie
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -45,14 +46,27 @@ def _ritz_functions(root_power: int, size: int) -> list[Legendre]:
     return [root * Legendre.basis(k, domain=[0.0, 1.0]) for k in range(size)]
 
 
-def ritz_values(root_power: int, size: int, x: np.ndarray, derivatives: int = 2) -> np.ndarray:
-    """Values and derivatives of the Ritz functions at x: array (derivatives+1, size, len(x))."""
-    funcs = _ritz_functions(root_power, size)
-    out = np.empty((derivatives + 1, size, len(x)))
-    for k, f in enumerate(funcs):
-        for d in range(derivatives + 1):
-            out[d, k] = f.deriv(d)(x) if d else f(x)
+@functools.lru_cache(maxsize=32)
+def _ritz_series(root_power: int, size: int, derivative: int) -> np.ndarray:
+    """Legendre coefficients (in t = 2x - 1) of the ``derivative``-th derivative of every Ritz function,
+    as the columns of one (degree + 1, size) array (read-only; built once per basis)."""
+    series = [f.deriv(derivative).coef if derivative else f.coef for f in _ritz_functions(root_power, size)]
+    out = np.zeros((max(len(c) for c in series), size))
+    for k, c in enumerate(series):
+        out[:len(c), k] = c
+    out.setflags(write=False)
     return out
+
+
+def ritz_values(root_power: int, size: int, x: np.ndarray, derivatives: int = 2) -> np.ndarray:
+    """Values and derivatives of the Ritz functions at x: array (derivatives+1, size, len(x)).
+
+    One ``numpy.polynomial.legendre.legval`` per derivative over all functions at once (the mode shapes are
+    evaluated at every panel centroid many times per linearisation)."""
+    x = np.asarray(x, dtype=float)
+    t = 2.0 * x - 1.0
+    return np.stack([np.polynomial.legendre.legval(t, _ritz_series(root_power, size, d)).reshape(size, len(x))
+                     for d in range(derivatives + 1)])
 
 
 @dataclass(frozen=True)
