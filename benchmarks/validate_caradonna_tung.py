@@ -2,9 +2,10 @@
 
     python benchmarks/validate_caradonna_tung.py [--quick] [--sections far,main,cp,sensitivity,sweep,convergence]
 
-The default study (``DEFAULT``): free wake relaxed from the roll-up Landgrebe wake, 2 revolutions of dynamic
-wake closed by 20 revolutions of steady far wake, 28 x 10 panels, 10 deg wake step, core 0.1 c, relaxation 0.3,
-loads incompressible (Prandtl-Glauert reported beside).  Tables: C_T against the far-wake length (prescribed
+The default study (``DEFAULT``, the pipeline's `caradonna_tung` defaults): free wake relaxed from the roll-up
+Landgrebe wake, with Betz roll-up of its outboard lines (15 deg e-folding age), 2 revolutions of dynamic wake
+closed by 20 revolutions of steady far wake, 28 x 10 panels, 5 deg wake step, core 0.05 c, relaxation 0.3,
+converged when C_T changes < 0.5 % over 3 sweeps; loads incompressible (Prandtl-Glauert reported beside).  Tables: C_T against the far-wake length (prescribed
 and free); C_T, sectional normal force c_n (against the trapezoidal integral of the measured Cp at r/R = 0.50
 ... 0.96) and RMS Cp difference at the taps of r/R = 0.68 and 0.80 (Cp on the local section speed Omega r, as
 in the report) for the wake variants, incompressible and Prandtl-Glauert; Cp at the taps; sensitivity of the
@@ -113,11 +114,11 @@ def evaluate(hover: bem.HoverSolution, rotor, cp_ref: pd.DataFrame | None):
     return out
 
 
-DEFAULT = dict(n_chord=28, n_span=10, dpsi_deg=10.0, n_rev=2.0, far_rev=20.0)   # free wake, start "far"
-FREE = dict(relaxation=0.3, core_chords=0.1, max_iterations=20, tolerance=5e-3, converged_sweeps=3)
+DEFAULT = dict(n_chord=28, n_span=10, dpsi_deg=5.0, n_rev=2.0, far_rev=20.0)   # free wake, start "far"
+FREE = dict(relaxation=0.3, core_chords=0.05, max_iterations=24, tolerance=5e-3, converged_sweeps=3, rollup_deg=15.0)
 
 
-def prescribed(rotor, *, n_chord=28, n_span=10, dpsi_deg=10.0, n_rev=2.0, far_rev=20.0, collective_deg=None,
+def prescribed(rotor, *, n_chord=28, n_span=10, dpsi_deg=5.0, n_rev=2.0, far_rev=20.0, collective_deg=None,
                rollup=True, clearance=0.15, rollup_age_deg=None, constants=None):
     """Landgrebe wake; roll-up variant with the 0.15-chord blade clearance safeguard, plain variant without."""
     s = blades(rotor, collective_deg, n_chord, n_span)
@@ -127,16 +128,19 @@ def prescribed(rotor, *, n_chord=28, n_span=10, dpsi_deg=10.0, n_rev=2.0, far_re
                                      rollup_age=None if rollup_age_deg is None else np.deg2rad(rollup_age_deg))
 
 
-def free(rotor, *, n_chord=28, n_span=10, dpsi_deg=10.0, n_rev=2.0, far_rev=20.0, collective_deg=None,
+def free(rotor, *, n_chord=28, n_span=10, dpsi_deg=5.0, n_rev=2.0, far_rev=20.0, collective_deg=None,
          relaxation=FREE["relaxation"], core_chords=FREE["core_chords"], max_iterations=FREE["max_iterations"],
-         tolerance=FREE["tolerance"], converged_sweeps=FREE["converged_sweeps"], start="far"):
+         tolerance=FREE["tolerance"], converged_sweeps=FREE["converged_sweeps"], start="far",
+         rollup_deg=FREE["rollup_deg"]):
     """Free wake from hover_free_wake's start ("far": the roll-up prescribed wake iterated with the far wake;
-    "extended": iterated without, then extended); the far wake is carried rigidly."""
+    "extended": iterated without, then extended); the far wake is carried rigidly.  rollup_deg None: the
+    outboard lines stay separate filaments."""
     s = blades(rotor, collective_deg, n_chord, n_span)
     return bem.hover_free_wake(s, solidity=solidity(rotor), dpsi=np.deg2rad(dpsi_deg), n_revolutions=n_rev,
                                relaxation=relaxation, core_radius=core_chords * s.chord,
                                max_iterations=max_iterations, tolerance=tolerance, far_revolutions=far_rev,
-                               converged_sweeps=converged_sweeps, start=start)
+                               converged_sweeps=converged_sweeps, start=start,
+                               rollup_age=None if rollup_deg is None else np.deg2rad(rollup_deg))
 
 
 def last_change(h: bem.HoverSolution) -> float:
@@ -184,7 +188,7 @@ def main(argv=None):
     print(f"default study: {DEFAULT}, free wake {FREE}, incompressible")
 
     if "far" in sections:
-        print("\nC_T against the far-wake length (2 rev dynamic wake, 28 x 10, 10 deg; far-wake step 10 deg)")
+        print("\nC_T against the far-wake length (2 rev dynamic wake, 28 x 10, 5 deg; far-wake step 10 deg)")
         print(f"{'far rev':>7s} {'plain':>8s} {'roll-up':>8s} {'free':>8s}")
         for far in ((0.0, 20.0) if args.quick else (0.0, 5.0, 10.0, 20.0, 40.0)):
             hp = prescribed(rotor, far_rev=far, rollup=False)
@@ -194,7 +198,7 @@ def main(argv=None):
                   + (f"{hf.thrust_coefficient:8.5f} (last change {last_change(hf):.2%})" if hf else ""), flush=True)
 
     if "main" in sections or "cp" in sections:
-        print("\nC_T, error % and sectional normal force, 28 x 10 panels per blade, 10 deg wake step")
+        print("\nC_T, error % and sectional normal force, 28 x 10 panels per blade, 5 deg wake step")
         print(f"{'wake':34s} {'model':7s} {'C_T':>8s} {'err%':>6s} "
               + " ".join(f"cn{st:.2f} err%".rjust(13) for st in STATIONS) + "  rms0.68 rms0.80")
         variants = [("plain Landgrebe, 2 rev", prescribed, dict(rollup=False, far_rev=0.0)),
@@ -204,6 +208,8 @@ def main(argv=None):
                     ("roll-up (Betz 30 deg), 2 + 20 far", prescribed, dict(rollup_age_deg=30.0)),
                     ("free, 2 rev (no far wake)", free, dict(far_rev=0.0)),
                     ("free, 2+20, 1 sweep < 0.5%", free, dict(converged_sweeps=1)),
+                    ("free, 2+20, no roll-up", free, dict(rollup_deg=None)),
+                    ("free, 2+20, roll-up 30 deg", free, dict(rollup_deg=30.0)),
                     ("free, 2+20, extended start", free, dict(start="extended")),
                     ("free, 2 + 20 far [DEFAULT]", free, dict())]
         if "main" not in sections:
@@ -241,7 +247,7 @@ def main(argv=None):
             print_loads(name, h, rotor, cp_ref, ct_meas, cn_meas, wall)
 
     if "sweep" in sections:
-        print("\nCollective sweep, 28 x 10, 10 deg, 2 + 20 far: the same study unchanged at any collective")
+        print("\nCollective sweep, 28 x 10, 5 deg, 2 + 20 far: the same study unchanged at any collective")
         print(f"{'theta deg':>9s} {'plain':>8s} {'roll-up':>8s} {'free':>8s} {'free iter':>9s} {'last chg':>8s} "
               f"{'C_Q free':>9s} {'uniform mom.':>12s}")
         for th in (0.0, 2.0, 4.0, 8.0, 12.0):
@@ -260,22 +266,23 @@ def main(argv=None):
 
     if "convergence" in sections:
         print("\nConvergence of C_T (default study: free wake, 2 + 20 far; prescribed roll-up beside), incompressible")
-        sweeps = [("n_chord", (20, 28, 36)), ("n_span", (10, 16, 24)), ("dpsi_deg", (10.0, 5.0)),
+        sweeps = [("n_chord", (28, 36, 44)), ("n_span", (10, 16, 24)), ("dpsi_deg", (5.0, 2.5)),
                   ("far_rev", (10.0, 20.0, 40.0)), ("n_rev", (1.0, 2.0, 4.0))]
         if args.quick:
             sweeps = [(k, v[:2]) for k, v in sweeps]
         for key, values in sweeps:
-            prev = None
+            prev = prev_r = None
             for v in values:
                 kw = dict(DEFAULT, **{key: v})
                 hr = prescribed(rotor, **kw)
                 hf, wall = timed(free, rotor, **kw)
-                ct = hf.thrust_coefficient
+                ct, ctr = hf.thrust_coefficient, hr.thrust_coefficient
                 step = "" if prev is None else f"{100 * (ct / prev - 1):+6.2f}%"
-                print(f"  {key:9s} = {v:6}: free C_T = {ct:.5f} {step:>8s} (last iteration change "
-                      f"{last_change(hf):.2%}, {wall:.0f} s); prescribed roll-up {hr.thrust_coefficient:.5f}",
-                      flush=True)
-                prev = ct
+                step_r = "" if prev_r is None else f"{100 * (ctr / prev_r - 1):+6.2f}%"
+                print(f"  {key:9s} = {v:6}: free C_T = {ct:.5f} {step:>8s} ({'converged' if hf.converged else 'NOT converged'}, "
+                      f"last change {last_change(hf):.2%}, {wall:.0f} s); prescribed roll-up {ctr:.5f} {step_r:>8s} "
+                      f"(station {hr.rollup_station})", flush=True)
+                prev, prev_r = ct, ctr
 
 
 if __name__ == "__main__":

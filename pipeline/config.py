@@ -96,6 +96,7 @@ class WakeConfig:
     last_row_decay: Optional[float] = None
     last_row_margin: Optional[float] = None
     free_wake_iterations: Optional[int] = None
+    free_wake_rollup_deg: Optional[float] = None
     far_revolutions: Optional[float] = None
     prescribed_rollup: Optional[bool] = None
 
@@ -350,6 +351,9 @@ def validate(cfg: DictConfig | Config) -> Config:
             fail("wake.last_row_decay", f"must lie in (0, 1), got {decay!r}")
         if margin is not None and not (_finite(margin) and 0.0 < margin < 0.1):
             fail("wake.last_row_margin", f"must lie in (0, 0.1) or be null (no adaptation), got {margin!r}")
+        rollup = obj.wake.free_wake_rollup_deg
+        if rollup is not None and not (_finite(rollup) and 0.0 < rollup <= 180.0):
+            fail("wake.free_wake_rollup_deg", f"must lie in (0, 180] deg or be null (no roll-up), got {rollup!r}")
         if obj.aero.phasing not in ("collective", "differential"):
             fail("aero.phasing", f"must be 'collective' or 'differential', got {obj.aero.phasing!r}")
     if StudyPart.mrom_convergence in obj.parts:

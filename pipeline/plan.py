@@ -29,6 +29,7 @@ from .cache import stage_key, to_plain
 from .config import REDUCED_METHODS, AeroModel, Config, Method, check_sharpe, rotor_variants
 from .fingerprint import code_fingerprint
 from .stages import STAGE_ORDER, Stage, StageUnavailable
+from .stages._panel import WAKE_FIELDS
 
 
 @dataclass(frozen=True)
@@ -67,9 +68,7 @@ class Plan:
 
 
 _GEOMETRY_ROTOR_FIELDS = ("chord_over_R", "n_blades")
-_WAKE_FIELDS = ("kind", "revolutions", "near_wake_blend_deg", "last_row_decay", "last_row_margin",
-               "free_wake_iterations",
-                "far_revolutions", "core_radius_over_chord", "relaxation", "prescribed_rollup")
+_WAKE_FIELDS = WAKE_FIELDS                  # the wake keys PanelSettings reads (one list)
 
 
 def _unique_floats(values) -> list[float]:

@@ -51,9 +51,10 @@ def measured_normal_force(cp, station):
 
 @pytest.fixture(scope="module")
 def caradonna_tung():
-    """The C-T study at 20 x 10 panels, 10 deg wake step, 2 rev of dynamic wake + 20 rev of steady far wake:
-    prescribed roll-up Landgrebe wake (the fallback, and the free-wake start) and the free wake (relaxation 0.3,
-    core 0.1 c, C_T change < 0.5% over 3 consecutive sweeps); plain Landgrebe 2 rev (no far wake) at 28 x 10."""
+    """The C-T study as the pipeline runs it (28 x 10 panels, 5 deg wake step, 2 rev of dynamic wake + 20 rev
+    of steady far wake): prescribed roll-up Landgrebe wake (the fallback, and the free-wake start) and the free
+    wake (the defaults of hover_free_wake: relaxation 0.3, core 0.05 c, Betz roll-up with a 15 deg e-folding
+    age, C_T change < 0.5% over 3 consecutive sweeps); plain Landgrebe 2 rev (no far wake, 10 deg step)."""
     cp, ct_meas, par = read_reference()
     aspect = float(par.loc["aspect_ratio", "value"])
     n_blades = int(float(par.loc["number_of_blades", "value"]))
@@ -61,11 +62,11 @@ def caradonna_tung():
               collective=np.deg2rad(float(cp["theta_c_deg"].iloc[0])),
               precone=np.deg2rad(float(par.loc["precone", "value"])))
     sigma = n_blades / (np.pi * aspect)
-    surface = rotor_blades(n_chord=20, **kw)
-    hover = bem.hover_prescribed_wake(surface, solidity=sigma, dpsi=WAKE_STEP, n_revolutions=2.0, rollup=True,
+    surface = rotor_blades(n_chord=28, n_span=10, **kw)
+    step = np.deg2rad(5.0)
+    hover = bem.hover_prescribed_wake(surface, solidity=sigma, dpsi=step, n_revolutions=2.0, rollup=True,
                                       clearance=CLEARANCE, far_revolutions=FAR_REVS)
-    free = bem.hover_free_wake(surface, solidity=sigma, dpsi=WAKE_STEP, initial=hover, relaxation=0.3,
-                               core_radius=0.1 * surface.chord, max_iterations=12, converged_sweeps=3)
+    free = bem.hover_free_wake(surface, solidity=sigma, dpsi=step, initial=hover)
     plain = bem.hover_prescribed_wake(rotor_blades(**kw), solidity=sigma, dpsi=WAKE_STEP)
     return dict(cp=cp, ct_meas=ct_meas, hover=hover, free=free, plain=plain, tip_mach=float(cp["M_tip"].iloc[0]))
 
@@ -270,13 +271,14 @@ CN_TOL = np.array([0.08, 0.08, 0.08, 0.08, 0.15])
 
 
 def test_caradonna_tung_thrust_regression(caradonna_tung):
-    """Pinned values of the present model (10 deg step): prescribed roll-up 2 + 20 far (20 x 10), free wake from
-    it (20 x 10, 3 sweeps below 0.5%), plain Landgrebe 2 rev without far wake (28 x 10).  The prescribed value
-    moved from 0.004404 to 0.0043865 when its C_T iteration became a bracketed fixed-point solve to 0.1 %
-    (the relaxed iteration had stopped at 0.5 %)."""
-    assert caradonna_tung["hover"].thrust_coefficient == pytest.approx(0.0043865, rel=3e-3)
-    assert caradonna_tung["free"].thrust_coefficient == pytest.approx(0.004732, rel=3e-3)
-    assert caradonna_tung["plain"].thrust_coefficient == pytest.approx(0.007392, rel=3e-3)
+    """Pinned values of the present model: prescribed roll-up 2 + 20 far and the free wake from it (28 x 10,
+    5 deg; 3 sweeps below 0.5%), plain Landgrebe 2 rev without far wake (28 x 10, 10 deg).  History: at
+    20 x 10 and 10 deg the prescribed value moved 0.004404 -> 0.0043865 when its C_T iteration became a
+    bracketed fixed-point solve to 0.1 %; the fixture moved to the pipeline's 28 x 10 / 5 deg / core 0.05 c when
+    the free wake got its Betz roll-up (free 0.004732 at 20 x 10, 10 deg, core 0.1 c, no roll-up)."""
+    assert caradonna_tung["hover"].thrust_coefficient == pytest.approx(0.0042230, rel=3e-3)
+    assert caradonna_tung["free"].thrust_coefficient == pytest.approx(0.0047424, rel=3e-3)
+    assert caradonna_tung["plain"].thrust_coefficient == pytest.approx(0.007399, rel=3e-3)
 
 
 def _tip_vortex(h, ages_deg):
@@ -286,12 +288,12 @@ def _tip_vortex(h, ages_deg):
 
 def test_caradonna_tung_free_wake_converges_with_a_contracting_descending_tip_vortex(caradonna_tung):
     """C_T change < 0.5% over the last 3 sweeps; the tip vortex contracts monotonically towards Landgrebe's
-    0.78 (measured r/R 1.01, 0.91, 0.85, 0.81, 0.80, 0.79 at 0, 90, 180, 360, 540, 720 deg) and descends
+    0.78 (measured r/R 1.01, 0.94, 0.89, 0.83, 0.81, 0.79 at 0, 90, 180, 360, 540, 720 deg) and descends
     monotonically, passing the next blade (180 deg) 0.15-1.5 chords below it.  Note: the relaxation has no
     unique fixed point; from the "extended" start it drifts (validation script)."""
     f = caradonna_tung["free"]
     hist = np.asarray(f.thrust_history)
-    assert len(hist) <= 13 and np.all(np.abs(np.diff(hist[-4:])) < 5e-3 * np.abs(hist[-3:]))
+    assert f.converged and len(hist) <= 25 and np.all(np.abs(np.diff(hist[-4:])) < 5e-3 * np.abs(hist[-3:]))
     tip = _tip_vortex(f, (0, 90, 180, 360, 540, 720))
     r = np.hypot(tip[:, 0], tip[:, 1])
     assert np.all(np.diff(r) < 0) and 0.70 < r[-1] < 0.85
@@ -305,8 +307,8 @@ def test_caradonna_tung_thrust_within_5_percent(caradonna_tung):
     assert caradonna_tung["free"].thrust_coefficient == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
 
 
-@pytest.mark.xfail(strict=True, reason="free wake with Prandtl-Glauert on the section Mach number: C_T = 0.00505, "
-                   "+9.9% (incompressible +3.1%); see report")
+@pytest.mark.xfail(strict=True, reason="free wake with Prandtl-Glauert on the section Mach number: C_T = 0.00507, "
+                   "+10.4% (incompressible +3.3%); see report")
 def test_caradonna_tung_thrust_with_prandtl_glauert_within_5_percent(caradonna_tung):
     ct_pg = _pg_thrust(caradonna_tung["free"], caradonna_tung["tip_mach"])
     assert ct_pg == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
@@ -317,14 +319,14 @@ def test_caradonna_tung_sectional_normal_force(caradonna_tung):
     assert np.all(_cn_errors(caradonna_tung["free"], caradonna_tung["cp"]) <= CN_TOL)
 
 
-@pytest.mark.xfail(strict=True, reason="free wake: RMS Cp 0.030 at 0.68R but 0.158 at 0.80R (leading-edge taps: "
-                   "stagnation and suction peak); see report")
+@pytest.mark.xfail(strict=True, reason="free wake: RMS Cp 0.051 at 0.68R but 0.111 at 0.80R (leading-edge taps: "
+                   "stagnation and suction peak; upper surface 0.03-0.07 short of the measured suction); see report")
 def test_caradonna_tung_cp_rms_at_068_and_080(caradonna_tung):
     assert np.all(_cp_rms(caradonna_tung["free"], caradonna_tung["cp"]) <= 0.08)
 
 
-@pytest.mark.xfail(strict=True, reason="prescribed roll-up 2 + 20 far: C_T = 0.00439, -4.4% but c_n -23, -15, -11, "
-                   "+10, +20% at 0.50 ... 0.96 (inboard low, tip high); see report")
+@pytest.mark.xfail(strict=True, reason="prescribed roll-up 2 + 20 far: C_T = 0.00422, -8.0%; c_n -27, -18, -14, "
+                   "+5, +18% at 0.50 ... 0.96 (inboard low, tip high); see report")
 def test_caradonna_tung_prescribed_wake_thrust_and_sectional_normal_force(caradonna_tung):
     h = caradonna_tung["hover"]
     assert h.thrust_coefficient == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
@@ -377,16 +379,4 @@ def test_table1_rotor_thrust_10_to_15_percent_below_uniform_momentum(table1_roto
         assert 0.82 <= ratio <= 0.93
 
 
-def test_free_wake_relaxation_converges_on_the_table1_rotor():
-    """Free wake (2 rev, 10 deg, coarse 12 x 6) from the roll-up prescribed start: C_T change < 0.5% per sweep.
-
-    The relaxed wake descends more slowly than Landgrebe's, so it induces more inflow and less thrust.
-    """
-    s = rotor_blades(n_blades=2, chord=np.pi / 40, root_cutout=0.1, collective=np.deg2rad(8.0), n_chord=12, n_span=6)
-    start = bem.hover_prescribed_wake(s, solidity=0.05, dpsi=WAKE_STEP, rollup=True, clearance=CLEARANCE)
-    free = bem.hover_free_wake(s, solidity=0.05, dpsi=WAKE_STEP, initial=start, relaxation=0.3,
-                               core_radius=0.1 * s.chord, max_iterations=15)
-    hist = free.thrust_history
-    assert len(hist) < 16 and abs(hist[-1] - hist[-2]) < 5e-3 * abs(hist[-1])
-    assert free.thrust_coefficient < start.thrust_coefficient
-    assert free.thrust_coefficient == pytest.approx(0.0044976, rel=3e-3)       # pinned regression
+# The free wake of the Table-1 rotor (roll-up, convergence, tip-vortex geometry): tests/test_free_wake_rollup.py

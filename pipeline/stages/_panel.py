@@ -38,7 +38,7 @@ BASIS_MODULES = ("rotorcore.mrom_balanced",)
 
 # the wake fields that PanelSettings reads
 WAKE_FIELDS = ("kind", "revolutions", "near_wake_blend_deg", "last_row_decay", "last_row_margin",
-               "free_wake_iterations",
+               "free_wake_iterations", "free_wake_rollup_deg",
                "far_revolutions", "core_radius_over_chord", "relaxation", "prescribed_rollup")
 
 
@@ -72,6 +72,8 @@ def panel_settings(config: Mapping[str, Any]):
     kw["last_row_margin"] = None if wake.get("last_row_margin") is None else float(wake["last_row_margin"])
     if wake.get("near_wake_blend_deg") is not None:
         kw["blend_age"] = math.radians(wake["near_wake_blend_deg"])
+    rollup = wake.get("free_wake_rollup_deg")
+    kw["free_wake_rollup"] = None if rollup is None else math.radians(float(rollup))
     if wake.get("free_wake_iterations") is not None:
         kw["free_wake_iterations"] = int(wake["free_wake_iterations"])
     for key, field, cast in (("far_revolutions", "far_revolutions", float),

@@ -406,12 +406,12 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
 
 
 def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = np.deg2rad(5.0),
-                    n_revolutions: float = 2.0, core_radius: float | None = None, relaxation: float = 0.5,
-                    tolerance: float = 5e-3, max_iterations: int = 12, free_fraction: float = 0.75,
+                    n_revolutions: float = 2.0, core_radius: float | None = None, relaxation: float = 0.3,
+                    tolerance: float = 5e-3, max_iterations: int = 24, free_fraction: float = 0.75,
                     initial: HoverSolution | None = None, last_row_factor: float = 1.0 - 1e-4,
                     clearance: float = 0.15, max_jump: float = 0.25, max_halvings: int = 3,
-                    far_revolutions: float = 0.0, converged_sweeps: int = 1,
-                    start: str = "far") -> HoverSolution:
+                    far_revolutions: float = 0.0, converged_sweeps: int = 3,
+                    start: str = "far", rollup_age: float | None = np.deg2rad(15.0)) -> HoverSolution:
     """Steady hover with a free wake relaxed in the rotating frame (THEORY §4.3), started (unless ``initial``
     is given) from the roll-up Landgrebe wake with the same clearance.  start = "far" (default): that wake
     iterated on C_T with its far_revolutions of steady far wake; start = "extended": iterated without far wake,
@@ -426,15 +426,23 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
     After each sweep, markers are kept ``clearance`` chords away from the blade chord surfaces
     (``wake.keep_clear_of_blades``).  A sweep whose C_T differs from the previous one by more than max_jump
     (relative) is rejected and retried with half the relaxation, up to max_halvings times (backtracking;
-    such jumps come from a wake sheet grazing a blade).  Stops when the C_T change between accepted iterations
-    is below ``tolerance`` relative for ``converged_sweeps`` consecutive sweeps (default 1: ``converged``), or
-    at max_iterations or a rejected step (``converged`` False).  One sweep below tolerance can be a turning
-    point of a slow oscillation of the relaxation
-    (C-T rotor, 8 deg: stopped at sweep 3 with the tip vortex still rising at 90 deg); 3 is safer.  ``thrust_history`` holds the accepted iterations.
+    such jumps come from a wake sheet grazing a blade).
+    rollup_age (rad, default 15 deg; None = off): after each sweep the trailed lines from the roll-up station
+    of the start wake outwards are drawn onto their vorticity centroid with that e-folding age
+    (``wake.roll_up_lines``: Betz roll-up into one free tip vortex).  It needs a start wake with a roll-up
+    station (``rollup_station`` not None) and has no effect otherwise.  Without it the Table-1 rotor's wake
+    never settled (8 deg: C_T 0.0023-0.0037 from sweep to sweep; with it 0.00337 in 8 sweeps).
+    Stops when the C_T change between accepted iterations is below ``tolerance`` relative for
+    ``converged_sweeps`` consecutive sweeps (default 3: ``converged``), or at max_iterations or a rejected step
+    (``converged`` False).  One sweep below tolerance can be a turning point of a slow oscillation of the
+    relaxation (C-T rotor, 8 deg: stopped at sweep 3 with the tip vortex still rising at 90 deg), hence 3.
+    ``thrust_history`` holds the accepted iterations.
     """
-    from .wake import convect_markers, keep_clear_of_blades, landgrebe_hover_wake
+    from .wake import convect_markers, keep_clear_of_blades, landgrebe_hover_wake, roll_up_lines
     if start not in ("far", "extended"):
         raise ValueError(f"start must be 'far' or 'extended', got {start!r}")
+    if rollup_age is not None and not rollup_age > 0.0:
+        raise ValueError(f"rollup_age must be positive (rad) or None, got {rollup_age!r}")
     mode, start = start, initial
     if start is None:
         start = hover_prescribed_wake(surface, solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions,
@@ -463,6 +471,9 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
         omega = relaxation
         for _attempt in range(max_halvings + 1):
             moved = convect_markers(wake, vel, relaxation=omega, free_ages=free_ages)
+            if rollup_age is not None and start.rollup_station is not None:
+                trailed = np.diff(np.r_[0.0, sol.mu_kutta[:surface.n_span], 0.0])
+                moved = roll_up_lines(moved, trailed, start.rollup_station, rollup_age)
             trial_wake = keep_clear_of_blades(moved, surface, clearance * surface.chord, previous=wake)
             trial = _steady_hover_on(surface, trial_wake, last_row_factor)
             if abs(trial[5] - history[-1]) <= max_jump * abs(history[-1]) + 1e-12:

@@ -61,6 +61,9 @@ class PanelSettings:
         the far-wake induction: Caradonna-Tung C_T +61 % (plain Landgrebe) against +1.3 % with the free wake and
         20 far revolutions (benchmarks/validate_caradonna_tung.py)
     core_radius_over_chord, free_wake_relaxation : free-wake vortex core / c and under-relaxation
+    free_wake_rollup : e-folding wake age [rad] of the free wake's Betz roll-up (the trailed lines outboard of
+        the circulation peak drawn onto their vorticity centroid, ``wake.roll_up_lines``); None = off.  Without
+        it the Table-1 rotor's free wake never settles (C_T 0.0023-0.0037 between sweeps at 8 deg)
     prescribed_rollup : Betz roll-up of the outboard trailed lines onto the tip vortex in the prescribed wake
         (with 0.15 c blade clearance); plain Landgrebe puts C-T C_T about 50 % high even with the far wake
     """
@@ -78,7 +81,8 @@ class PanelSettings:
     free_wake_iterations: int = 24
     far_revolutions: float = 20.0
     core_radius_over_chord: float = 0.05
-    free_wake_relaxation: float = 0.5
+    free_wake_relaxation: float = 0.3
+    free_wake_rollup: float | None = math.radians(15.0)
     prescribed_rollup: bool = True
 
     def __post_init__(self):
@@ -101,6 +105,9 @@ class PanelSettings:
         if self.last_row_margin is not None and not 0.0 < self.last_row_margin < 0.1:
             raise ValueError("PanelSettings.last_row_margin must lie in (0, 0.1) or be None, "
                              f"got {self.last_row_margin!r}")
+        if self.free_wake_rollup is not None and not 0.0 < self.free_wake_rollup <= math.pi:
+            raise ValueError("PanelSettings.free_wake_rollup must lie in (0, 180 deg] or be None, "
+                             f"got {self.free_wake_rollup!r}")
         if not 0.0 < self.free_wake_relaxation <= 1.0:
             raise ValueError(f"PanelSettings.free_wake_relaxation must lie in (0, 1], got {self.free_wake_relaxation!r}")
 
@@ -137,7 +144,7 @@ def hover_wake(params: RotorParameters, settings: PanelSettings, pitch: float) -
                                max_iterations=settings.free_wake_iterations,
                                far_revolutions=settings.far_revolutions,
                                core_radius=settings.core_radius_over_chord * params.chord_over_R,
-                               relaxation=settings.free_wake_relaxation)
+                               relaxation=settings.free_wake_relaxation, rollup_age=settings.free_wake_rollup)
 
 
 @dataclass(frozen=True)

@@ -234,6 +234,32 @@ def convect_markers(wake: WakeGeometry, marker_velocity: np.ndarray, *, relaxati
     return wake.with_markers(m_old + relaxation * (new - m_old))
 
 
+def roll_up_lines(wake: WakeGeometry, trailed_strength: np.ndarray, first_line: int,
+                  rollup_age: float) -> WakeGeometry:
+    """Betz roll-up of a free wake: the trailed lines j >= first_line converge onto their vorticity centroid.
+
+    trailed_strength : (n_span + 1,) circulation trailed by each line (the jump of the Kutta strength mu_K
+    across the station, identical blades); the centroid C(a) = sum_j g_j P_j(a) / sum_j g_j of the lines
+    j >= first_line is taken per blade and wake age, and each line is put at C + w(a) (P_j - C) with
+    w = max(exp(-age / rollup_age), 1e-3), the offset law of the roll-up Landgrebe wake.  Lines inboard of
+    first_line, and the far wake (moved rigidly with the last dynamic marker), are left alone.
+    The lines outboard of the circulation peak then act as one tip vortex; left separate, filaments 0.01 R
+    apart with a 0.05 c core orbit each other several times per radian of wake age, faster than the age step
+    resolves, and the relaxation does not settle (Table-1 rotor at 8 deg: C_T 0.0023-0.0037 between sweeps).
+    """
+    g = np.asarray(trailed_strength, dtype=float)[first_line:]
+    total = g.sum()
+    if g.size < 2 or abs(total) < 1e-14 * max(np.abs(g).max(), 1e-300):
+        return wake
+    m = wake.markers.copy()
+    group = m[:, :, first_line:]
+    centre = np.einsum("kajx,j->kax", group, g) / total
+    ages = wake.dpsi * np.arange(m.shape[1])
+    weight = np.maximum(np.exp(-ages / rollup_age), 1e-3)[None, :, None, None]
+    m[:, :, first_line:] = centre[:, :, None] + weight * (group - centre[:, :, None])
+    return wake.with_markers(m)
+
+
 def follow_trailing_edge(wake: WakeGeometry, te_points: np.ndarray, *, blend_age: float = np.deg2rad(30.0)) -> WakeGeometry:
     """Near wake that follows a moved trailing edge (THEORY §7 item 9): markers shift by the trailing-edge
     displacement, blended linearly from 1 at age 0 to 0 at ``blend_age`` (rad); the far wake is unchanged.
