@@ -216,21 +216,28 @@ def write_hover_figures(tables, study_dir: Path, hover_cfg: dict[str, Any]) -> l
     ax.legend(fontsize=6)
     save(fig, "spanwise_loading")
 
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), constrained_layout=True)
     wake = tables["wake_geometry"]
     wake = wake[(wake["blade"] == 0)]
-    for (wake_model, p, line), group in wake.groupby(["wake_model", "pitch_deg", "line"], sort=False):
-        label = f"{line} vortex, {wake_model} wake, θ={p:g}°"
-        ls = "-" if line == "tip" else ":"
-        axes[0].plot(group["age_deg"], group["r_over_R"], ls, label=label)
-        axes[1].plot(group["age_deg"], group["z_over_R"], ls, label=label)
-    axes[0].set_ylabel("radial position r/R [-]")
-    axes[1].set_ylabel("axial position z/R [-] (up +)")
-    for ax in axes:
-        ax.set_xlabel("wake age ψ_w [deg]")
+    models = list(dict.fromkeys(wake["wake_model"])) or ["-"]
+    pitches = sorted(set(wake["pitch_deg"]))
+    colours = {p: plt.cm.viridis(i / max(len(pitches) - 1, 1)) for i, p in enumerate(pitches)}
+    fig, axes = plt.subplots(len(models), 2, figsize=(12, 3.6 * len(models)), constrained_layout=True,
+                             squeeze=False, sharex=True)
+    for row, wake_model in enumerate(models):
+        for (p, line), group in wake[wake["wake_model"] == wake_model].groupby(["pitch_deg", "line"], sort=True):
+            kw = dict(color=colours[p], ls="-" if line == "tip" else ":", lw=1.6 if line == "tip" else 1.2,
+                      label=f"{line} vortex, θ={p:g}°")
+            axes[row, 0].plot(group["age_deg"], group["r_over_R"], **kw)
+            axes[row, 1].plot(group["age_deg"], group["z_over_R"], **kw)
+        axes[row, 0].set_ylabel(f"{wake_model} wake\nradial position r/R [-]")
+        axes[row, 1].set_ylabel("axial position z/R [-] (up +)")
+        axes[row, 0].legend(fontsize=7, ncol=2, loc="center right")
+    for ax in axes.ravel():
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7)
-    fig.suptitle("Wake geometry of blade 0: contraction and descent of the trailed vortex lines (paper Fig 4)")
+    for ax in axes[-1]:
+        ax.set_xlabel("wake age ψ_w [deg]")
+    fig.suptitle("Wake geometry of blade 0: contraction and descent of the tip vortex (solid) and root vortex "
+                 "(dotted) lines (paper Fig 4)")
     save(fig, "wake_geometry")
     return files
 
