@@ -31,7 +31,7 @@ def test_roll_up_lines_keeps_the_vorticity_centroid_and_shrinks_the_spread():
     old, new = wake.markers, out.markers
     np.testing.assert_array_equal(new[:, :, :first], old[:, :, :first])      # inboard lines untouched
     np.testing.assert_allclose(new[:, 0], old[:, 0], atol=1e-15)            # trailing edge stays (w = 1)
-    w = g[first:]
+    w = np.abs(g[first:])
     c_old = np.einsum("kajx,j->kax", old[:, :, first:], w) / w.sum()
     c_new = np.einsum("kajx,j->kax", new[:, :, first:], w) / w.sum()
     np.testing.assert_allclose(c_new, c_old, atol=1e-13)                    # the tip vortex stays where it is
@@ -48,7 +48,10 @@ def test_roll_up_lines_keeps_the_vorticity_centroid_and_shrinks_the_spread():
 def test_roll_up_lines_leaves_a_single_line_or_a_zero_group_alone():
     wake = _synthetic_wake()
     assert roll_up_lines(wake, np.ones(6), 5, 0.2) is wake                  # one line: nothing to merge
-    assert roll_up_lines(wake, np.array([1, 1, 1, 1, -1, 1.0]) * [1, 1, 1, 0, 0, 0], 3, 0.2) is wake
+    assert roll_up_lines(wake, np.array([1, 1, 1, 0, 0, 0.0]), 3, 0.2) is wake         # no vorticity outboard
+    mixed = roll_up_lines(wake, np.array([0, 0, 0, 1.0, -1.0, 1.0]), 3, 0.2).markers    # |g|: mean of the lines
+    centre = wake.markers[:, :, 3:].mean(axis=2)
+    np.testing.assert_allclose(mixed[:, :, 3:].mean(axis=2), centre, atol=1e-13)
 
 
 def test_rollup_age_is_validated():

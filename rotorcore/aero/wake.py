@@ -239,17 +239,18 @@ def roll_up_lines(wake: WakeGeometry, trailed_strength: np.ndarray, first_line: 
     """Betz roll-up of a free wake: the trailed lines j >= first_line converge onto their vorticity centroid.
 
     trailed_strength : (n_span + 1,) circulation trailed by each line (the jump of the Kutta strength mu_K
-    across the station, identical blades); the centroid C(a) = sum_j g_j P_j(a) / sum_j g_j of the lines
-    j >= first_line is taken per blade and wake age, and each line is put at C + w(a) (P_j - C) with
+    across the station, identical blades); the centroid C(a) = sum_j |g_j| P_j(a) / sum_j |g_j| of the lines
+    j >= first_line is taken per blade and wake age (outboard of the circulation peak the g_j share one sign;
+    |g| keeps the centroid inside the group if they do not), and each line is put at C + w(a) (P_j - C) with
     w = max(exp(-age / rollup_age), 1e-3), the offset law of the roll-up Landgrebe wake.  Lines inboard of
     first_line, and the far wake (moved rigidly with the last dynamic marker), are left alone.
     The lines outboard of the circulation peak then act as one tip vortex; left separate, filaments 0.01 R
     apart with a 0.05 c core orbit each other several times per radian of wake age, faster than the age step
     resolves, and the relaxation does not settle (Table-1 rotor at 8 deg: C_T 0.0023-0.0037 between sweeps).
     """
-    g = np.asarray(trailed_strength, dtype=float)[first_line:]
+    g = np.abs(np.asarray(trailed_strength, dtype=float)[first_line:])
     total = g.sum()
-    if g.size < 2 or abs(total) < 1e-14 * max(np.abs(g).max(), 1e-300):
+    if g.size < 2 or not total > 0.0:
         return wake
     m = wake.markers.copy()
     group = m[:, :, first_line:]
