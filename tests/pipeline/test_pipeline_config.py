@@ -67,6 +67,8 @@ def _run_cli(tmp_path, *args):
     (["+study=no_such_study"], "study/no_such_study"),                    # unknown study
     (["+study=smoke", "aero=panel3d", "wake.kind=vortex_ring"], "wake.kind"),  # unknown wake model
     (["+study=smoke", "aero=panel3d", "aero.phasing=cyclic"], "aero.phasing"),  # unknown blade phasing
+    (["+study=smoke", "aero=panel3d", "wake=free", "wake.free_wake_rollup_deg=-15"],
+     "wake.free_wake_rollup_deg"),                                         # negative roll-up age
     (["+study=sharpe_correlation"], "sharpe.blade_properties"),            # measured data not supplied
     (["+study=smoke", "cluster=address"], "cluster.address"),             # missing scheduler address
 ])
