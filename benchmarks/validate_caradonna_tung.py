@@ -5,12 +5,13 @@
 The default study (``DEFAULT``, the pipeline's `caradonna_tung` defaults): free wake relaxed from the roll-up
 Landgrebe wake, with Betz roll-up of its outboard lines (15 deg e-folding age), 2 revolutions of dynamic wake
 closed by 20 revolutions of steady far wake, 28 x 10 panels, 5 deg wake step, core 0.05 c, relaxation 0.3,
-converged when C_T changes < 0.5 % over 3 sweeps; loads incompressible (Prandtl-Glauert reported beside).  Tables: C_T against the far-wake length (prescribed
-and free); C_T, sectional normal force c_n (against the trapezoidal integral of the measured Cp at r/R = 0.50
-... 0.96) and RMS Cp difference at the taps of r/R = 0.68 and 0.80 (Cp on the local section speed Omega r, as
-in the report) for the wake variants, incompressible and Prandtl-Glauert; Cp at the taps; sensitivity of the
-prescribed wake to the (recalled, unverified) Landgrebe sheet constants; a collective sweep 0-12 deg; a
-convergence table of C_T (chordwise, spanwise, wake step, far-wake and dynamic-wake length).
+converged when C_T changes < 0.5 % over 3 sweeps; loads incompressible (Prandtl-Glauert reported beside).
+Tables: C_T against the far-wake length (prescribed and free); C_T, sectional normal force c_n (against the
+trapezoidal integral of the measured Cp at r/R = 0.50 ... 0.96) and RMS Cp difference at the taps of r/R = 0.68
+and 0.80 (Cp on the local section speed Omega r, as in the report) for the wake variants, incompressible and
+Prandtl-Glauert; Cp at the taps; sensitivity of the prescribed wake to the (recalled, unverified) Landgrebe
+sheet constants; a collective sweep 0-12 deg; a convergence table of C_T (chordwise, spanwise, wake step,
+far-wake and dynamic-wake length), refined from the default.
 Reference data are read from ../shared/reference (never copied).  Nothing here is tuned to the data.
 """
 
@@ -279,7 +280,8 @@ def main(argv=None):
                 ct, ctr = hf.thrust_coefficient, hr.thrust_coefficient
                 step = "" if prev is None else f"{100 * (ct / prev - 1):+6.2f}%"
                 step_r = "" if prev_r is None else f"{100 * (ctr / prev_r - 1):+6.2f}%"
-                print(f"  {key:9s} = {v:6}: free C_T = {ct:.5f} {step:>8s} ({'converged' if hf.converged else 'NOT converged'}, "
+                state = "converged" if hf.converged else "NOT converged"
+                print(f"  {key:9s} = {v:6}: free C_T = {ct:.5f} {step:>8s} ({state}, "
                       f"last change {last_change(hf):.2%}, {wall:.0f} s); prescribed roll-up {ctr:.5f} {step_r:>8s} "
                       f"(station {hr.rollup_station})", flush=True)
                 prev, prev_r = ct, ctr
