@@ -65,7 +65,8 @@ def one_line(exc: BaseException) -> str:
     if full_key and not text.startswith(f"{full_key}:"):
         text = f"{full_key}: {text}"
     if described and described[0] is not main_exc:
-        text = f"{text} [{first_line(described[0])}]"
+        outer = first_line(described[0])
+        text = outer if text in outer else f"{text} [{outer}]"     # a wrapper that quotes its cause: the wrapper
     return " ".join(text.split())
 
 

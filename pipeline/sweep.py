@@ -48,6 +48,16 @@ class TaskRecord:
                 **({"note": self.note} if self.note else {})}
 
 
+class TaskFailed(RuntimeError):
+    """A stage raised while computing one task; the message names the stage and the sweep point."""
+
+
+def describe_task(task: Task) -> str:
+    """'stage at key=value, ...' from the task's sweep labels (or its pitch), for error messages."""
+    where = dict(task.labels) or ({"pitch_deg": task.config["pitch_deg"]} if "pitch_deg" in task.config else {})
+    return f"{task.stage} at " + ", ".join(f"{k}={v}" for k, v in where.items()) if where else task.stage
+
+
 def execute_task(task: Task, store_root: str, stage: Stage) -> TaskRecord:
     """Compute one task and store its artifact (runs on a worker). Upstream artifacts are read from disk."""
     store = ArtifactStore(store_root)
@@ -57,7 +67,10 @@ def execute_task(task: Task, store_root: str, stage: Stage) -> TaskRecord:
         return TaskRecord(task.stage, task.key, "cached", 0.0, 0.0, artifact_cpu_s, "finished by another worker")
     upstream = {role: store.read(name, key) for role, (name, key) in task.upstream.items()}
     wall0, cpu0 = time.perf_counter(), time.process_time()
-    output = stage.compute(task.config, upstream)
+    try:
+        output = stage.compute(task.config, upstream)
+    except Exception as exc:
+        raise TaskFailed(f"{describe_task(task)}: {exc}") from exc
     cpu_s, wall_s = time.process_time() - cpu0, time.perf_counter() - wall0
     store.write(task.stage, task.key, output.arrays, config=task.config, stage_version=stage.version,
                 units=stage.units, meta=output.meta, code=task.code,

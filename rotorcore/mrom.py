@@ -365,7 +365,8 @@ def stabilise_last_row(panel: DiscretePanelSystem, margin: float = 5e-4, max_dec
                              f"for another reason than the accumulated last row")
         system, r = radius(d)
     raise ValueError(f"last-row decay search did not reach |z| <= {target:g} in {max_iterations} steps "
-                     f"(|z| = {r:.6f} at decay {d:.3g})")
+                     f"(|z| = {r:.6f} at decay {d:.3g}); the wake is unstable for another reason than the "
+                     f"accumulated last row (an unconverged hover wake?)")
 
 
 # --------------------------------------------------------------------------------------------------------

@@ -182,8 +182,9 @@ def test_a_failing_task_keeps_every_other_result_and_the_rerun_resumes(compose, 
 
     cfg = compose("+study=smoke", "sweep.pitch_deg=[0,4,8]", "sweep.response_pitch_deg=[]",
                   "sweep.flutter_modes=[]")
-    with pytest.raises(RuntimeError, match="stand-in linearize failure"):
+    with pytest.raises(RuntimeError, match="stand-in linearize failure") as failure:
         run_study(cfg, registry=FAILING_REGISTRY)
+    assert "linearize at" in str(failure.value) and "pitch_deg=4" in str(failure.value)   # names the case
     assert not (outputs / "studies" / "smoke" / "manifest.json").exists()
     done = {stage.name: len(list(stage.glob("*.h5"))) for stage in (outputs / "cache").iterdir()}
     assert done == {"equilibrium": 3, "linearize": 2, "eigen": 2}  # only the 4-deg chain is missing
