@@ -5,8 +5,8 @@ and the structural roots of flap 1 and torsion 1 lie well inside it, where the 2
 
 For one pitch of the `flutter_boundary` rotor (default discretisation, any Hydra overrides after the options)
 it builds the 3-D equilibrium and its linear model once (``pipeline.stages._panel.equilibrium_chain``, the
-flutter stage's chain), the balanced and the eigenmode (MROM) bases of the rigid-geometry wake as the `mrom`
-stage does, and prints for each reduced wake and mode count the relative error of the aerodynamic part of the
+flutter stage's chain), the balanced and the eigenmode (MROM) bases of one rigid-geometry hover wake as the
+`mrom` stage does (``rigid_basis``), and prints for each reduced wake and mode count the relative error of the aerodynamic part of the
 structural Schur complement S(z) (``rotorcore.coupled.schur_complement`` minus its uncoupled value)
 
     e(z) = || S_r(z) - S(z) || / || S(z) - S_0(z) ||   (Frobenius)
@@ -19,6 +19,7 @@ then the root errors |dRe s| of the three roots.  BLAS threads are capped at one
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 import time
@@ -34,7 +35,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from pipeline.app import compose_config  # noqa: E402
 from pipeline.plan import build_plan  # noqa: E402
 from pipeline.stages import default_registry  # noqa: E402
-from pipeline.stages._panel import equilibrium_chain, wake_space  # noqa: E402
+from pipeline.stages._panel import (equilibrium_chain, panel_settings, rigid_basis, rigid_rotor,  # noqa: E402
+                                    wake_space)
+from rotorcore.aero.panel_aero import hover_wake  # noqa: E402
 from rotorcore.aeroelastic3d import _resolvent, panel_roots  # noqa: E402
 from rotorcore.coupled import assemble_coupled, schur_complement  # noqa: E402
 
@@ -63,8 +66,8 @@ def main(argv=None):
     t0 = time.perf_counter()
     config = linearize_config(overrides, args.pitch)
     blade, lin, _ = equilibrium_chain(config, args.pitch)
-    bases = {kind: equilibrium_chain(config, args.pitch, basis_n_modes=max(modes), basis_kind=kind)[2]
-             for kind in ("balanced", "mrom")}
+    hover = hover_wake(rigid_rotor(config["rotor"]), panel_settings(config), math.radians(args.pitch))
+    bases = {kind: rigid_basis(config, hover, max(modes), kind) for kind in ("balanced", "mrom")}
     direct = wake_space(lin, "direct", 0, True)
     roots = {f"{r.mode}{r.order}": r for r in panel_roots(lin, blade, direct) if r.order == 1}
     n_rows = lin.wake.panel.layout.n_rows

@@ -236,8 +236,6 @@ def equilibrium_chain(config: Mapping[str, Any], pitch_deg: float, basis_n_modes
     basis_kind : "mrom" (eigenbasis, the mrom stage's "auto") or "balanced" (as the mrom stage builds it)."""
     from rotorcore.aero.panel_aero import hover_wake
     from rotorcore.aeroelastic3d import linearize_panel, solve_panel_equilibrium
-    from rotorcore.aero.panel_aero import dynamic_system
-    from rotorcore.mrom import wake_only_system
 
     pitch = math.radians(pitch_deg)
     params, blade = blade_model(config)
@@ -246,12 +244,19 @@ def equilibrium_chain(config: Mapping[str, Any], pitch_deg: float, basis_n_modes
     aero = panel_aero(config, params, pitch, hw.model.wake)
     peq = solve_panel_equilibrium(blade, aero)
     lin = linearize_panel(blade, aero, peq, phasing=config.get("phasing", "collective"))
-    basis = None
-    if basis_n_modes:
-        basis = build_basis(wake_only_system(dynamic_system(hw.model.system, settings)), "balanced" if basis_kind == "balanced" else "auto",
-                            int(basis_n_modes), int(config["rotor"]["n_blades"]),
-                            config.get("phasing", "collective"))
+    basis = rigid_basis(config, hw, basis_n_modes, basis_kind) if basis_n_modes else None
     return blade, lin, basis
+
+
+def rigid_basis(config: Mapping[str, Any], hover, n_modes: int, basis_kind: str = "mrom"):
+    """The reduced-wake basis of the rigid-blade hover wake ``hover`` (``bem.HoverSolution``), as the ``mrom``
+    stage builds it: basis_kind "mrom" (eigenbasis, "auto") or "balanced"."""
+    from rotorcore.aero.panel_aero import dynamic_system
+    from rotorcore.mrom import wake_only_system
+
+    wake = wake_only_system(dynamic_system(hover.model.system, panel_settings(config)))
+    return build_basis(wake, "balanced" if basis_kind == "balanced" else "auto", int(n_modes),
+                       int(config["rotor"]["n_blades"]), config.get("phasing", "collective"))
 
 
 def build_basis(wake, method: str, n_modes: int, n_blades: int, phasing: str):

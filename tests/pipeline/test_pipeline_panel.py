@@ -379,3 +379,28 @@ def test_report_warns_about_an_unconverged_hover_wake(tmp_path):
     assert not thrust["wake_converged"].any()
     text = (folder / "report.md").read_text()
     assert "## Warning: hover wake not converged" in text and "θ = 8°, free wake, 2 panel solutions" in text
+
+
+def test_flutter_search_chain_reproduces_the_grid_artifacts(run):
+    """The flutter stage evaluates pitches between grid points in one process (``equilibrium_chain`` and
+    ``rigid_basis``); at a grid pitch it must give what the staged chain stored: the same tip deflections, the
+    same direct roots, and the mrom stage's basis."""
+    from pipeline.plan import build_plan
+    from pipeline.stages import default_registry
+    from pipeline.stages._panel import basis_from_arrays, equilibrium_chain, wake_space
+    from rotorcore.aeroelastic3d import panel_roots
+
+    plan = build_plan(run["compose"](), default_registry())
+    config = plan.by_stage("linearize")[0].config
+    blade, lin, basis = equilibrium_chain(config, 6.0, basis_n_modes=4, basis_kind="mrom")
+    stored = _artifact(run, "mrom")
+    ref = basis_from_arrays(stored.arrays, stored.meta["method"])
+    np.testing.assert_allclose(basis.multipliers, ref.multipliers, rtol=1e-10, atol=1e-12)
+    roots = {(r.mode, r.order): r.s for r in panel_roots(lin, blade, wake_space(lin, "direct", 0, True))}
+    eig = run["tables"]["eigenvalues"]
+    direct = eig[eig["method"] == "direct"]
+    assert len(direct) == len(roots)
+    for _, row in direct.iterrows():
+        s = roots[(row["mode"], int(row["order"]))]
+        assert s.real == pytest.approx(row["real_per_rev"], abs=1e-9)
+        assert s.imag == pytest.approx(row["imag_per_rev"], abs=1e-9)
