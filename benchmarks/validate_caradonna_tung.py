@@ -1,6 +1,7 @@
 """Caradonna-Tung (NASA TM-81232, 1981) hover validation of the 3-D panel method: prints comparison tables.
 
-    python benchmarks/validate_caradonna_tung.py [--quick] [--sections far,main,cp,sensitivity,sweep,convergence]
+    python benchmarks/validate_caradonna_tung.py [--quick]
+        [--sections far,main,cp,cp_convergence,sensitivity,sweep,convergence]
 
 The default study (``DEFAULT``, the pipeline's `caradonna_tung` defaults): free wake relaxed from the roll-up
 Landgrebe wake, with Betz roll-up of its outboard lines (15 deg e-folding age), 2 revolutions of dynamic wake
@@ -11,7 +12,8 @@ trapezoidal integral of the measured Cp at r/R = 0.50 ... 0.96) and RMS Cp diffe
 and 0.80 (Cp on the local section speed Omega r, as in the report) for the wake variants, incompressible and
 Prandtl-Glauert; Cp at the taps; sensitivity of the prescribed wake to the (recalled, unverified) Landgrebe
 sheet constants; a collective sweep 0-12 deg; a convergence table of C_T (chordwise, spanwise, wake step,
-far-wake and dynamic-wake length), refined from the default.
+far-wake and dynamic-wake length), refined from the default; the tap RMS under chordwise refinement, with and
+without the nose tap at 0.80 R, beside the exact 2-D potential-flow floor at the measured section loading.
 Reference data are read from ../shared/reference (never copied).  Nothing here is tuned to the data.
 """
 
@@ -33,6 +35,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 REFERENCE = ROOT / ".." / "shared" / "reference"
 
+from pipeline.hover_report import measured_normal_force, potential_flow_cp  # noqa: E402
 from rotorcore.aero import bem, loads  # noqa: E402
 from rotorcore.aero.geometry import rotor_blades  # noqa: E402
 from rotorcore.aero.wake import LandgrebeConstants  # noqa: E402
@@ -51,29 +54,6 @@ def reference():
                  collective_deg=float(cp["theta_c_deg"].iloc[0]), tip_mach=float(cp["M_tip"].iloc[0]))
     ct_meas = float(ct[(ct["omega_rpm"].astype(str) == str(int(cp["omega_rpm"].iloc[0]))) & ct["M_tip"].notna()]["CT"].iloc[0])
     return cp, ct_meas, rotor
-
-
-def measured_normal_force(cp: pd.DataFrame, station: float, closed: bool = True) -> float:
-    """Trapezoidal integral of (Cp_lower - Cp_upper) d(x/c) over the taps of one station.
-
-    closed=True closes the section: the more forward of the two first taps is shared by both surfaces (the
-    leading-edge tap) and both surfaces end at x/c = 1 with the mean of their last taps (one pressure at a sharp
-    trailing edge).  This reproduces the data compilers' check values in the CSV header at 0.50, 0.68, 0.80
-    and 0.96 to 1e-4.  closed=False integrates the taps as they are.
-    """
-    rows = cp[np.isclose(cp["r_over_R"], station)]
-    up = rows[rows["surface"] == "upper"].sort_values("x_over_c")
-    lo = rows[rows["surface"] == "lower"].sort_values("x_over_c")
-    xu, cu = up["x_over_c"].to_numpy(), up["Cp"].to_numpy()
-    xl, cl = lo["x_over_c"].to_numpy(), lo["Cp"].to_numpy()
-    if closed:
-        if xu[0] <= xl[0]:
-            xl, cl = np.r_[xu[0], xl], np.r_[cu[0], cl]
-        else:
-            xu, cu = np.r_[xl[0], xu], np.r_[cl[0], cu]
-        te = 0.5 * (cu[-1] + cl[-1])
-        xu, cu, xl, cl = np.r_[xu, 1.0], np.r_[cu, te], np.r_[xl, 1.0], np.r_[cl, te]
-    return float(np.trapezoid(cl, xl) - np.trapezoid(cu, xu))
 
 
 def blades(rotor, collective_deg=None, n_chord=28, n_span=10):
@@ -177,7 +157,7 @@ def timed(fn, *a, **kw):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="coarser tables (fewer variants and refinements)")
-    ap.add_argument("--sections", default="far,main,cp,sensitivity,sweep,convergence")
+    ap.add_argument("--sections", default="far,main,cp,cp_convergence,sensitivity,sweep,convergence")
     args = ap.parse_args(argv)
     sections = set(args.sections.split(","))
     cp_ref, ct_meas, rotor = reference()
@@ -232,6 +212,42 @@ def main(argv=None):
                     print(f"  r/R {st:.2f} {surf:5s} x/c: " + " ".join(f"{x:5.2f}" for x in r["x_over_c"]))
                     print(f"  {'':15s}meas: " + " ".join(f"{v:5.2f}" for v in r["Cp"]))
                     print(f"  {'':15s}calc: " + " ".join(f"{v:5.2f}" for v in calc))
+
+    if "cp_convergence" in sections:
+        nose = (0.80, "upper", 0.0)
+        print("\nRMS Cp at the taps under chordwise refinement (free wake, incompressible), all taps and without the"
+              " tap printed at 0.80 R upper x/c = 0.00;\nfloor: exact 2-D potential flow (NACA 0012) at the measured"
+              " section normal force, the same taps")
+        floor = {}
+        for st in (0.68, 0.80):
+            section = potential_flow_cp(measured_normal_force(cp_ref, st), 0.0)
+            rows = cp_ref[np.isclose(cp_ref["r_over_R"], st)]
+            floor[st] = np.concatenate([section(r["x_over_c"].to_numpy(), surf == "upper") - r["Cp"].to_numpy()
+                                        for surf in ("upper", "lower")
+                                        for r in (rows[rows["surface"] == surf],)])
+        keep80 = np.concatenate([~((surf == "upper") & np.isclose(r["x_over_c"].to_numpy(), nose[2]))
+                                 for surf in ("upper", "lower")
+                                 for r in (cp_ref[np.isclose(cp_ref["r_over_R"], 0.80)
+                                                  & (cp_ref["surface"] == surf)],)])
+
+        def rms(e, keep=None):
+            return float(np.sqrt(np.mean((e if keep is None else e[keep]) ** 2)))
+
+        print(f"{'n_chord':>7s} {'C_T':>8s} {'0.68':>6s} {'0.80':>6s} {'0.80 w/o nose':>13s} {'nose tap err':>12s}")
+        print(f"{'2-D':>7s} {'':8s} {rms(floor[0.68]):6.3f} {rms(floor[0.80]):6.3f} {rms(floor[0.80], keep80):13.3f} "
+              f"{floor[0.80][~keep80][0]:+12.2f}")
+        for n in ((28, 56) if args.quick else (28, 42, 56, 84)):
+            h, wall = timed(free, rotor, n_chord=n)
+            s = h.model.surface
+            cp_calc = loads.pressure_coefficient(s, h.pressure, s.strip_mid[None, :])
+            err = {}
+            for st in (0.68, 0.80):
+                rows = cp_ref[np.isclose(cp_ref["r_over_R"], st)]
+                err[st] = np.concatenate([
+                    loads.chordwise_cp(s, cp_calc, 0, st, surf == "upper", r["x_over_c"].to_numpy())
+                    - r["Cp"].to_numpy() for surf in ("upper", "lower") for r in (rows[rows["surface"] == surf],)])
+            print(f"{n:7d} {h.thrust_coefficient:8.5f} {rms(err[0.68]):6.3f} {rms(err[0.80]):6.3f} "
+                  f"{rms(err[0.80], keep80):13.3f} {err[0.80][~keep80][0]:+12.2f}  ({wall:.0f} s)", flush=True)
 
     if "sensitivity" in sections:
         print("\nSensitivity of the prescribed roll-up wake (2 + 20 far) to the recalled Landgrebe constants "

@@ -11,7 +11,12 @@ Built from the ``hover`` and ``geometry`` artifacts only. Tables (tidy CSV):
   wake_converged (the hover wake iteration met its tolerance), rollup_station (first trailed station on the
   tip-vortex law of the prescribed roll-up wake the free wake starts from; empty: tip station only)
 - ``wake_geometry.csv``: wake_model, pitch_deg, blade, line (tip | root), age_deg, r_over_R, z_over_R
-- ``pressure_error.csv``: per station/surface/model, the RMS and max |Cp_computed - Cp_measured| at the taps
+- ``pressure_error.csv``: per station/surface/model, the RMS and max |Cp_computed - Cp_measured| at the taps;
+  ``rms_error_2d_potential``: the same RMS for exact 2-D potential flow about the NACA 0012 section at the
+  measured section normal force (``measured_normal_force``; Prandtl-Glauert rows: the compressible section),
+  independent of the 3-D model: what any potential-flow model could at best achieve at those taps. The
+  experiment's tap at r/R = 0.80, upper, printed x/c = 0.00 (Cp -0.375) is such a case: the nose of a lifting
+  section has Cp ~ +0.6, so that one tap puts this floor at 0.20 over both surfaces (0.06 without it)
 
 Measured data are read from the CSV files named by ``hover.reference_cp`` / ``hover.reference_thrust``
 (paths relative to the repository root; lines starting with # are provenance comments).
@@ -40,7 +45,7 @@ HOVER_TABLES = {
                "measured_thrust_coefficient", "wake_converged", "rollup_station"],
     "wake_geometry": ["wake_model", "pitch_deg", "blade", "line", "age_deg", "r_over_R", "z_over_R"],
     "pressure_error": ["pitch_deg", "r_over_R", "surface", "wake_model", "compressibility", "n_taps",
-                       "rms_error", "max_error"],
+                       "rms_error", "max_error", "rms_error_2d_potential"],
 }
 HOVER_FIGURES = ("cp_r068_r080", "cp_stations", "spanwise_loading", "wake_geometry")
 _METADATA = {"Software": None}
@@ -72,8 +77,47 @@ def read_reference(hover_cfg: dict[str, Any]) -> tuple[pd.DataFrame | None, pd.D
     return frames[0], frames[1]
 
 
-def build_hover_tables(plan, store, hover_cfg: dict[str, Any]) -> dict[str, pd.DataFrame]:
+def measured_normal_force(cp: pd.DataFrame, station: float, closed: bool = True) -> float:
+    """Section normal-force coefficient from the measured taps of one station: trapezoidal integral of
+    (Cp_lower - Cp_upper) d(x/c).
+
+    closed=True closes the section: the more forward of the two first taps is shared by both surfaces (the
+    leading-edge tap) and both surfaces end at x/c = 1 with the mean of their last taps (one pressure at a sharp
+    trailing edge).  This reproduces the data compilers' check values in the Caradonna-Tung CSV header at 0.50,
+    0.68, 0.80 and 0.96 to 1e-4.  closed=False integrates the taps as they are.
+    """
+    rows = cp[np.isclose(cp["r_over_R"], station)]
+    up = rows[rows["surface"] == "upper"].sort_values("x_over_c")
+    lo = rows[rows["surface"] == "lower"].sort_values("x_over_c")
+    xu, cu = up["x_over_c"].to_numpy(), up["Cp"].to_numpy()
+    xl, cl = lo["x_over_c"].to_numpy(), lo["Cp"].to_numpy()
+    if closed:
+        if xu[0] <= xl[0]:
+            xl, cl = np.r_[xu[0], xl], np.r_[cu[0], cl]
+        else:
+            xu, cu = np.r_[xl[0], xu], np.r_[cl[0], cu]
+        te = 0.5 * (cu[-1] + cl[-1])
+        xu, cu, xl, cl = np.r_[xu, 1.0], np.r_[cu, te], np.r_[xl, 1.0], np.r_[cl, te]
+    return float(np.trapezoid(cl, xl) - np.trapezoid(cu, xu))
+
+
+def potential_flow_cp(normal_force: float, mach: float, thickness_ratio: float = 0.12) -> Any:
+    """Exact 2-D potential flow about the NACA 00xx section at the normal-force coefficient `normal_force`
+    (incompressible for mach = 0, else Prandtl-Glauert: the incompressible section at c_n sqrt(1 - M^2), Cp
+    scaled by 1 / sqrt(1 - M^2)).  Returns cp_at(x_over_c, upper) -> Cp."""
+    from rotorcore.aero.section2d import naca00_section_at_normal_force
+
+    beta = math.sqrt(1.0 - mach**2)
+    section = naca00_section_at_normal_force(normal_force * beta, thickness_ratio, n_panels=400)
+    return lambda x, upper: section.cp_at(x, upper) / beta
+
+
+def build_hover_tables(plan, store, hover_cfg: dict[str, Any],
+                       thickness_ratio: float = 0.12) -> dict[str, pd.DataFrame]:
+    """The hover tables; thickness_ratio is the blade section's (aero.airfoil), for the 2-D potential floor."""
     measured_cp, measured_ct = read_reference(hover_cfg)
+    tip_mach = float(hover_cfg.get("tip_mach") or 0.0)
+    floors: dict[tuple, Any] = {}
     rows = {name: [] for name in HOVER_TABLES}
     wake_state = {}
     for task in plan.ordered():
@@ -125,11 +169,19 @@ def build_hover_tables(plan, store, hover_cfg: dict[str, Any]) -> dict[str, pd.D
                                        & np.isclose(measured_cp["theta_c_deg"].astype(float), pitch)]
                     if not len(taps):
                         continue
-                    err = np.interp(taps["x_over_c"].to_numpy(), x_over_c, cp) - taps["Cp"].to_numpy()
+                    x_taps, cp_taps = taps["x_over_c"].to_numpy(), taps["Cp"].to_numpy()
+                    err = np.interp(x_taps, x_over_c, cp) - cp_taps
+                    floor_key = (pitch, float(station), comp)
+                    if floor_key not in floors:
+                        at = measured_cp[np.isclose(measured_cp["theta_c_deg"].astype(float), pitch)]
+                        mach = tip_mach * float(station) if comp == "prandtl_glauert" else 0.0
+                        floors[floor_key] = potential_flow_cp(measured_normal_force(at, station), mach, thickness_ratio)
+                    err_2d = floors[floor_key](x_taps, side == "upper") - cp_taps
                     rows["pressure_error"].append({
                         "pitch_deg": pitch, "r_over_R": float(station), "surface": side, **tag,
                         "n_taps": int(len(taps)), "rms_error": float(np.sqrt(np.mean(err**2))),
-                        "max_error": float(np.max(np.abs(err)))})
+                        "max_error": float(np.max(np.abs(err))),
+                        "rms_error_2d_potential": float(np.sqrt(np.mean(err_2d**2)))})
     for row in rows["thrust"]:
         converged, station = wake_state.get((row["pitch_deg"], row["wake_model"]), (True, None))
         row["wake_converged"] = converged

@@ -226,8 +226,10 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
     hover_tables = None
     if hover_cfg is not None and plan.by_stage("hover"):
         from . import hover_report
+        from .stages._panel import thickness_ratio
 
-        hover_tables = hover_report.build_hover_tables(plan, store, hover_cfg)
+        airfoil = (summary.get("config", {}).get("aero") or {}).get("airfoil")
+        hover_tables = hover_report.build_hover_tables(plan, store, hover_cfg, thickness_ratio(airfoil))
         for name, frame in hover_tables.items():
             path = study_dir / f"{name}.csv"
             atomic_write_bytes(path, frame.to_csv(index=False, lineterminator="\n").encode())

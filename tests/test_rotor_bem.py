@@ -12,7 +12,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from rotorcore.aero import bem, loads
+from pipeline.hover_report import measured_normal_force
+from rotorcore.aero import bem, loads, section2d
 from rotorcore.aero.geometry import rotor_blades
 from rotorcore.aero.wake import convect_markers, follow_trailing_edge, landgrebe_hover_wake
 
@@ -32,21 +33,6 @@ def read_reference():
     rpm = str(int(cp["omega_rpm"].iloc[0]))
     ct_meas = float(ct[(ct["omega_rpm"].astype(str) == rpm) & ct["M_tip"].notna()]["CT"].iloc[0])
     return cp, ct_meas, par
-
-
-def measured_normal_force(cp, station):
-    """Closed-section trapezoid of (Cp_lower - Cp_upper) d(x/c) (shared leading-edge tap, TE at x/c = 1)."""
-    rows = cp[np.isclose(cp["r_over_R"], station)]
-    up = rows[rows["surface"] == "upper"].sort_values("x_over_c")
-    lo = rows[rows["surface"] == "lower"].sort_values("x_over_c")
-    xu, cu = up["x_over_c"].to_numpy(), up["Cp"].to_numpy()
-    xl, cl = lo["x_over_c"].to_numpy(), lo["Cp"].to_numpy()
-    if xu[0] <= xl[0]:
-        xl, cl = np.r_[xu[0], xl], np.r_[cu[0], cl]
-    else:
-        xu, cu = np.r_[xl[0], xu], np.r_[cl[0], cu]
-    te = 0.5 * (cu[-1] + cl[-1])
-    return np.trapezoid(np.r_[cl, te], np.r_[xl, 1.0]) - np.trapezoid(np.r_[cu, te], np.r_[xu, 1.0])
 
 
 @pytest.fixture(scope="module")
@@ -252,7 +238,11 @@ def _cn_errors(h, cp):
     return np.abs(cn / meas - 1)
 
 
-def _cp_rms(h, cp):
+NOSE_TAP = (0.80, "upper", 0.0)      # printed x/c = 0.00, Cp -0.375: see test_caradonna_tung_nose_tap_at_080...
+
+
+def _cp_rms(h, cp, exclude=()):
+    """RMS |Cp computed - Cp measured| at the taps of r/R = 0.68 and 0.80 (taps in `exclude` left out)."""
     s = h.model.surface
     cp_calc = loads.pressure_coefficient(s, h.pressure, s.strip_mid[None, :])
     out = []
@@ -261,8 +251,11 @@ def _cp_rms(h, cp):
         diff = []
         for surf in ("upper", "lower"):
             r = rows[rows["surface"] == surf]
-            diff.append(loads.chordwise_cp(s, cp_calc, 0, st, surf == "upper", r["x_over_c"].to_numpy())
-                        - r["Cp"].to_numpy())
+            x = r["x_over_c"].to_numpy()
+            d = loads.chordwise_cp(s, cp_calc, 0, st, surf == "upper", x) - r["Cp"].to_numpy()
+            keep = ~np.array([any(np.isclose(st, e[0]) and surf == e[1] and np.isclose(xi, e[2]) for e in exclude)
+                              for xi in x], dtype=bool)
+            diff.append(d[keep])
         out.append(np.sqrt(np.mean(np.concatenate(diff) ** 2)))
     return np.array(out)
 
@@ -303,7 +296,7 @@ def test_caradonna_tung_free_wake_converges_with_a_contracting_descending_tip_vo
 
 
 def test_caradonna_tung_thrust_within_5_percent(caradonna_tung):
-    """Free wake, 2 + 20 far, incompressible (the default; Prandtl-Glauert: next test): measured +3.1%."""
+    """Free wake, 2 + 20 far, incompressible (the default; Prandtl-Glauert: next test): measured +3.3%."""
     assert caradonna_tung["free"].thrust_coefficient == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
 
 
@@ -315,14 +308,71 @@ def test_caradonna_tung_thrust_with_prandtl_glauert_within_5_percent(caradonna_t
 
 
 def test_caradonna_tung_sectional_normal_force(caradonna_tung):
-    """Free wake, incompressible: measured +6.9, -2.8, -4.1, -5.8, +8.4% at 0.50 ... 0.96 (targets 8%, 15%)."""
+    """Free wake, incompressible: measured -2.3, -4.7, -1.7, +3.6, +11.5% at 0.50 ... 0.96 (targets 8%, 15%)."""
     assert np.all(_cn_errors(caradonna_tung["free"], caradonna_tung["cp"]) <= CN_TOL)
 
 
-@pytest.mark.xfail(strict=True, reason="free wake: RMS Cp 0.051 at 0.68R but 0.111 at 0.80R (leading-edge taps: "
-                   "stagnation and suction peak; upper surface 0.03-0.07 short of the measured suction); see report")
+@pytest.mark.xfail(strict=True, reason="free wake, 28 chordwise: RMS Cp 0.051 at 0.68R but 0.111 at 0.80R: the "
+                   "first leading-edge panels (error 0.25, test_section2d) and the nose tap at 0.80R, which exact 2-D "
+                   "potential flow misses by 1.00 (tests below); at 56 chordwise 0.033 / 0.086, 0.059 without it")
 def test_caradonna_tung_cp_rms_at_068_and_080(caradonna_tung):
     assert np.all(_cp_rms(caradonna_tung["free"], caradonna_tung["cp"]) <= 0.08)
+
+
+def test_caradonna_tung_nose_tap_at_080_contradicts_potential_flow():
+    """Exact 2-D potential flow about NACA 0012 at each station's measured section normal force (no 3-D model):
+    within RMS 0.05 of the taps at 0.68 R (measured 0.037) and at 0.80 R without the tap printed at upper
+    x/c = 0.00 (0.061), but 1.00 off that tap.  A lifting section's stagnation point lies just below its nose,
+    so Cp(x/c = 0) ~ +0.6; the measured -0.375 is what the upper surface has a few thousandths of a chord aft
+    (the print resolution is 0.01).  Any accurate potential solution evaluated at the printed x/c therefore
+    misses the 0.80 R criterion: this floor is 0.20 with that tap."""
+    cp = read_reference()[0]
+    rms, nose = {}, None
+    for st in (0.68, 0.80):
+        section = section2d.naca00_section_at_normal_force(measured_normal_force(cp, st), n_panels=400)
+        errors = []
+        for surf in ("upper", "lower"):
+            r = cp[np.isclose(cp["r_over_R"], st) & (cp["surface"] == surf)]
+            for x, measured in zip(r["x_over_c"], r["Cp"]):
+                e = float(section.cp_at(x, surf == "upper")) - measured
+                if (st, surf, x) == NOSE_TAP:
+                    nose = e
+                else:
+                    errors.append(e)
+        rms[st] = np.sqrt(np.mean(np.square(errors)))
+    assert rms[0.68] < 0.05 and rms[0.80] < 0.07
+    assert nose > 0.9
+    full = np.sqrt((rms[0.80] ** 2 * 25 + nose**2) / 26)
+    assert full > 0.15                                          # the floor with the nose tap
+
+
+@pytest.fixture(scope="module")
+def caradonna_tung_56_chordwise(caradonna_tung):
+    """The default free wake with 56 chordwise panels (first leading-edge panel half as long), restarted from
+    the prescribed wake of the same discretisation."""
+    cp, _, par = read_reference()
+    s28 = caradonna_tung["free"].model.surface
+    kw = dict(n_blades=s28.n_blades, chord=s28.chord, root_cutout=0.1,
+              collective=np.deg2rad(float(cp["theta_c_deg"].iloc[0])),
+              precone=np.deg2rad(float(par.loc["precone", "value"])))
+    surface = rotor_blades(n_chord=56, n_span=10, **kw)
+    sigma = s28.n_blades * s28.chord / np.pi
+    step = np.deg2rad(5.0)
+    hover = bem.hover_prescribed_wake(surface, solidity=sigma, dpsi=step, n_revolutions=2.0, rollup=True,
+                                      clearance=CLEARANCE, far_revolutions=FAR_REVS)
+    return bem.hover_free_wake(surface, solidity=sigma, dpsi=step, initial=hover)
+
+
+def test_caradonna_tung_cp_at_056_chordwise_meets_the_rms_criterion_except_at_the_nose_tap(
+        caradonna_tung, caradonna_tung_56_chordwise):
+    """Resolving the leading edge: 56 chordwise panels give RMS 0.033 at 0.68 R and 0.059 at 0.80 R without the
+    nose tap (0.086 with it; 28 chordwise: 0.051 / 0.097 / 0.111), and C_T +4.6 % (28: +3.3 %)."""
+    free = caradonna_tung_56_chordwise
+    assert free.converged
+    rms = _cp_rms(free, caradonna_tung["cp"], exclude=(NOSE_TAP,))
+    assert np.all(rms <= 0.08), rms
+    assert np.all(rms < _cp_rms(caradonna_tung["free"], caradonna_tung["cp"], exclude=(NOSE_TAP,)))
+    assert free.thrust_coefficient == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
 
 
 @pytest.mark.xfail(strict=True, reason="prescribed roll-up 2 + 20 far: C_T = 0.00422, -8.0%; c_n -27, -18, -14, "

@@ -237,6 +237,12 @@ def test_hover_study_tables_figures_and_compressibility(tmp_path):
     error = tables["pressure_error"]
     measured = pd.read_csv(REFERENCE / "caradonna_tung_1981_cp_table17_theta8_1250rpm_M0439.csv", comment="#")
     assert error["n_taps"].sum() == 2 * len(measured)  # every tap, once per compressibility variant
+    # the exact 2-D potential-flow floor at the measured section loading is independent of the 3-D model: at
+    # 0.68 R it is small on both surfaces (measured 0.026 / 0.051); at 0.80 R upper the tap printed at x/c = 0.00
+    # (Cp -0.375, where the nose of a lifting section has Cp ~ +0.6) puts it at 0.251
+    floor = error[error["compressibility"] == "none"].set_index(["r_over_R", "surface"])["rms_error_2d_potential"]
+    assert floor.loc[(0.68, "upper")] < 0.06 and floor.loc[(0.68, "lower")] < 0.06
+    assert floor.loc[(0.80, "upper")] > 0.2 and floor.loc[(0.80, "lower")] < 0.06
     loads = tables["sectional_loads"]
     assert (loads["normal_force_coefficient"] > 0).all()
     assert len(tables["wake_geometry"]) and (tables["wake_geometry"]["age_deg"].max() > 300)

@@ -1,0 +1,126 @@
+"""2-D incompressible potential flow about an aerofoil section: constant-strength source + vortex panels (Hess-Smith).
+
+A reference for the section pressure of the 3-D panel method, not a load model of the chain: it answers "what
+would exact potential flow give at this section loading?", e.g. at the pressure taps of a rotor experiment,
+where the 3-D method's coarse leading-edge panels cannot.  Verified against the exact Karman-Trefftz aerofoil
+(tests/test_section2d.py).
+
+Units and signs: chord 1, free stream U = 1 at angle of attack alpha (rad, nose up positive) along +x, the
+section's leading edge at x = 0 and trailing edge at x = 1, y up.  Contours run from the lower trailing edge
+along the lower surface to the leading edge and back along the upper surface (the 3-D panels' chordwise order).
+Cp = 1 - |V|^2.  c_n is the normal-force coefficient (perpendicular to the chord, up positive) and c_l the lift.
+
+Method: one source strength per panel and one vortex strength shared by all panels; flow tangency at the panel
+midpoints and the Kutta condition (equal speeds, flowing off the trailing edge, on the two trailing-edge
+panels).  Second order in the panel size away from the trailing edge.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .geometry import cosine_chord_fractions, naca00_half_thickness
+
+
+@dataclass(frozen=True)
+class SectionSolution:
+    """Panel-midpoint solution of one section: x, y, cp (n,), upper (n,) bool, and the force coefficients."""
+
+    x: np.ndarray
+    y: np.ndarray
+    cp: np.ndarray
+    upper: np.ndarray
+    normal_force: float
+    lift: float
+    alpha: float
+
+    def cp_at(self, chord_fraction: np.ndarray, upper: bool) -> np.ndarray:
+        """Cp at chord fractions on one surface, linear between panel midpoints (clamped at the ends)."""
+        sel = self.upper if upper else ~self.upper
+        x, cp = self.x[sel], self.cp[sel]
+        order = np.argsort(x)
+        return np.interp(np.asarray(chord_fraction, dtype=float), x[order], cp[order])
+
+
+def naca00_contour(n_panels: int, thickness_ratio: float = 0.12) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes (n_panels + 1,) x and y of a NACA 00xx section, cosine-clustered, lower TE -> LE -> upper TE."""
+    if n_panels < 8 or n_panels % 2:
+        raise ValueError(f"n_panels must be an even number >= 8, got {n_panels}")
+    xi = cosine_chord_fractions(n_panels // 2)
+    t = naca00_half_thickness(xi, thickness_ratio)
+    return np.r_[xi[::-1], xi[1:]], np.r_[-t[::-1], t[1:]]
+
+
+def solve_section(x_nodes: np.ndarray, y_nodes: np.ndarray, alpha: float) -> SectionSolution:
+    """Hess-Smith solution about the closed contour (x_nodes, y_nodes) (n + 1,) at angle of attack alpha (rad)."""
+    xn = np.asarray(x_nodes, dtype=float)
+    yn = np.asarray(y_nodes, dtype=float)
+    if xn.shape != yn.shape or xn.ndim != 1 or len(xn) < 5:
+        raise ValueError("x_nodes and y_nodes must be equal-length 1-D arrays of at least 5 nodes")
+    dx, dy = np.diff(xn), np.diff(yn)
+    length = np.hypot(dx, dy)
+    if np.any(length <= 0):
+        raise ValueError("contour has repeated nodes")
+    cos_t, sin_t = dx / length, dy / length
+    xm, ym = 0.5 * (xn[1:] + xn[:-1]), 0.5 * (yn[1:] + yn[:-1])
+    n = len(length)
+
+    # local coordinates of every midpoint i in the frame of every panel j (panel from (0, 0) to (S_j, 0))
+    rx = xm[:, None] - xn[None, :-1]
+    ry = ym[:, None] - yn[None, :-1]
+    xl = rx * cos_t + ry * sin_t
+    yl = -rx * sin_t + ry * cos_t
+    r1 = np.hypot(xl, yl)
+    r2 = np.hypot(xl - length, yl)
+    diag = np.eye(n, dtype=bool)
+    beta = np.where(diag, np.pi, np.arctan2(yl, xl - length) - np.arctan2(yl, xl))
+    logr = np.where(diag, 0.0, np.log(np.where(diag, 1.0, r1) / np.where(diag, 1.0, r2)))
+    # unit source: local (u, v) = (log(r1/r2), beta) / 2 pi; unit vortex: (beta, -log(r1/r2)) / 2 pi
+    us, vs = logr / (2 * np.pi), beta / (2 * np.pi)
+    c, s = cos_t[None, :], sin_t[None, :]
+    src = (us * c - vs * s, us * s + vs * c)
+    vor = (vs * c + us * s, vs * s - us * c)
+    nx, ny = -sin_t, cos_t                          # outward normal (left of the contour direction)
+    tx, ty = cos_t, sin_t
+    a_src_n = src[0] * nx[:, None] + src[1] * ny[:, None]
+    a_src_t = src[0] * tx[:, None] + src[1] * ty[:, None]
+    a_vor_n = (vor[0] * nx[:, None] + vor[1] * ny[:, None]).sum(axis=1)
+    a_vor_t = (vor[0] * tx[:, None] + vor[1] * ty[:, None]).sum(axis=1)
+    ux, uy = np.cos(alpha), np.sin(alpha)
+
+    lhs = np.zeros((n + 1, n + 1))
+    rhs = np.zeros(n + 1)
+    lhs[:n, :n] = a_src_n
+    lhs[:n, n] = a_vor_n
+    rhs[:n] = -(ux * nx + uy * ny)
+    lhs[n, :n] = a_src_t[0] + a_src_t[-1]           # Kutta: V_t(first) + V_t(last) = 0 (both leave the TE)
+    lhs[n, n] = a_vor_t[0] + a_vor_t[-1]
+    rhs[n] = -(ux * (tx[0] + tx[-1]) + uy * (ty[0] + ty[-1]))
+    sol = np.linalg.solve(lhs, rhs)
+    vt = a_src_t @ sol[:n] + a_vor_t * sol[n] + ux * tx + uy * ty
+    cp = 1.0 - vt**2
+
+    fx = -np.sum(cp * nx * length)                  # force per unit span / (1/2 U^2 c), body axes
+    fy = -np.sum(cp * ny * length)
+    lift = fy * np.cos(alpha) - fx * np.sin(alpha)
+    upper = np.arange(n) >= n // 2 if n % 2 == 0 else ym >= 0
+    return SectionSolution(x=xm, y=ym, cp=cp, upper=np.asarray(upper), normal_force=float(fy), lift=float(lift),
+                           alpha=float(alpha))
+
+
+def naca00_section(alpha: float, thickness_ratio: float = 0.12, n_panels: int = 400) -> SectionSolution:
+    """Hess-Smith solution of a NACA 00xx section at angle of attack alpha (rad)."""
+    return solve_section(*naca00_contour(n_panels, thickness_ratio), alpha)
+
+
+def naca00_section_at_normal_force(normal_force: float, thickness_ratio: float = 0.12,
+                                   n_panels: int = 400) -> SectionSolution:
+    """The NACA 00xx solution whose normal-force coefficient is `normal_force` (|c_n| < 1.2, about 10 deg)."""
+    if not np.isfinite(normal_force) or abs(normal_force) > 1.2:
+        raise ValueError(f"normal_force must be finite with |c_n| <= 1.2, got {normal_force}")
+    contour = naca00_contour(n_panels, thickness_ratio)
+    alpha = brentq(lambda a: solve_section(*contour, a).normal_force - normal_force, -0.25, 0.25, xtol=1e-12)
+    return solve_section(*contour, alpha)

@@ -1,0 +1,105 @@
+"""2-D Hess-Smith section solver (rotorcore.aero.section2d) against the exact Karman-Trefftz aerofoil, and the 3-D panel
+method's midspan pressure on a high-aspect-ratio wing against it (the 3-D leading-edge resolution)."""
+
+import numpy as np
+import pytest
+
+from rotorcore.aero import bem, loads, section2d
+from rotorcore.aero.geometry import rectangular_wing
+from rotorcore.aero.wake import flat_wake
+
+
+def karman_trefftz(epsilon, alpha, theta, te_angle_deg=10.0):
+    """Exact surface points (chord 0..1) and Cp of the symmetric Karman-Trefftz aerofoil (trailing-edge angle
+    te_angle_deg), mapped from the circle of radius 1 + epsilon centred at -epsilon, at circle angle theta
+    (theta = 0 the trailing edge); the last value is the exact lift coefficient."""
+    k = 2.0 - np.deg2rad(te_angle_deg) / np.pi
+    a = 1.0 + epsilon
+
+    def mapping(q):
+        p, m = (q + 1) ** k, (q - 1) ** k
+        return k * (p + m) / (p - m), 4 * k**2 * (q - 1) ** (k - 1) * (q + 1) ** (k - 1) / (p - m) ** 2
+
+    zeta = -epsilon + a * np.exp(1j * theta)
+    z, dz = mapping(zeta)
+    gamma = 4 * np.pi * a * np.sin(alpha)                             # Kutta: stagnation at theta = 0 on the circle
+    dw = (np.exp(-1j * alpha) - a**2 * np.exp(1j * alpha) / (zeta + epsilon) ** 2
+          + 1j * gamma / (2 * np.pi * (zeta + epsilon)))
+    z_le = mapping(np.complex128(-epsilon - a))[0].real
+    chord = k - z_le
+    with np.errstate(divide="ignore", invalid="ignore"):              # dz = 0 at the trailing-edge node itself
+        cp = 1 - np.abs(dw / dz) ** 2
+    return (z.real - z_le) / chord, z.imag / chord, cp, 2 * gamma / chord
+
+
+@pytest.mark.parametrize("alpha_deg", [0.0, 4.0])
+def test_hess_smith_matches_the_exact_karman_trefftz_aerofoil(alpha_deg):
+    """15 % thick, 10 deg trailing edge.  Measured at 4 deg: max |dCp| 0.0048 at 320 panels, 0.0024 at 640; lift
+    -0.53 % and -0.26 % (both first order, the Kutta condition sits at the trailing-edge panel midpoints)."""
+    alpha, eps = np.deg2rad(alpha_deg), 0.1
+    errors = []
+    for n in (320, 640):
+        theta = np.linspace(2 * np.pi, 0.0, n + 1)                   # lower TE -> LE -> upper TE
+        xn, yn, *_ = karman_trefftz(eps, alpha, theta)
+        xn[[0, -1]], yn[[0, -1]] = 1.0, 0.0                           # close the contour exactly at the TE
+        sol = section2d.solve_section(xn, yn, alpha)
+        _, _, cp_exact, cl_exact = karman_trefftz(eps, alpha, 0.5 * (theta[1:] + theta[:-1]))
+        errors.append(np.max(np.abs(sol.cp - cp_exact)[sol.x < 0.98]))
+        if alpha_deg:
+            assert sol.lift == pytest.approx(cl_exact, rel=1e-2)
+        else:
+            assert abs(sol.lift) < 1e-10
+    assert errors[0] < 0.01 and errors[1] < 0.6 * errors[0]
+
+
+def test_hess_smith_converges_under_refinement_and_is_odd_in_alpha():
+    alpha = np.deg2rad(3.0)
+    cl = [section2d.naca00_section(alpha, n_panels=n).lift for n in (100, 200, 400)]
+    assert abs(cl[2] - cl[1]) < 0.5 * abs(cl[1] - cl[0])
+    assert 2 * np.pi * alpha < cl[2] < 1.15 * 2 * np.pi * alpha        # thickness raises the slope ~ 1 + 0.77 t/c
+    neg = section2d.naca00_section(-alpha, n_panels=200)
+    pos = section2d.naca00_section(alpha, n_panels=200)
+    assert neg.lift == pytest.approx(-pos.lift, rel=1e-9)
+    assert np.allclose(neg.cp_at([0.1, 0.5], upper=True), pos.cp_at([0.1, 0.5], upper=False), atol=1e-9)
+
+
+def test_section_at_normal_force_and_bad_input():
+    sol = section2d.naca00_section_at_normal_force(0.3, n_panels=200)
+    assert sol.normal_force == pytest.approx(0.3, abs=1e-9)
+    with pytest.raises(ValueError, match="normal_force"):
+        section2d.naca00_section_at_normal_force(float("nan"))
+    with pytest.raises(ValueError, match="n_panels"):
+        section2d.naca00_contour(7)
+
+
+def _midspan_cp_error(n_chord, alpha_deg):
+    """3-D panels on an aspect-ratio-40 NACA 0012 wing: midspan Cp minus the 2-D solution at the same c_n."""
+    s = rectangular_wing(aspect_ratio=40.0, alpha=np.deg2rad(alpha_deg), n_chord=n_chord, n_span=12)
+    w = flat_wake(s.te_points, direction=np.array([0.0, -1.0, 0.0]), row_length=60.0, n_rows=1)
+    m = bem.assemble_panel_system(s, w)
+    vb = np.tile([0.0, 1.0, 0.0], (s.n_panels, 1))
+    sol = bem.solve_steady(m, bem.source_strength(m.panels, vb))
+    p = loads.surface_pressure(s, m.panels.centroids, m.panels.normals, sol.mu_body, vb)
+    j = s.n_span // 2
+    cn = loads.section_loads(s, m.panels.centroids, m.panels.areas, m.panels.normals, p, 1.0).normal_force[0, j]
+    ref = section2d.naca00_section_at_normal_force(cn, n_panels=400)
+    idx = s.surface_index(0)[j]
+    upper = np.arange(n_chord) >= n_chord // 2
+    x = s.chord_fraction[idx]
+    cp_ref = np.where(upper, ref.cp_at(x, True), ref.cp_at(x, False))
+    return x, 2 * p[idx] - cp_ref
+
+
+def test_3d_midspan_pressure_approaches_2d_with_a_first_order_leading_edge_panel_error():
+    """Measured at alpha = 0: first (leading-edge) panel +0.250 at 28 chordwise, +0.125 at 56; elsewhere, away from
+    the trailing edge, within 0.03.  This is the resolution limit of the default 28 panels at the leading-edge
+    pressure taps of the Caradonna-Tung comparison (test_rotor_bem)."""
+    err = {}
+    for n in (28, 56):
+        x, e = _midspan_cp_error(n, 0.0)
+        le = np.argsort(x)[:2]                                        # the two leading-edge panels
+        inner = (x > x[le].max() + 1e-12) & (x < 0.9)
+        assert np.max(np.abs(e[inner])) < 0.03
+        err[n] = np.abs(e[le]).max()
+    assert 0.15 < err[28] < 0.35
+    assert err[56] == pytest.approx(0.5 * err[28], rel=0.1)          # first order in the panel size
