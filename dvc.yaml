@@ -33,6 +33,7 @@ stages:
       - outputs/studies/smoke/time_response.csv
       - outputs/studies/smoke/cpu_time.csv
       - outputs/studies/smoke/response_fit.csv
+      - outputs/studies/smoke/reduced_wake_error.csv
       - outputs/studies/smoke/tip_deflections.png
       - outputs/studies/smoke/lag_damping.png
       - outputs/studies/smoke/eigenvalues_vs_pitch.png
@@ -73,6 +74,7 @@ stages:
       - outputs/studies/hodges_ormiston_2d/time_response.csv
       - outputs/studies/hodges_ormiston_2d/cpu_time.csv
       - outputs/studies/hodges_ormiston_2d/response_fit.csv
+      - outputs/studies/hodges_ormiston_2d/reduced_wake_error.csv
       - outputs/studies/hodges_ormiston_2d/tip_deflections.png
       - outputs/studies/hodges_ormiston_2d/lag_damping.png
       - outputs/studies/hodges_ormiston_2d/eigenvalues_vs_pitch.png
@@ -114,6 +116,7 @@ stages:
       - outputs/studies/caradonna_tung/time_response.csv
       - outputs/studies/caradonna_tung/cpu_time.csv
       - outputs/studies/caradonna_tung/response_fit.csv
+      - outputs/studies/caradonna_tung/reduced_wake_error.csv
       - outputs/studies/caradonna_tung/tip_deflections.png
       - outputs/studies/caradonna_tung/lag_damping.png
       - outputs/studies/caradonna_tung/eigenvalues_vs_pitch.png
@@ -164,6 +167,7 @@ stages:
       - outputs/studies/equilibrium_soft_inplane/time_response.csv
       - outputs/studies/equilibrium_soft_inplane/cpu_time.csv
       - outputs/studies/equilibrium_soft_inplane/response_fit.csv
+      - outputs/studies/equilibrium_soft_inplane/reduced_wake_error.csv
       - outputs/studies/equilibrium_soft_inplane/tip_deflections.png
       - outputs/studies/equilibrium_soft_inplane/lag_damping.png
       - outputs/studies/equilibrium_soft_inplane/eigenvalues_vs_pitch.png
@@ -205,6 +209,7 @@ stages:
       - outputs/studies/lag_damping_stiff_inplane/time_response.csv
       - outputs/studies/lag_damping_stiff_inplane/cpu_time.csv
       - outputs/studies/lag_damping_stiff_inplane/response_fit.csv
+      - outputs/studies/lag_damping_stiff_inplane/reduced_wake_error.csv
       - outputs/studies/lag_damping_stiff_inplane/tip_deflections.png
       - outputs/studies/lag_damping_stiff_inplane/lag_damping.png
       - outputs/studies/lag_damping_stiff_inplane/eigenvalues_vs_pitch.png
@@ -246,6 +251,7 @@ stages:
       - outputs/studies/flutter_boundary/time_response.csv
       - outputs/studies/flutter_boundary/cpu_time.csv
       - outputs/studies/flutter_boundary/response_fit.csv
+      - outputs/studies/flutter_boundary/reduced_wake_error.csv
       - outputs/studies/flutter_boundary/tip_deflections.png
       - outputs/studies/flutter_boundary/lag_damping.png
       - outputs/studies/flutter_boundary/eigenvalues_vs_pitch.png
@@ -287,6 +293,7 @@ stages:
       - outputs/studies/time_response/time_response.csv
       - outputs/studies/time_response/cpu_time.csv
       - outputs/studies/time_response/response_fit.csv
+      - outputs/studies/time_response/reduced_wake_error.csv
       - outputs/studies/time_response/tip_deflections.png
       - outputs/studies/time_response/lag_damping.png
       - outputs/studies/time_response/eigenvalues_vs_pitch.png
@@ -328,6 +335,7 @@ stages:
       - outputs/studies/cpu_time/time_response.csv
       - outputs/studies/cpu_time/cpu_time.csv
       - outputs/studies/cpu_time/response_fit.csv
+      - outputs/studies/cpu_time/reduced_wake_error.csv
       - outputs/studies/cpu_time/tip_deflections.png
       - outputs/studies/cpu_time/lag_damping.png
       - outputs/studies/cpu_time/eigenvalues_vs_pitch.png
@@ -370,6 +378,7 @@ stages:
       - outputs/studies/mrom_convergence/time_response.csv
       - outputs/studies/mrom_convergence/cpu_time.csv
       - outputs/studies/mrom_convergence/response_fit.csv
+      - outputs/studies/mrom_convergence/reduced_wake_error.csv
       - outputs/studies/mrom_convergence/tip_deflections.png
       - outputs/studies/mrom_convergence/lag_damping.png
       - outputs/studies/mrom_convergence/eigenvalues_vs_pitch.png
@@ -436,6 +445,7 @@ stages:
       - outputs/studies/paper/time_response.csv
       - outputs/studies/paper/cpu_time.csv
       - outputs/studies/paper/response_fit.csv
+      - outputs/studies/paper/reduced_wake_error.csv
       - outputs/studies/paper/tip_deflections.png
       - outputs/studies/paper/lag_damping.png
       - outputs/studies/paper/eigenvalues_vs_pitch.png

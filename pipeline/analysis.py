@@ -15,9 +15,9 @@ def load_results(study: str, table: str | None = None,
     """The tidy tables of ``<root>/studies/<study>/`` as pandas DataFrames.
 
     Without ``table``: a dict with keys equilibrium, eigenvalues, flutter_boundary, time_response, cpu_time,
-    response_fit
-    (columns as documented in ``pipeline.report``); with ``table``: that one DataFrame. Raises
-    FileNotFoundError naming the folder if the study has not been run, KeyError for an unknown table.
+    response_fit, reduced_wake_error (columns as documented in ``pipeline.report``); with ``table``: that one
+    DataFrame. Raises FileNotFoundError naming the folder if the study has not been run, KeyError for an
+    unknown table.
     """
     folder = Path(root) / "studies" / study
     if not folder.is_dir():

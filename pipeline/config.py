@@ -27,10 +27,15 @@ class Method(str, Enum):
     direct = "direct"
     mrom = "mrom"            # the paper's wake eigenmodes (largest |z|)
     balanced = "balanced"    # balanced truncation of the wake-only system (rotorcore.mrom_balanced)
+    root_matched = "root_matched"   # balanced directions + interpolation at the structural roots (mrom_interpolatory)
 
 
-#: the reduced wake models (each needs a basis from the ``mrom`` stage and n_modes > 0)
-REDUCED_METHODS = (Method.mrom, Method.balanced)
+#: the reduced wake models (each needs a basis from the ``mrom`` stage and n_modes > 0; root_matched uses the
+#: balanced basis: n_modes balanced directions, plus 2 states per structural root and iteration)
+REDUCED_METHODS = (Method.mrom, Method.balanced, Method.root_matched)
+#: the reduced wakes of the mrom_convergence part (harmonic motion of a blade mode; root_matched is built on
+#: the coupled roots, which that part does not compute)
+CONVERGENCE_METHODS = (Method.mrom, Method.balanced)
 
 
 class ClusterKind(str, Enum):
@@ -358,7 +363,7 @@ def validate(cfg: DictConfig | Config) -> Config:
             fail("aero.phasing", f"must be 'collective' or 'differential', got {obj.aero.phasing!r}")
     if StudyPart.mrom_convergence in obj.parts:
         mc = obj.mrom_convergence
-        if obj.aero.model is not AeroModel.panel3d or not any(m in sweep.methods for m in REDUCED_METHODS) \
+        if obj.aero.model is not AeroModel.panel3d or not any(m in sweep.methods for m in CONVERGENCE_METHODS) \
                 or not any(n > 0 for n in sweep.n_modes):
             fail("parts", "mrom_convergence needs aero=panel3d, method 'mrom' or 'balanced' and n_modes > 0 in "
                  "the sweep")

@@ -47,7 +47,8 @@ def _curves(frame: pd.DataFrame, extra: tuple[str, ...] = ()):
         yield label, group
 
 
-_METHOD_COLORS = {"direct": "tab:blue", "mrom": "tab:orange", "balanced": "tab:green"}
+_METHOD_COLORS = {"direct": "tab:blue", "mrom": "tab:orange", "balanced": "tab:green", "root_matched": "tab:red"}
+_METHOD_NAMES = {"mrom": "MROM", "balanced": "balanced", "root_matched": "root-matched"}
 
 
 def _model_label(row) -> str:
@@ -57,8 +58,9 @@ def _model_label(row) -> str:
     method = row.get("method", "direct")
     if method == "direct":
         return "3-D panel, direct wake"
-    name = "MROM" if method == "mrom" else "balanced"
-    return f"3-D panel, {name}-{int(row['n_modes'])}"
+    name = _METHOD_NAMES.get(method, method)
+    suffix = "+bal-" if method == "root_matched" else "-"
+    return f"3-D panel, {name}{suffix}{int(row['n_modes'])}"
 
 
 def _style(row) -> dict:
@@ -215,9 +217,18 @@ def time_response(tables):
     for j, (title, pitch, at) in enumerate(columns):
         for i, (column, ylabel) in enumerate(specs):
             ax = axes[i, j]
-            for label, style, curve in _model_curves(at):
+            curves = list(_model_curves(at))
+            # frame on the direct wake's history: a reduced model that diverges is drawn to the edge and
+            # marked, instead of squashing every other curve flat
+            reference = [c[column].abs().max() for lab, _, c in curves if "direct" in lab]
+            limit = 1.5 * max(reference) if reference and max(reference) > 0 else None
+            for label, style, curve in curves:
                 style = {**style, "marker": None}
+                if limit is not None and curve[column].abs().max() > 2 * limit:
+                    label += " (leaves the frame)"
                 ax.plot(curve["psi_deg"] / 360.0, curve[column], lw=1.0, label=label, **style)
+            if limit is not None:
+                ax.set_ylim(-limit, limit)
             ax.set_ylabel(ylabel)
             ax.axhline(0.0, color="0.6", lw=0.6)
             ax.grid(alpha=0.3)
@@ -241,7 +252,7 @@ def flutter_boundary(tables):
         group = group.sort_values("omega_v")
         label = f"{mode} mode, ω_w={omega_w:g}, ω_φ={omega_phi:g}"
         if show_model:
-            label += f", {model} {method}" + (f"-{int(n_modes)}" if method in ("mrom", "balanced") else "")
+            label += f", {model} {method}" + (f"-{int(n_modes)}" if method in _METHOD_NAMES else "")
         ax.plot(group["omega_v"], group["critical_pitch_deg"], marker=markers.get(mode, "o"),
                 ls="-" if len(group) > 1 else "none", label=label)
     if len(found):

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .cache import stage_key, to_plain
-from .config import REDUCED_METHODS, AeroModel, Config, Method, check_sharpe, rotor_variants
+from .config import CONVERGENCE_METHODS, REDUCED_METHODS, AeroModel, Config, Method, check_sharpe, rotor_variants
 from .fingerprint import code_fingerprint
 from .stages import STAGE_ORDER, Stage, StageUnavailable
 from .stages._panel import WAKE_FIELDS
@@ -124,7 +124,7 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
     reasons = {"geometry": f"aero={aero_model.value} has no panel geometry or wake",
                "influence": f"aero={aero_model.value} has no influence matrices",
                "mrom": (f"aero={aero_model.value} has no wake eigenmodes" if not panel else
-                        "no method 'mrom' or 'balanced' with n_modes > 0 in the sweep"),
+                        "no method 'mrom', 'balanced' or 'root_matched' with n_modes > 0 in the sweep"),
                "hover": "the study has no rigid-rotor hover part",
                "equilibrium": "the study has no aeroelastic part", "linearize": "the study has no aeroelastic part",
                "eigen": "the study has no aeroelastic part",
@@ -188,8 +188,9 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                         basis_cfg = ({"n_modes": max(mrom_modes), "method": "auto"} if method is Method.mrom else
                                      {"n_modes": max(mrom_modes), "method": "balanced",
                                       "n_blades": int(rotor["n_blades"]), "phasing": cfg.aero.phasing})
+                        # root_matched builds on the balanced basis: the same task (and key) as method balanced
                         basis = task("mrom", basis_cfg, {"influence": ("influence", influence.key)},
-                                     {**at, "basis": method.value})
+                                     {**at, "basis": "mrom" if method is Method.mrom else "balanced"})
                         panel_up[pitch][f"basis:{method.value}"] = ("mrom", basis.key)
                 geo_up = {r: v for r, v in panel_up.get(pitch, {}).items() if r == "geometry"} if is_panel else {}
                 eq = task("equilibrium", {**physics, "newton": newton, "pitch_deg": pitch}, geo_up, at)
@@ -197,7 +198,7 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                            {"equilibrium": ("equilibrium", eq.key), **geo_up}, at)
                 if convergence and is_panel and pitch in eigen_pitches:
                     mc = cfg.mrom_convergence
-                    for method in reduced:
+                    for method in [m for m in reduced if m in CONVERGENCE_METHODS]:
                         # (the eigenbasis task config keeps its version-1 form, without a method entry)
                         extra = {} if method is Method.mrom else {"method": method.value}
                         task("mrom_error", {**physics, "motions": list(mc.motions),

@@ -40,18 +40,30 @@ RESPONSE_COLUMNS = ["pitch_deg", "method", "n_modes", "psi_deg", "tip_lag", "tip
 CPU_COLUMNS = ["stage", "method", "n_modes", "cpu_s", "wall_s"]
 RESPONSE_FIT_COLUMNS = ["pitch_deg", "method", "n_modes", "mode", "order", "real_per_rev", "imag_per_rev",
                         "fit_real_per_rev", "fit_imag_per_rev", "real_rel_error", "imag_rel_error"]
+#: each reduced wake against the direct one at the same point: worst structural root and tip-history errors
+REDUCED_ERROR_COLUMNS = ["aero_model", "configuration", "omega_v", "omega_w", "omega_phi", "pitch_deg", "method",
+                         "n_modes", "n_roots", "max_real_error_per_rev", "max_frequency_rel_error", "worst_root",
+                         "tip_lag_error", "tip_flap_error", "tip_torsion_error"]
 TABLES = {"equilibrium": EQUILIBRIUM_COLUMNS, "eigenvalues": EIGEN_COLUMNS,
           "flutter_boundary": FLUTTER_COLUMNS, "time_response": RESPONSE_COLUMNS, "cpu_time": CPU_COLUMNS,
-          "response_fit": RESPONSE_FIT_COLUMNS}
+          "response_fit": RESPONSE_FIT_COLUMNS, "reduced_wake_error": REDUCED_ERROR_COLUMNS}
 #: matrix-pencil order of the response fit (structural roots plus room for the wake content)
 FIT_ORDER = 40
 _POINT = ["aero_model", "configuration", "omega_v", "omega_w", "omega_phi"]
 
 
+#: the modules that write the tables, figures and report.md (their code, not comments, enters the report key)
+REPORT_MODULES = ("pipeline.report", "pipeline.figures", "pipeline.hover_report", "pipeline.mrom_report")
+
+
 def report_key(plan: Plan, study_name: str, summary: dict[str, Any] | None = None) -> str:
-    """Key of the report: every task key of the study plus what ``report.md`` prints of the config."""
+    """Key of the report: every task key of the study, what ``report.md`` prints of the config, and the code of
+    the report modules (so a new table or figure reaches studies whose stage results are all cached)."""
+    from .fingerprint import code_fingerprint
+
     upstream = {f"{t.stage}:{t.key}": t.key for t in plan.tasks.values()}
-    return stage_key("report", REPORT_VERSION, {"study_name": study_name, "summary": summary or {}}, upstream)
+    return stage_key("report", REPORT_VERSION, {"study_name": study_name, "summary": summary or {}}, upstream,
+                     code=code_fingerprint(REPORT_MODULES))
 
 
 def _hover_wake_columns(task, store: ArtifactStore, seen: dict) -> dict[str, Any]:
@@ -149,7 +161,7 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
     for row in cpu_rows:  # CPU time relative to the direct wake, same stage and model (paper Table 2)
         direct = next((r for r in cpu_rows if r["stage"] == row["stage"] and r["aero_model"] == row["aero_model"]
                        and r["method"] == "direct"), None)
-        if direct is not None and row["method"] in ("direct", "mrom", "balanced"):
+        if direct is not None and row["method"] in ("direct", "mrom", "balanced", "root_matched"):
             row["ratio_to_direct"] = row["cpu_s"] / direct["cpu_s"] if direct["cpu_s"] > 0 else math.nan
             if "march_cpu_s" in row and "march_cpu_s" in direct and direct["march_cpu_s"] > 0:
                 row["march_ratio_to_direct"] = row["march_cpu_s"] / direct["march_cpu_s"]
@@ -158,7 +170,53 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
             "flutter_boundary": _frame(flutter_rows, FLUTTER_COLUMNS),
             "time_response": _frame(response_rows, RESPONSE_COLUMNS),
             "cpu_time": _frame(cpu_rows, CPU_COLUMNS),
-            "response_fit": _frame(_response_fit_rows(histories, eig_rows), RESPONSE_FIT_COLUMNS)}
+            "response_fit": _frame(_response_fit_rows(histories, eig_rows), RESPONSE_FIT_COLUMNS),
+            "reduced_wake_error": _frame(_reduced_wake_rows(eig_rows, response_rows), REDUCED_ERROR_COLUMNS)}
+
+
+def _reduced_wake_rows(eig_rows, response_rows) -> list[dict[str, Any]]:
+    """Per reduced wake (method, n_modes) and point: the worst |Re s - Re s_direct| [per rev] and
+    |Im s / Im s_direct - 1| over the structural roots both label alike, and, where both have a time history,
+    max |x - x_direct| / max |x_direct| of each tip component over the march (the issue-6 criteria)."""
+    point_keys = ("aero_model", "configuration", "omega_v", "omega_w", "omega_phi", "pitch_deg")
+    eig = pd.DataFrame(eig_rows)
+    if not len(eig) or "method" not in eig:
+        return []
+    resp = pd.DataFrame(response_rows)
+    rows = []
+    for key, group in eig[eig["method"] != "direct"].groupby([*point_keys, "method", "n_modes"], dropna=False,
+                                                              sort=False):
+        point = dict(zip((*point_keys, "method", "n_modes"), key))
+        at = np.ones(len(eig), dtype=bool)
+        for k in point_keys:
+            at &= (eig[k] == point[k]) | (eig[k].isna() & pd.isna(point[k]))
+        direct = eig[at & (eig["method"] == "direct")].set_index(["mode", "order"])
+        reduced = group.set_index(["mode", "order"])
+        common = direct.index.intersection(reduced.index)
+        if not len(common):
+            continue
+        d_re = (reduced.loc[common, "real_per_rev"] - direct.loc[common, "real_per_rev"]).abs()
+        d_im = (reduced.loc[common, "imag_per_rev"] / direct.loc[common, "imag_per_rev"] - 1).abs()
+        worst = d_re.idxmax()
+        row = {**point, "n_roots": int(len(common)), "max_real_error_per_rev": float(d_re.max()),
+               "max_frequency_rel_error": float(d_im.max()), "worst_root": f"{worst[0]}{worst[1]}",
+               "tip_lag_error": math.nan, "tip_flap_error": math.nan, "tip_torsion_error": math.nan}
+        if len(resp):
+            sel = np.ones(len(resp), dtype=bool)
+            for k in point_keys:
+                if k in resp:
+                    sel &= (resp[k] == point[k]) | (resp[k].isna() & pd.isna(point[k]))
+            ref = resp[sel & (resp["method"] == "direct")].sort_values("psi_deg")
+            red = resp[sel & (resp["method"] == point["method"]) & (resp["n_modes"] == point["n_modes"])]
+            red = red.sort_values("psi_deg")
+            if len(ref) and len(ref) == len(red):
+                for column, name in (("tip_lag", "tip_lag_error"), ("tip_flap", "tip_flap_error"),
+                                     ("tip_torsion_deg", "tip_torsion_error")):
+                    peak = np.abs(ref[column].to_numpy()).max()
+                    diff = np.abs(red[column].to_numpy() - ref[column].to_numpy()).max()
+                    row[name] = float(diff / peak) if peak > 0 else math.nan
+        rows.append(row)
+    return rows
 
 
 def _response_fit_rows(histories, eig_rows) -> list[dict[str, Any]]:
@@ -402,6 +460,15 @@ def _markdown(study_name: str, tables: dict[str, pd.DataFrame], figure_files: li
                   "the root with the largest growth-rate error per history.", "",
                   _md_table(worst, ["pitch_deg", "method", "n_modes", "mode", "order", "real_per_rev",
                                     "fit_real_per_rev", "real_rel_error", "imag_rel_error"]), ""]
+    reduced = tables.get("reduced_wake_error")
+    if reduced is not None and len(reduced):
+        parts += ["## Reduced wakes against the direct wake", "",
+                  "Worst structural root (|d Re s| per rev, |d Im s| / Im s) and worst tip-history difference over "
+                  "the march relative to the direct peak (`reduced_wake_error.csv`). `root_matched` reproduces the "
+                  "direct roots by construction (rational interpolation at them): its check is the time history.",
+                  "", _md_table(reduced, ["pitch_deg", "method", "n_modes", "max_real_error_per_rev",
+                                          "max_frequency_rel_error", "worst_root", "tip_lag_error",
+                                          "tip_flap_error", "tip_torsion_error"]), ""]
     parts += ["## Figures", ""]
     for path in figure_files:
         parts += [f"![{path.stem}]({path.name})", ""]

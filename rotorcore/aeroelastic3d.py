@@ -7,6 +7,7 @@ with the wake direct (full) or reduced (MROM), paper §3-5 and THEORY.md §4.5-5
     space = direct_wake_space(lin)  or  modal_wake_space(lin, basis, n_modes, static_correction)
     roots = panel_roots(lin, blade, space)                            # labelled structural roots, per rev
     resp  = panel_time_response(lin, blade, space, peq.equilibrium, n_steps)
+    rm    = root_matched_wake(lin, balanced_basis, n_balanced)        # reduced wake exact at the roots
 
 The MROM basis may come from another geometry (the rigid blade at this pitch, so that it is shared by all
 omega_v): the deformed-geometry transition T is projected onto it, Z = Y^T T X, which equals the direct
@@ -120,6 +121,85 @@ def modal_wake_space(lin: PanelLinearModel, basis: WakeEigenbasis, n_modes: int,
         d = np.zeros((w.n_wake, w.n_kutta))
     return WakeStateSpace(A=z, B=b, C_wake=x_r, D_wake=d, C_body=-w.body_from_wake(x_r),
                           D_body=-w.body_from_wake(d), kutta_index=w.kutta_index)
+
+
+@dataclass(frozen=True)
+class RootMatchedWake:
+    """Result of ``root_matched_wake``: the reduced wake space and basis, the interpolation points (the reduced
+    model's structural multipliers at the last iteration), the largest point change per iteration."""
+
+    space: WakeStateSpace
+    basis: object
+    points: np.ndarray
+    changes: tuple
+    converged: bool
+
+    @property
+    def iterations(self) -> int:
+        return len(self.changes)
+
+
+def _kutta_directions(lin: PanelLinearModel, vectors) -> list[np.ndarray]:
+    """Kutta-input direction b = U_q q + U_y y (n_kutta,) that the structural motion [q, y] imposes on the wake."""
+    k = lin.wake.kutta_index
+    u_q = lin.loads.a11_solve(lin.loads.rhs_q)[k]
+    u_y = lin.loads.a11_solve(lin.loads.rhs_y)[k]
+    n = lin.structure.n_dof
+    return [u_q @ v[:n] + u_y @ v[n:] for v in vectors]
+
+
+def root_matched_wake(lin: PanelLinearModel, balanced, n_balanced: int, *, n_blades: int = 1,
+                      static_correction: bool = True, gramian=None, tol: float = 1e-7,
+                      max_iterations: int = 30) -> RootMatchedWake:
+    """Reduced wake on the first ``n_balanced`` directions of ``balanced`` (a ``BalancedBasis`` or anything with
+    ``real_form``; 0 for none) plus tangential interpolation at every structural root, in the observability-gramian
+    inner product (``rotorcore.mrom_interpolatory``).
+
+    The points are found without the direct roots: start at the roots of the structure alone
+    (``lin.structure_roots``, Crank-Nicolson images, y = s q), then repeat: interpolate at the current points
+    (keeping the previous iteration's vectors as well), and move each point to the same-labelled structural root
+    of the reduced coupled system, tracked from the structure alone exactly as ``panel_roots`` labels the
+    direct model's roots (Newton from the previous point instead can settle on a nearby wake root of the
+    coupled system: measured on flap 1 of a coarse 15 deg wake).  Stops when no point moves more than
+    tol * max(1, |z|) (default 1e-7, about 1e-6 per rev in s at a 5 deg step; the changes level off at 1e-9 -
+    1e-8 at the paper's panelling, the noise of the stacked, nearly dependent vectors).  At that fixed point
+    every point is a root of the direct coupled system too (the reduced wake reproduces the direct one at it);
+    ``converged`` is False if ``max_iterations`` ran out.
+    n_blades : blades of the rotor, for the blade-phasing restriction of the gramian (``lin.phasing``).
+    """
+    from .mrom_interpolatory import gramian_projection, interpolation_vectors, observability_gramian
+
+    w, h = lin.wake, lin.dpsi
+    if gramian is None:
+        gramian = observability_gramian(w, n_blades=n_blades, phasing=lin.phasing)
+    static = w.static_solve(w.kutta_injection.toarray()) if static_correction else None
+    base = balanced.real_form(n_balanced)[0] if n_balanced > 0 else np.zeros((w.n_wake, 0))
+    sr = lin.structure_roots
+    s0 = np.asarray(sr.s, dtype=complex)
+    points = (1 + s0 * h / 2) / (1 - s0 * h / 2)
+    s_cn = 2 * (points - 1) / (h * (points + 1))
+    vectors = [np.r_[sr.vectors[:, i], s_cn[i] * sr.vectors[:, i]] for i in range(s0.size)]
+    previous = np.zeros((w.n_wake, 0))
+    changes = []
+    converged = False
+    for _ in range(max_iterations):
+        current = interpolation_vectors(w, points, _kutta_directions(lin, vectors), static)
+        basis = gramian_projection(w, np.hstack([base, previous, current]), gramian, points=points,
+                                   n_balanced=base.shape[1])
+        space = modal_wake_space(lin, basis, basis.n_available, static_correction=static_correction)
+        moved = panel_roots(lin, None, space)
+        new_points = np.array([m.z for m in moved], dtype=complex)
+        change = float(np.max(np.abs(new_points - points) / np.maximum(1.0, np.abs(points))))
+        changes.append(change)
+        previous, points, vectors = current, new_points, [m.vector for m in moved]
+        if change < tol:
+            converged = True
+            break
+    current = interpolation_vectors(w, points, _kutta_directions(lin, vectors), static)
+    basis = gramian_projection(w, np.hstack([base, previous, current]), gramian, points=points,
+                               n_balanced=base.shape[1])
+    space = modal_wake_space(lin, basis, basis.n_available, static_correction=static_correction)
+    return RootMatchedWake(space=space, basis=basis, points=points, changes=tuple(changes), converged=converged)
 
 
 def _is_direct(space: WakeStateSpace) -> bool:

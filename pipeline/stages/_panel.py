@@ -209,13 +209,24 @@ def linear_from_arrays(arrays: Mapping[str, np.ndarray], blade, phasing: str):
                             phasing=phasing)
 
 
-def wake_space(lin, method: str, n_modes: int, static_correction: bool, basis=None):
-    from rotorcore.aeroelastic3d import direct_wake_space, modal_wake_space
+def wake_space(lin, method: str, n_modes: int, static_correction: bool, basis=None, n_blades: int = 1):
+    """The wake block of the coupled system: direct, or reduced on ``basis`` (the mrom stage's artifact).
+    method "root_matched": n_modes balanced directions of ``basis`` plus interpolation at every structural root
+    of this linear model (``rotorcore.aeroelastic3d.root_matched_wake``; n_blades for the phasing subspace);
+    raises RuntimeError if its point iteration does not converge."""
+    from rotorcore.aeroelastic3d import direct_wake_space, modal_wake_space, root_matched_wake
 
     if method == "direct":
         return direct_wake_space(lin)
     if basis is None:
         raise ValueError(f"method {method!r} needs a wake basis from the mrom stage")
+    if method == "root_matched":
+        rm = root_matched_wake(lin, basis, int(n_modes), n_blades=int(n_blades),
+                               static_correction=bool(static_correction))
+        if not rm.converged:
+            raise RuntimeError(f"root_matched wake: the interpolation points did not settle in {rm.iterations} "
+                               f"iterations (last change {rm.changes[-1]:.1e}); use method balanced or mrom here")
+        return rm.space
     return modal_wake_space(lin, basis, int(n_modes), static_correction=bool(static_correction))
 
 
@@ -233,7 +244,8 @@ def equilibrium_chain(config: Mapping[str, Any], pitch_deg: float, basis_n_modes
                       basis_kind: str = "mrom"):
     """Everything from the rigid hover wake to the linear model at one pitch, in one process (used by the
     flutter search between grid points). Returns (blade, lin, basis or None); raises EquilibriumError.
-    basis_kind : "mrom" (eigenbasis, the mrom stage's "auto") or "balanced" (as the mrom stage builds it)."""
+    basis_kind : "mrom" (eigenbasis, the mrom stage's "auto"), "balanced" or "root_matched" (the balanced basis,
+    as the mrom stage builds it)."""
     from rotorcore.aero.panel_aero import hover_wake
     from rotorcore.aeroelastic3d import linearize_panel, solve_panel_equilibrium
 
@@ -250,12 +262,12 @@ def equilibrium_chain(config: Mapping[str, Any], pitch_deg: float, basis_n_modes
 
 def rigid_basis(config: Mapping[str, Any], hover, n_modes: int, basis_kind: str = "mrom"):
     """The reduced-wake basis of the rigid-blade hover wake ``hover`` (``bem.HoverSolution``), as the ``mrom``
-    stage builds it: basis_kind "mrom" (eigenbasis, "auto") or "balanced"."""
+    stage builds it: basis_kind "mrom" (eigenbasis, "auto"), "balanced" or "root_matched" (the balanced basis)."""
     from rotorcore.aero.panel_aero import dynamic_system
     from rotorcore.mrom import wake_only_system
 
     wake = wake_only_system(dynamic_system(hover.model.system, panel_settings(config)))
-    return build_basis(wake, "balanced" if basis_kind == "balanced" else "auto", int(n_modes),
+    return build_basis(wake, "balanced" if basis_kind in ("balanced", "root_matched") else "auto", int(n_modes),
                        int(config["rotor"]["n_blades"]), config.get("phasing", "collective"))
 
 

@@ -45,7 +45,8 @@ class EigenStage:
             lin = linear_from_arrays(upstream["linearize"].arrays, blade, config["phasing"])
             basis = (basis_from_arrays(upstream["mrom"].arrays, upstream["mrom"].meta.get("method", ""))
                      if config["method"] != "direct" else None)
-            space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis)
+            space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis,
+                               int(config["rotor"]["n_blades"]))
             arrays, meta = roots_output(panel_roots(lin, blade, space))
             return StageOutput(arrays=arrays, meta={**meta, "n_wake_states": int(space.A.shape[0])})
         if config["method"] != "direct":

@@ -98,7 +98,8 @@ class FlutterStage:
             except EquilibriumError as exc:
                 raise RuntimeError(f"flutter search: no equilibrium at {pitch_deg:.4g} deg inside the bracket "
                                    f"[{low:g}, {high:g}] deg: {exc}") from exc
-            space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis)
+            space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis,
+                               int(config.get("rotor", {}).get("n_blades", 1)))
             roots_arrays, meta = roots_output(panel_roots(lin, blade, space))
             value = first_root_real(roots_arrays["s"], meta["mode"], roots_arrays["order"], family)
             if not math.isfinite(value):

@@ -60,7 +60,8 @@ class ResponseStage:
         eq = codec.to_dataclass(Equilibrium, upstream["equilibrium"])
         n_steps = round(config["revolutions"] * 360.0 / config["dpsi_deg"])
         cpu0 = time.process_time()
-        space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis)
+        space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis,
+                               int(config["rotor"]["n_blades"]))
         cpu1 = time.process_time()
         response = panel_time_response(lin, blade, space, eq, n_steps, perturbation=config["perturbation"])
         cpu2 = time.process_time()

@@ -87,7 +87,8 @@ def test_malformed_override_exits_nonzero_in_one_line_and_writes_nothing(tmp_pat
     ("flutter_boundary", {"geometry": 15, "influence": 15, "mrom": 30, "equilibrium": 30, "linearize": 30,
                           "eigen": 90, "flutter": 18}),
     ("caradonna_tung", {"geometry": 2, "hover": 2, "equilibrium": 0}),
-    ("cpu_time", {"geometry": 1, "mrom": 2, "eigen": 5, "response": 5}),
+    # cpu_time: direct, MROM-4/20, balanced-4/20, root-matched on balanced-4/20 (sharing the balanced basis)
+    ("cpu_time", {"geometry": 1, "mrom": 2, "eigen": 7, "response": 7}),
     ("hodges_ormiston_2d", {"equilibrium": 48, "linearize": 48, "eigen": 48, "response": 6, "flutter": 9}),
     ("smoke", {"equilibrium": 3, "linearize": 3, "eigen": 3, "response": 1, "flutter": 1}),
 ])

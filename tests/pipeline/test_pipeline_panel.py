@@ -410,3 +410,21 @@ def test_flutter_search_chain_reproduces_the_grid_artifacts(run):
         s = roots[(row["mode"], int(row["order"]))]
         assert s.real == pytest.approx(row["real_per_rev"], abs=1e-9)
         assert s.imag == pytest.approx(row["imag_per_rev"], abs=1e-9)
+
+
+def test_root_matched_method_reuses_the_balanced_basis_and_matches_the_direct_roots(run):
+    """sweep.methods with balanced and root_matched: one balanced basis task serves both; the root-matched
+    wake's structural roots equal the direct ones (reduced_wake_error.csv: 1e-7 per rev), the balanced wake
+    of the same n_modes misses them; the table carries the tip-history errors of both."""
+    manifest = run_study(run["compose"]("sweep.methods=[direct,balanced,root_matched]"))
+    st = statuses(manifest)
+    assert len(st["mrom"]) == 1                                           # the shared balanced basis
+    err = pd.read_csv(run["outputs"] / "studies" / "smoke" / "reduced_wake_error.csv").set_index("method")
+    assert set(err.index) == {"balanced", "root_matched"}
+    assert err.loc["root_matched", "max_real_error_per_rev"] < 1e-7
+    assert err.loc["root_matched", "max_frequency_rel_error"] < 1e-7
+    assert err.loc["balanced", "max_real_error_per_rev"] > 1e-4
+    for column in ("tip_lag_error", "tip_flap_error", "tip_torsion_error"):
+        assert np.isfinite(err.loc["root_matched", column]) and np.isfinite(err.loc["balanced", column])
+    report = (run["outputs"] / "studies" / "smoke" / "report.md").read_text()
+    assert "## Reduced wakes against the direct wake" in report
