@@ -155,6 +155,9 @@ class SweepConfig:
     response_pitch_deg : pitches at which the time response is marched (may be empty).
     flutter_modes : mode families whose flutter onset is searched over [min, max] of pitch_deg (with
         aero=panel3d: per method and n_modes, bracketed on the pitch_deg grid, then Brent on the pitch).
+    response_methods : wake models computed only at response_pitch_deg (their roots where that pitch is also in
+        pitch_deg, and the time response), besides ``methods``; never in the flutter search. For wake models
+        too costly for the whole grid, e.g. root_matched in the paper study.
     compare_strip2d : with aero=panel3d, also compute the 2-D strip equilibrium/eigen points (3-D vs 2-D).
     """
 
@@ -166,6 +169,7 @@ class SweepConfig:
     response_pitch_deg: list[float] = field(default_factory=list)
     flutter_modes: list[ModeFamily] = field(default_factory=list)
     compare_strip2d: bool = False
+    response_methods: list[Method] = field(default_factory=list)
 
 
 @dataclass
@@ -344,6 +348,11 @@ def validate(cfg: DictConfig | Config) -> Config:
     for method in REDUCED_METHODS:
         if obj.aero.model is AeroModel.strip2d and method in sweep.methods:
             fail("sweep.methods", f"method '{method.value}' needs aero=panel3d (the strip model has no wake)")
+        if obj.aero.model is AeroModel.strip2d and method in sweep.response_methods:
+            fail("sweep.response_methods", f"method '{method.value}' needs aero=panel3d (the strip model has no "
+                 "wake)")
+    if sweep.response_methods and not sweep.response_pitch_deg:
+        fail("sweep.response_methods", "needs sweep.response_pitch_deg (the pitches it is computed at)")
     if obj.aero.model is AeroModel.panel3d:
         for name in ("n_chordwise", "n_spanwise", "root_cutout"):
             if getattr(obj.aero, name) is None:

@@ -99,7 +99,8 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
     methods = [Method(m) for m in cfg.sweep.methods]
     n_modes_list = sorted({int(n) for n in cfg.sweep.n_modes})
     mrom_modes = [n for n in n_modes_list if n > 0]
-    reduced = [m for m in methods if m in REDUCED_METHODS]
+    response_only = [Method(m) for m in cfg.sweep.response_methods if Method(m) not in methods]
+    reduced = [m for m in methods + response_only if m in REDUCED_METHODS]
     use_mrom = panel and bool(reduced) and bool(mrom_modes)
     models = [aero_model] + ([AeroModel.strip2d] if panel and cfg.sweep.compare_strip2d else [])
 
@@ -184,6 +185,8 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                     influence = task("influence", {}, {"geometry": ("geometry", geometry.key)}, at)
                     panel_up[pitch] = {"geometry": ("geometry", geometry.key)}
                     for method in (reduced if use_mrom else []):
+                        if method in response_only and pitch not in response_pitches:
+                            continue
                         # eigenbasis config unchanged from version 1 of the plan (its cache keys stay valid)
                         basis_cfg = ({"n_modes": max(mrom_modes), "method": "auto"} if method is Method.mrom else
                                      {"n_modes": max(mrom_modes), "method": "balanced",
@@ -198,7 +201,7 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                            {"equilibrium": ("equilibrium", eq.key), **geo_up}, at)
                 if convergence and is_panel and pitch in eigen_pitches:
                     mc = cfg.mrom_convergence
-                    for method in [m for m in reduced if m in CONVERGENCE_METHODS]:
+                    for method in [m for m in reduced if m in CONVERGENCE_METHODS and m not in response_only]:
                         # (the eigenbasis task config keeps its version-1 form, without a method entry)
                         extra = {} if method is Method.mrom else {"method": method.value}
                         task("mrom_error", {**physics, "motions": list(mc.motions),
@@ -207,7 +210,8 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                                             "static_corrections": [bool(b) for b in mc.static_corrections], **extra},
                              {"linearize": ("linearize", lin.key), "mrom": panel_up[pitch][f"basis:{method.value}"]},
                              {**at, "method": method.value})
-                for method in (methods if is_panel else [Method.direct]):
+                here = methods + ([m for m in response_only if pitch in response_pitches] if is_panel else [])
+                for method in (here if is_panel else [Method.direct]):
                     if method in REDUCED_METHODS and not use_mrom:
                         continue
                     for n_modes in (mrom_modes if method in REDUCED_METHODS else [0]):
@@ -222,7 +226,8 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                             up["mrom"] = panel_up[pitch][f"basis:{method.value}"]
                         if pitch in eigen_pitches:
                             eig = task("eigen", {**physics, **variant}, up, labels)
-                            eigen_keys.setdefault((method.value, n_modes), {})[pitch] = eig.key
+                            if method not in response_only:                # (no flutter search on those)
+                                eigen_keys.setdefault((method.value, n_modes), {})[pitch] = eig.key
                         if pitch in response_pitches and (is_panel or model is aero_model):
                             task("response", {**physics, **variant,
                                               "dpsi_deg": dpsi_deg,

@@ -5,3 +5,4 @@ methods: [direct]
 configurations: []            # empty: one configuration, the rotor group
 response_pitch_deg: []
 flutter_modes: []
+response_methods: []          # wake models computed only at response_pitch_deg (besides methods)

@@ -101,3 +101,32 @@ def test_study_plans_cover_the_sweep(compose, study, counts):
     assert {stage: len(plan.by_stage(stage)) for stage in counts} == counts
     if cfg.aero.model.value == "strip2d":
         assert set(plan.skipped) >= {"geometry", "influence", "mrom"}
+
+
+def test_response_methods_run_only_at_the_response_pitches_and_never_in_the_flutter_search(compose):
+    from pipeline.plan import build_plan
+    from pipeline.stages import default_registry
+
+    cfg = compose("+study=time_response", "sweep.methods=[direct]", "sweep.response_methods=[root_matched]",
+                  "sweep.pitch_deg=[9,11,13]", "sweep.response_pitch_deg=[11]", "sweep.flutter_modes=[lag]")
+    plan = build_plan(cfg, default_registry())
+    eig = [t.labels for t in plan.by_stage("eigen")]
+    assert sorted((e["method"], e["pitch_deg"], e["n_modes"]) for e in eig if e["method"] == "root_matched") == \
+        [("root_matched", 11.0, 4), ("root_matched", 11.0, 20)]
+    assert sum(e["method"] == "direct" for e in eig) == 3
+    assert [t.labels["pitch_deg"] for t in plan.by_stage("mrom")] == [11.0]      # the balanced basis, once
+    assert {t.labels["method"] for t in plan.by_stage("flutter")} == {"direct"}
+    assert sorted(t.labels["method"] for t in plan.by_stage("response")) == ["direct", "root_matched",
+                                                                             "root_matched"]
+
+
+@pytest.mark.parametrize("overrides, key", [
+    (("+study=smoke", "sweep.response_methods=[root_matched]", "sweep.response_pitch_deg=[4]"),
+     "sweep.response_methods"),                                                     # strip model: no wake
+    (("+study=smoke", "aero=panel3d", "sweep.response_methods=[balanced]", "sweep.response_pitch_deg=[]"),
+     "sweep.response_methods"),                                                     # no response pitches
+])
+def test_bad_response_methods_name_the_key(compose, overrides, key):
+    with pytest.raises(ConfigError) as info:
+        compose(*overrides)
+    assert str(info.value).startswith(key)
