@@ -218,13 +218,16 @@ def time_response(tables):
         for i, (column, ylabel) in enumerate(specs):
             ax = axes[i, j]
             curves = list(_model_curves(at))
-            # frame on the direct wake's history: a reduced model that diverges is drawn to the edge and
-            # marked, instead of squashing every other curve flat
+            # frame on the curves within 3x the direct wake's peak: a reduced model that diverges is drawn to
+            # the edge and marked, instead of squashing every other curve flat
             reference = [c[column].abs().max() for lab, _, c in curves if "direct" in lab]
-            limit = 1.5 * max(reference) if reference and max(reference) > 0 else None
+            limit = None
+            if reference and max(reference) > 0:
+                peaks = [c[column].abs().max() for _, _, c in curves]
+                limit = 1.1 * max(p for p in peaks if p <= 3 * max(reference))
             for label, style, curve in curves:
                 style = {**style, "marker": None}
-                if limit is not None and curve[column].abs().max() > 2 * limit:
+                if limit is not None and curve[column].abs().max() > limit:
                     label += " (leaves the frame)"
                 ax.plot(curve["psi_deg"] / 360.0, curve[column], lw=1.0, label=label, **style)
             if limit is not None:
@@ -234,7 +237,7 @@ def time_response(tables):
             ax.grid(alpha=0.3)
         axes[0, j].set_title(f"{title}\nθ = {pitch:g}°" if title else f"θ = {pitch:g}°", fontsize=9)
         axes[-1, j].set_xlabel("azimuth ψ [rev]")
-        axes[0, j].legend(fontsize=7)
+        axes[0, j].legend(fontsize=7, loc="upper right")
     fig.suptitle("Time response of the perturbation about equilibrium (10 % of the equilibrium at ψ = 0)")
     return fig
 
