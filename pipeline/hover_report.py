@@ -191,7 +191,7 @@ def build_hover_tables(plan, store, hover_cfg: dict[str, Any],
 
 # ----------------------------------------------------------------------------------------------- figures
 
-def _cp_axes(ax, tables, measured, station, pitch):
+def _cp_axes(ax, tables, measured, station, pitch, thickness_ratio=0.12):
     pressure = tables["pressure"]
     at = pressure[np.isclose(pressure["r_over_R"], station) & np.isclose(pressure["pitch_deg"], pitch)]
     styles = {"none": "-", "prandtl_glauert": "--"}
@@ -201,7 +201,14 @@ def _cp_axes(ax, tables, measured, station, pitch):
         ax.plot(group["x_over_c"], group["cp"], styles.get(comp, "-"), lw=1.2, color=colour,
                 label=f"{side}, {wake_model} wake, {'Prandtl-Glauert' if comp != 'none' else 'incompressible'}")
     if measured is not None:
-        taps = measured[np.isclose(measured["r_over_R"], station) & np.isclose(measured["theta_c_deg"].astype(float), pitch)]
+        taps = measured[np.isclose(measured["r_over_R"], station)
+                        & np.isclose(measured["theta_c_deg"].astype(float), pitch)]
+        if len(taps):          # exact 2-D potential flow at the measured section loading (pressure_error floor)
+            section = potential_flow_cp(measured_normal_force(taps, station), 0.0, thickness_ratio)
+            x = 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, 200)))
+            for side in ("upper", "lower"):
+                ax.plot(x, section(x, side == "upper"), ":", lw=1.0, color="0.45",
+                        label="2-D potential flow at the measured c_n, incompressible" if side == "upper" else None)
         for side, marker in (("upper", "o"), ("lower", "s")):
             t = taps[taps["surface"] == side]
             if len(t):
@@ -214,7 +221,8 @@ def _cp_axes(ax, tables, measured, station, pitch):
     ax.grid(alpha=0.3)
 
 
-def write_hover_figures(tables, study_dir: Path, hover_cfg: dict[str, Any]) -> list[Path]:
+def write_hover_figures(tables, study_dir: Path, hover_cfg: dict[str, Any],
+                        thickness_ratio: float = 0.12) -> list[Path]:
     measured, _ = read_reference(hover_cfg)
     pitches = sorted(tables["thrust"]["pitch_deg"].unique()) if len(tables["thrust"]) else []
     stations = sorted(tables["pressure"]["r_over_R"].unique()) if len(tables["pressure"]) else []
@@ -231,7 +239,7 @@ def write_hover_figures(tables, study_dir: Path, hover_cfg: dict[str, Any]) -> l
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.8), constrained_layout=True)
     for ax, station in zip(axes, (0.68, 0.80)):
         if pitch is not None and any(np.isclose(stations, station)):
-            _cp_axes(ax, tables, measured, station, pitch)
+            _cp_axes(ax, tables, measured, station, pitch, thickness_ratio)
         else:
             ax.text(0.5, 0.5, f"r/R = {station:g} not computed", ha="center", transform=ax.transAxes)
     axes[0].legend(fontsize=6)
@@ -241,7 +249,7 @@ def write_hover_figures(tables, study_dir: Path, hover_cfg: dict[str, Any]) -> l
     fig, axes = plt.subplots(1, max(1, len(stations)), figsize=(4.2 * max(1, len(stations)), 4.5),
                              constrained_layout=True, squeeze=False)
     for ax, station in zip(axes[0], stations):
-        _cp_axes(ax, tables, measured, station, pitch)
+        _cp_axes(ax, tables, measured, station, pitch, thickness_ratio)
     axes[0, 0].legend(fontsize=5)
     fig.suptitle("Chordwise pressure at the five measured stations")
     save(fig, "cp_stations")

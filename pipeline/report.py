@@ -292,7 +292,7 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
             path = study_dir / f"{name}.csv"
             atomic_write_bytes(path, frame.to_csv(index=False, lineterminator="\n").encode())
             written.append(path)
-        hover_files = hover_report.write_hover_figures(hover_tables, study_dir, hover_cfg)
+        hover_files = hover_report.write_hover_figures(hover_tables, study_dir, hover_cfg, thickness_ratio(airfoil))
         written += hover_files
         figure_files = figure_files + hover_files
     metrics = _metrics(tables)
