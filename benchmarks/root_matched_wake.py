@@ -8,8 +8,8 @@ overrides after the options) it builds the equilibrium and linear model once (th
 rigid-geometry MROM and balanced bases as the `mrom` stage does, then prints per wake model: the number of
 states, the worst |d Re s| [per rev] and |d Im s / Im s| over every structural root against the direct model,
 the worst tip-history error max|x_r - x_d| / max|x_d| over 10 revolutions from the 10 % perturbation (lag,
-flap, torsion), the basis construction time and the march time.  The root-matched wake adds 2 states per
-structural root (and per iteration's previous point, until they become dependent) to the balanced count given.
+flap, torsion), the basis construction time and the march time.  The root-matched wake adds 4 states per
+structural root (value and z-derivative of the wake response) to the balanced count given.
 BLAS threads are capped at one.
 """
 
@@ -48,7 +48,7 @@ def linearize_config(overrides, pitch):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--pitch", default="11,13")
-    ap.add_argument("--balanced", default="0,10,20")
+    ap.add_argument("--balanced", default="0,4,10,20")
     ap.add_argument("--revolutions", type=float, default=10.0)
     args, overrides = ap.parse_known_args(argv)
     for pitch in [float(p) for p in args.pitch.split(",")]:

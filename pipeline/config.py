@@ -31,7 +31,7 @@ class Method(str, Enum):
 
 
 #: the reduced wake models (each needs a basis from the ``mrom`` stage and n_modes > 0; root_matched uses the
-#: balanced basis: n_modes balanced directions, plus 2 states per structural root and iteration)
+#: balanced basis: n_modes balanced directions, plus 4 states per structural root)
 REDUCED_METHODS = (Method.mrom, Method.balanced, Method.root_matched)
 #: the reduced wakes of the mrom_convergence part (harmonic motion of a blade mode; root_matched is built on
 #: the coupled roots, which that part does not compute)

@@ -150,14 +150,14 @@ def _kutta_directions(lin: PanelLinearModel, vectors) -> list[np.ndarray]:
 
 def root_matched_wake(lin: PanelLinearModel, balanced, n_balanced: int, *, n_blades: int = 1,
                       static_correction: bool = True, gramian=None, tol: float = 1e-7,
-                      max_iterations: int = 30) -> RootMatchedWake:
+                      max_iterations: int = 30, memory: str = "derivative") -> RootMatchedWake:
     """Reduced wake on the first ``n_balanced`` directions of ``balanced`` (a ``BalancedBasis`` or anything with
     ``real_form``; 0 for none) plus tangential interpolation at every structural root, in the observability-gramian
     inner product (``rotorcore.mrom_interpolatory``).
 
     The points are found without the direct roots: start at the roots of the structure alone
-    (``lin.structure_roots``, Crank-Nicolson images, y = s q), then repeat: interpolate at the current points
-    (keeping the previous iteration's vectors as well), and move each point to the same-labelled structural root
+    (``lin.structure_roots``, Crank-Nicolson images, y = s q), then repeat: interpolate at the current points,
+    and move each point to the same-labelled structural root
     of the reduced coupled system, tracked from the structure alone exactly as ``panel_roots`` labels the
     direct model's roots (Newton from the previous point instead can settle on a nearby wake root of the
     coupled system: measured on flap 1 of a coarse 15 deg wake).  Stops when no point moves more than
@@ -165,6 +165,13 @@ def root_matched_wake(lin: PanelLinearModel, balanced, n_balanced: int, *, n_bla
     1e-8 at the paper's panelling, the noise of the stacked, nearly dependent vectors).  At that fixed point
     every point is a root of the direct coupled system too (the reduced wake reproduces the direct one at it);
     ``converged`` is False if ``max_iterations`` ran out.
+    memory : "derivative" (default) also matches the z-derivative of the wake response at each point (4 states
+        per root; the basis then depends only on the final points), "previous" keeps the previous iteration's
+        vectors instead (2-4 states per root, depending on the iteration history).  Both converge
+        superlinearly (with the current vectors alone it is linear, 0.4 per step on torsion 1).  Measured on
+        the time_response rotor (benchmarks/root_matched_wake.py), 10-rev tip-history error, worst component,
+        11 / 13 deg: derivative with 4 / 10 / 20 balanced directions 2.4 / 1.5 / 0.9 % and 2.4 / 0.7 / 0.1 %
+        (48 / 54 / 64 states); previous 7.6 / 1.7 / 2.2 % and 8.4 / 1.9 / 0.4 % (28 / 34 / 44-46 states).
     n_blades : blades of the rotor, for the blade-phasing restriction of the gramian (``lin.phasing``).
     """
     from .mrom_interpolatory import gramian_projection, interpolation_vectors, observability_gramian
@@ -179,11 +186,14 @@ def root_matched_wake(lin: PanelLinearModel, balanced, n_balanced: int, *, n_bla
     points = (1 + s0 * h / 2) / (1 - s0 * h / 2)
     s_cn = 2 * (points - 1) / (h * (points + 1))
     vectors = [np.r_[sr.vectors[:, i], s_cn[i] * sr.vectors[:, i]] for i in range(s0.size)]
+    if memory not in ("previous", "derivative"):
+        raise ValueError(f"memory must be 'previous' or 'derivative', got {memory!r}")
+    hermite = memory == "derivative"
     previous = np.zeros((w.n_wake, 0))
     changes = []
     converged = False
     for _ in range(max_iterations):
-        current = interpolation_vectors(w, points, _kutta_directions(lin, vectors), static)
+        current = interpolation_vectors(w, points, _kutta_directions(lin, vectors), static, derivative=hermite)
         basis = gramian_projection(w, np.hstack([base, previous, current]), gramian, points=points,
                                    n_balanced=base.shape[1])
         space = modal_wake_space(lin, basis, basis.n_available, static_correction=static_correction)
@@ -191,11 +201,12 @@ def root_matched_wake(lin: PanelLinearModel, balanced, n_balanced: int, *, n_bla
         new_points = np.array([m.z for m in moved], dtype=complex)
         change = float(np.max(np.abs(new_points - points) / np.maximum(1.0, np.abs(points))))
         changes.append(change)
-        previous, points, vectors = current, new_points, [m.vector for m in moved]
+        previous = np.zeros((w.n_wake, 0)) if hermite else current
+        points, vectors = new_points, [m.vector for m in moved]
         if change < tol:
             converged = True
             break
-    current = interpolation_vectors(w, points, _kutta_directions(lin, vectors), static)
+    current = interpolation_vectors(w, points, _kutta_directions(lin, vectors), static, derivative=hermite)
     basis = gramian_projection(w, np.hstack([base, previous, current]), gramian, points=points,
                                n_balanced=base.shape[1])
     space = modal_wake_space(lin, basis, basis.n_available, static_correction=static_correction)

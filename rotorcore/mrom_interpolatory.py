@@ -19,8 +19,8 @@ At a coupled structural root z_k with eigenvector [q_k, y_k] the structure drive
 b_k = U_q q_k + U_y y_k (U = Kutta rows of A11^{-1} dw_b/dq, dw_b/dq'), so if V holds v(z_k, b_k), z_k is also an
 exact root of the reduced coupled system.  ``rotorcore.aeroelastic3d.root_matched_wake`` finds these points
 without the direct roots: it starts from the roots of the structure alone and repeats "interpolate at the
-current roots, recompute the roots of the reduced coupled system", keeping the previous point's vectors (which
-makes the iteration converge superlinearly: the pair of nearby points acts like derivative matching).
+current roots, recompute the roots of the reduced coupled system".  With the z-derivative (z I - T)^{-2} H_K b
+matched as well (Hermite, the default) the iteration converges superlinearly, in 5-6 steps.
 
 Stability.  A Galerkin projection (W = V) of the strongly non-normal T can put multipliers outside the unit
 circle (measured: |z| = 1.004 with 22 interpolation vectors at 11 deg, time histories off by 30-300 %).  With
@@ -105,14 +105,19 @@ class ProjectedBasis:
 
 
 def interpolation_vectors(wake: WakeOnlySystem, points, kutta_directions,
-                          static: np.ndarray | None = None) -> np.ndarray:
+                          static: np.ndarray | None = None, derivative: bool = False) -> np.ndarray:
     """Real (n_wake, 2 k): [Re v, Im v] of v = (z I - T)^{-1} H_K b per point z and direction b (n_kutta,);
-    static : H_K (n_wake, n_kutta) for the statically corrected wake, None for the plain one (P_K instead)."""
+    static : H_K (n_wake, n_kutta) for the statically corrected wake, None for the plain one (P_K instead);
+    derivative : also (z I - T)^{-2} H_K b (Hermite: the z-derivative of the response matched too), 4 k columns."""
     inject = wake.kutta_injection.toarray() if static is None else static
     cols = []
     for z, b in zip(points, kutta_directions):
-        v = wake.resolvent_solver(complex(z))(inject @ np.asarray(b, dtype=complex))
+        solve = wake.resolvent_solver(complex(z))
+        v = solve(inject @ np.asarray(b, dtype=complex))
         cols += [v.real, v.imag]
+        if derivative:
+            dv = solve(v)
+            cols += [dv.real, dv.imag]
     return np.array(cols).T if cols else np.zeros((wake.n_wake, 0))
 
 

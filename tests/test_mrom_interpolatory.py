@@ -84,15 +84,20 @@ def test_gramian_projection_keeps_the_reduced_wake_stable_where_galerkin_does_no
 
 
 def test_root_matched_wake_finds_the_direct_structural_roots_without_them(chain):
-    """From the roots of the structure alone, 4 balanced directions plus interpolation at every structural root
-    (6 roots, 16 states at the end): the point changes fall 0.13, 6.6e-3, 2.4e-4, ... to 1.4e-10 in 7 iterations
-    and every direct root is reproduced to 9e-10 per rev, where the balanced wake with 16 states misses one by
-    0.088; over 10 revolutions the tip histories are within 1.4 / 1.0 / 1.5 % of the direct peak (lag / flap /
-    torsion; balanced-16: 2.1 / 1.0 / 2.0 %)."""
+    """From the roots of the structure alone, 4 balanced directions plus Hermite interpolation at every structural
+    root (6 roots, 28 states): the point changes fall 0.12, 2.4e-2, 2.0e-4, 3.9e-6, 3.1e-8 in 5 iterations and
+    every direct root is reproduced to 4e-9 per rev, where the balanced wake with 28 states misses one by 0.084;
+    over 10 revolutions the tip histories are within 0.14 / 0.07 / 0.13 % of the direct peak (lag / flap /
+    torsion; balanced-28: 1.9 / 1.1 / 1.9 %)."""
     params, blade, lin, peq, direct = chain
     bal = balanced_basis(lin.wake, 40, n_blades=params.n_blades, phasing="collective")
     rm = root_matched_wake(lin, bal, 4, n_blades=params.n_blades)
-    assert rm.converged and rm.iterations < 15
+    assert rm.converged and rm.iterations < 10
+    assert rm.space.A.shape[0] == 4 + 4 * len(direct)             # Hermite: 4 real vectors per root
+    previous = root_matched_wake(lin, bal, 4, n_blades=params.n_blades, memory="previous")
+    assert previous.converged and previous.space.A.shape[0] <= 4 + 4 * len(direct)
+    with pytest.raises(ValueError, match="memory"):
+        root_matched_wake(lin, bal, 4, n_blades=params.n_blades, memory="none")
     assert rm.basis.n_available <= 4 + 4 * len(direct)
     roots = panel_roots(lin, blade, rm.space, coupling_steps=5)
     for a, b in zip(direct, roots):
@@ -105,4 +110,4 @@ def test_root_matched_wake_finds_the_direct_structural_roots_without_them(chain)
     rr = panel_time_response(lin, blade, rm.space, peq.equilibrium, steps)
     for comp in ("tip_lag", "tip_flap", "tip_torsion"):
         a, b = getattr(rd, comp), getattr(rr, comp)
-        assert np.max(np.abs(b - a)) < 0.02 * np.max(np.abs(a)), comp
+        assert np.max(np.abs(b - a)) < 0.005 * np.max(np.abs(a)), comp
