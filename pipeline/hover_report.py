@@ -12,9 +12,9 @@ Built from the ``hover`` and ``geometry`` artifacts only. Tables (tidy CSV):
   tip-vortex law of the prescribed roll-up wake the free wake starts from; empty: tip station only)
 - ``wake_geometry.csv``: wake_model, pitch_deg, blade, line (tip | root), age_deg, r_over_R, z_over_R
 - ``pressure_error.csv``: per station/surface/model, the RMS and max |Cp_computed - Cp_measured| at the taps;
-  ``rms_error_2d_potential``: the same RMS for exact 2-D potential flow about the NACA 0012 section at the
-  measured section normal force (``measured_normal_force``; Prandtl-Glauert rows: the compressible section),
-  independent of the 3-D model: what any potential-flow model could at best achieve at those taps. The
+  ``rms_error_2d_potential``: the same RMS for exact 2-D potential flow about the blade section (aero.airfoil)
+  at the measured section normal force (``measured_normal_force``; empty if a surface has no taps;
+  Prandtl-Glauert rows: the compressible section), independent of the 3-D model: what any potential-flow model could at best achieve at those taps. The
   experiment's tap at r/R = 0.80, upper, printed x/c = 0.00 (Cp -0.375) is such a case: the nose of a lifting
   section has Cp ~ +0.6, so that one tap puts this floor at 0.20 over both surfaces (0.06 without it)
 
@@ -89,6 +89,8 @@ def measured_normal_force(cp: pd.DataFrame, station: float, closed: bool = True)
     rows = cp[np.isclose(cp["r_over_R"], station)]
     up = rows[rows["surface"] == "upper"].sort_values("x_over_c")
     lo = rows[rows["surface"] == "lower"].sort_values("x_over_c")
+    if not len(up) or not len(lo):
+        raise ValueError(f"measured_normal_force: r/R = {station:g} needs taps on both surfaces")
     xu, cu = up["x_over_c"].to_numpy(), up["Cp"].to_numpy()
     xl, cl = lo["x_over_c"].to_numpy(), lo["Cp"].to_numpy()
     if closed:
@@ -175,8 +177,13 @@ def build_hover_tables(plan, store, hover_cfg: dict[str, Any],
                     if floor_key not in floors:
                         at = measured_cp[np.isclose(measured_cp["theta_c_deg"].astype(float), pitch)]
                         mach = tip_mach * float(station) if comp == "prandtl_glauert" else 0.0
-                        floors[floor_key] = potential_flow_cp(measured_normal_force(at, station), mach, thickness_ratio)
-                    err_2d = floors[floor_key](x_taps, side == "upper") - cp_taps
+                        try:
+                            floors[floor_key] = potential_flow_cp(measured_normal_force(at, station), mach,
+                                                                  thickness_ratio)
+                        except ValueError:                      # one surface without taps: no floor
+                            floors[floor_key] = None
+                    floor = floors[floor_key]
+                    err_2d = floor(x_taps, side == "upper") - cp_taps if floor is not None else np.full(1, np.nan)
                     rows["pressure_error"].append({
                         "pitch_deg": pitch, "r_over_R": float(station), "surface": side, **tag,
                         "n_taps": int(len(taps)), "rms_error": float(np.sqrt(np.mean(err**2))),
@@ -203,7 +210,8 @@ def _cp_axes(ax, tables, measured, station, pitch, thickness_ratio=0.12):
     if measured is not None:
         taps = measured[np.isclose(measured["r_over_R"], station)
                         & np.isclose(measured["theta_c_deg"].astype(float), pitch)]
-        if len(taps):          # exact 2-D potential flow at the measured section loading (pressure_error floor)
+        has_both = set(taps["surface"]) >= {"upper", "lower"}
+        if has_both:           # exact 2-D potential flow at the measured section loading (pressure_error floor)
             section = potential_flow_cp(measured_normal_force(taps, station), 0.0, thickness_ratio)
             x = 0.5 * (1.0 - np.cos(np.linspace(0.0, np.pi, 200)))
             for side in ("upper", "lower"):

@@ -292,7 +292,8 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
             path = study_dir / f"{name}.csv"
             atomic_write_bytes(path, frame.to_csv(index=False, lineterminator="\n").encode())
             written.append(path)
-        hover_files = hover_report.write_hover_figures(hover_tables, study_dir, hover_cfg, thickness_ratio(airfoil))
+        hover_files = hover_report.write_hover_figures(hover_tables, study_dir, hover_cfg,
+                                                       thickness_ratio(airfoil))
         written += hover_files
         figure_files = figure_files + hover_files
     metrics = _metrics(tables)
@@ -466,7 +467,8 @@ def _markdown(study_name: str, tables: dict[str, pd.DataFrame], figure_files: li
                   "Worst structural root (|d Re s| per rev, |d Im s| / Im s) and worst tip-history difference over "
                   "the march relative to the direct peak (`reduced_wake_error.csv`). `root_matched` reproduces the "
                   "direct roots by construction (rational interpolation at them): its check is the time history.",
-                  "", _md_table(reduced, ["pitch_deg", "method", "n_modes", "max_real_error_per_rev",
+                  "", _md_table(reduced, ["configuration", "omega_v", "pitch_deg", "method", "n_modes",
+                                          "max_real_error_per_rev",
                                           "max_frequency_rel_error", "worst_root", "tip_lag_error",
                                           "tip_flap_error", "tip_torsion_error"]), ""]
     parts += ["## Figures", ""]
