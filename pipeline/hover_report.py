@@ -14,9 +14,10 @@ Built from the ``hover`` and ``geometry`` artifacts only. Tables (tidy CSV):
 - ``pressure_error.csv``: per station/surface/model, the RMS and max |Cp_computed - Cp_measured| at the taps;
   ``rms_error_2d_potential``: the same RMS for exact 2-D potential flow about the blade section (aero.airfoil)
   at the measured section normal force (``measured_normal_force``; empty if a surface has no taps;
-  Prandtl-Glauert rows: the compressible section), independent of the 3-D model: what any potential-flow model could at best achieve at those taps. The
-  experiment's tap at r/R = 0.80, upper, printed x/c = 0.00 (Cp -0.375) is such a case: the nose of a lifting
-  section has Cp ~ +0.6, so that one tap puts this floor at 0.20 over both surfaces (0.06 without it)
+  Prandtl-Glauert rows: the compressible section), independent of the 3-D model: what any potential-flow
+  model could at best achieve at those taps. The experiment's tap at r/R = 0.80, upper, printed x/c = 0.00
+  (Cp -0.375) is such a case: the nose of a lifting section has Cp ~ +0.6, so that one tap puts this floor at
+  0.20 over both surfaces (0.06 without it)
 
 Measured data are read from the CSV files named by ``hover.reference_cp`` / ``hover.reference_thrust``
 (paths relative to the repository root; lines starting with # are provenance comments).
