@@ -43,6 +43,9 @@ import scipy.linalg as la
 from .mrom import WakeOnlySystem
 from .mrom_balanced import _stein, phasing_subspace
 
+#: largest (phasing-restricted) wake for the dense gramian: 8,000 unknowns is ~0.5 GB per dense matrix
+DENSE_GRAMIAN_LIMIT = 8000
+
 
 @dataclass(frozen=True, eq=False)
 class GramianInnerProduct:
@@ -68,6 +71,10 @@ def observability_gramian(wake: WakeOnlySystem, n_blades: int = 1, phasing: str 
     c = -wake.body_from_wake(np.eye(wake.n_wake)) if output is None else np.asarray(output, dtype=float)
     if wake.n_wake % n_blades:
         raise ValueError(f"n_wake = {wake.n_wake} must divide by n_blades = {n_blades}")
+    size = wake.n_wake // n_blades if phasing is not None else wake.n_wake
+    if size > DENSE_GRAMIAN_LIMIT:
+        raise ValueError(f"the observability gramian is dense: {size} wake unknowns exceed {DENSE_GRAMIAN_LIMIT} "
+                         "(a shorter or coarser wake, or method mrom, which uses Arnoldi)")
     e = phasing_subspace(n_blades, wake.n_wake // n_blades, phasing)
     t_s, c_s = (e.T @ t @ e, c @ e) if e is not None else (t, c)
     radius = float(np.abs(la.eigvals(t_s)).max())

@@ -83,6 +83,15 @@ def test_gramian_projection_keeps_the_reduced_wake_stable_where_galerkin_does_no
         assert np.abs(la.eigvals(basis.transition)).max() <= 1 + 1e-12
 
 
+def test_dense_gramian_refuses_a_wake_too_large_for_it(chain, monkeypatch):
+    import rotorcore.mrom_interpolatory as mi
+
+    _, _, lin, _, _ = chain
+    monkeypatch.setattr(mi, "DENSE_GRAMIAN_LIMIT", lin.wake.n_wake // 2 - 1)
+    with pytest.raises(ValueError, match="dense"):
+        mi.observability_gramian(lin.wake, n_blades=2, phasing="collective")
+
+
 def test_root_matched_wake_finds_the_direct_structural_roots_without_them(chain):
     """From the roots of the structure alone, 4 balanced directions plus Hermite interpolation at every structural
     root (6 roots, 28 states): the point changes fall 0.12, 2.4e-2, 2.0e-4, 3.9e-6, 3.1e-8 in 5 iterations and
