@@ -40,7 +40,7 @@ from rotorcore.aeroelastic3d import (direct_wake_space, modal_wake_space, panel_
 
 def linearize_config(overrides, pitch):
     cfg = compose_config(["+study=time_response", f"sweep.pitch_deg=[{pitch}]", "sweep.methods=[direct]",
-                          "sweep.n_modes=[0]", *overrides])
+                          "sweep.n_modes=[0]", "sweep.response_pitch_deg=[]", *overrides])
     plan = build_plan(cfg, default_registry())
     return plan.by_stage("linearize")[0].config
 

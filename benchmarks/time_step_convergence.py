@@ -1,0 +1,51 @@
+"""Direct-wake structural roots of the flutter-case blade against the time (wake shedding) step.
+
+    python benchmarks/time_step_convergence.py [--pitch 13] [--dpsi 5,2.5,1.25] [override ...]
+
+The paper marches at 0.25 deg; the pipeline's default is 5 deg.  For one pitch of the `time_response` rotor
+(flutter_boundary properties; any Hydra overrides after the options) this builds the equilibrium and linear
+model at each step (the flutter stage's chain, ``pipeline.stages._panel.equilibrium_chain``) and prints the
+lag 1, flap 1 and torsion 1 roots s [per rev] of the direct wake, with the wake size and the wall time.
+Measured at 13 deg: lag 1 Re s = -0.0622 / -0.0626 / -0.0638 at 5 / 2.5 / 1.25 deg, so the step does not
+explain the missing flutter onset (paper: 11 deg).  BLAS threads are capped at one.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_v, "1")
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from root_matched_wake import linearize_config  # noqa: E402
+
+from pipeline.stages._panel import equilibrium_chain  # noqa: E402
+from rotorcore.aeroelastic3d import direct_wake_space, panel_roots  # noqa: E402
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--pitch", type=float, default=13.0)
+    ap.add_argument("--dpsi", default="5,2.5,1.25", help="time steps [deg]")
+    args, overrides = ap.parse_known_args(argv)
+    print(f"time_response rotor at {args.pitch:g} deg, direct wake; roots s per rev (Re s < 0: stable)")
+    for dpsi in [float(d) for d in args.dpsi.split(",")]:
+        t0 = time.perf_counter()
+        config = linearize_config([*overrides, f"solver.dpsi_deg={dpsi}"], args.pitch)
+        blade, lin, _ = equilibrium_chain(config, args.pitch)
+        roots = {f"{r.mode}{r.order}": r.s for r in panel_roots(lin, blade, direct_wake_space(lin))}
+        text = "  ".join(f"{k} {roots[k].real:+.4f} {roots[k].imag:+.4f}j" for k in ("lag1", "flap1", "torsion1")
+                         if k in roots)
+        print(f"dpsi {dpsi:5.2f} deg  n_wake {lin.wake.n_wake:6d}  {text}  ({time.perf_counter() - t0:.0f} s)",
+              flush=True)
+
+
+if __name__ == "__main__":
+    main()
