@@ -139,11 +139,15 @@ class RootMatchedWake:
         return len(self.changes)
 
 
-def _kutta_directions(lin: PanelLinearModel, vectors) -> list[np.ndarray]:
-    """Kutta-input direction b = U_q q + U_y y (n_kutta,) that the structural motion [q, y] imposes on the wake."""
+def _kutta_input_maps(lin: PanelLinearModel) -> tuple[np.ndarray, np.ndarray]:
+    """(U_q, U_y) (n_kutta, n_dof): the Kutta rows of A11^{-1} dw_b/dq and A11^{-1} dw_b/dq'."""
     k = lin.wake.kutta_index
-    u_q = lin.loads.a11_solve(lin.loads.rhs_q)[k]
-    u_y = lin.loads.a11_solve(lin.loads.rhs_y)[k]
+    return lin.loads.a11_solve(lin.loads.rhs_q)[k], lin.loads.a11_solve(lin.loads.rhs_y)[k]
+
+
+def _kutta_directions(lin: PanelLinearModel, vectors, maps=None) -> list[np.ndarray]:
+    """Kutta-input direction b = U_q q + U_y y (n_kutta,) that the structural motion [q, y] imposes on the wake."""
+    u_q, u_y = _kutta_input_maps(lin) if maps is None else maps
     n = lin.structure.n_dof
     return [u_q @ v[:n] + u_y @ v[n:] for v in vectors]
 
@@ -180,6 +184,7 @@ def root_matched_wake(lin: PanelLinearModel, balanced, n_balanced: int, *, n_bla
     if gramian is None:
         gramian = observability_gramian(w, n_blades=n_blades, phasing=lin.phasing)
     static = w.static_solve(w.kutta_injection.toarray()) if static_correction else None
+    maps = _kutta_input_maps(lin)
     base = balanced.real_form(n_balanced)[0] if n_balanced > 0 else np.zeros((w.n_wake, 0))
     sr = lin.structure_roots
     s0 = np.asarray(sr.s, dtype=complex)
@@ -193,7 +198,7 @@ def root_matched_wake(lin: PanelLinearModel, balanced, n_balanced: int, *, n_bla
     changes = []
     converged = False
     for _ in range(max_iterations):
-        current = interpolation_vectors(w, points, _kutta_directions(lin, vectors), static, derivative=hermite)
+        current = interpolation_vectors(w, points, _kutta_directions(lin, vectors, maps), static, derivative=hermite)
         basis = gramian_projection(w, np.hstack([base, previous, current]), gramian, points=points,
                                    n_balanced=base.shape[1])
         space = modal_wake_space(lin, basis, basis.n_available, static_correction=static_correction)
@@ -206,7 +211,7 @@ def root_matched_wake(lin: PanelLinearModel, balanced, n_balanced: int, *, n_bla
         if change < tol:
             converged = True
             break
-    current = interpolation_vectors(w, points, _kutta_directions(lin, vectors), static, derivative=hermite)
+    current = interpolation_vectors(w, points, _kutta_directions(lin, vectors, maps), static, derivative=hermite)
     basis = gramian_projection(w, np.hstack([base, previous, current]), gramian, points=points,
                                n_balanced=base.shape[1])
     space = modal_wake_space(lin, basis, basis.n_available, static_correction=static_correction)

@@ -127,6 +127,11 @@ class WakeOnlySystem:
         """A11^{-1} A12 Phi_w (n_b, ...) for Phi_w of shape (n_wake,) or (n_wake, k): one dense product + LU solve."""
         return la.lu_solve(self.a11_lu, self.panel.A12 @ phi_w)
 
+    def wake_to_body(self) -> np.ndarray:
+        """A11^{-1} A12 (n_b, n_wake) as a dense array: one LU solve on A12 itself (the map that
+        ``body_from_wake`` applies, without multiplying A12 by an identity first)."""
+        return la.lu_solve(self.a11_lu, self.panel.A12)
+
     def body_potential(self, phi_w: np.ndarray, u: np.ndarray) -> np.ndarray:
         """Phi_b = u - A11^{-1} A12 Phi_w (body doublets and Kutta strengths), shapes (n_b,) / (n_b, k)."""
         return u - self.body_from_wake(phi_w)
@@ -680,7 +685,7 @@ class DirectWake(_WakeModel):
         n_w, n_b, n_k = w.n_wake, w.n_b, w.n_kutta
         if dense:
             a = w.transition_matrix()
-            c_body = -w.body_from_wake(np.eye(n_w))
+            c_body = -w.wake_to_body()
         else:
             a = w.operator()
             c_body = spla.LinearOperator((n_b, n_w), matvec=lambda v: -w.body_from_wake(v),

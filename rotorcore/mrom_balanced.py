@@ -137,7 +137,7 @@ def balanced_basis(wake: WakeOnlySystem, n_modes: int | None = None, *, n_blades
     """
     t = wake.transition_matrix()
     b = wake.kutta_injection.toarray()
-    c = -wake.body_from_wake(np.eye(wake.n_wake)) if output is None else np.asarray(output, dtype=float)
+    c = -wake.wake_to_body() if output is None else np.asarray(output, dtype=float)
     if wake.n_wake % n_blades or wake.n_kutta % n_blades:
         raise ValueError(f"n_wake = {wake.n_wake} and n_kutta = {wake.n_kutta} must divide by n_blades = {n_blades}")
     e = phasing_subspace(n_blades, wake.n_wake // n_blades, phasing)

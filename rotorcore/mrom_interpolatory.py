@@ -68,7 +68,7 @@ def observability_gramian(wake: WakeOnlySystem, n_blades: int = 1, phasing: str 
     subspace (dense).  A wake with max |z| >= 1 gets the gramian of T / gamma, gamma = max|z| / (1 - margin).
     Raises ValueError if the Stein iteration does not converge."""
     t = wake.transition_matrix()
-    c = -wake.body_from_wake(np.eye(wake.n_wake)) if output is None else np.asarray(output, dtype=float)
+    c = -wake.wake_to_body() if output is None else np.asarray(output, dtype=float)
     if wake.n_wake % n_blades:
         raise ValueError(f"n_wake = {wake.n_wake} must divide by n_blades = {n_blades}")
     size = wake.n_wake // n_blades if phasing is not None else wake.n_wake

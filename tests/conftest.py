@@ -11,3 +11,29 @@ def reference_dir() -> Path:
     if not REFERENCE.is_dir():
         pytest.fail(f"reference data not found at {REFERENCE} (the repository expects ../shared/reference)")
     return REFERENCE
+
+
+def _coarse_flutter_case(n_chord: int, dpsi_deg: float, pitch_deg: float):
+    """The flutter_boundary blade (omega 1.2 / 1.15 / 2.5; 2 lag, 2 flap, 2 torsion modes) on a coarse prescribed
+    panel wake (n_chord x 6 panels, dpsi_deg step): (params, blade, aero, q0) with q0 the 2-D equilibrium."""
+    import math
+
+    from rotorcore.aero.panel_aero import PanelAerodynamics, PanelSettings, hover_wake
+    from rotorcore.aero.strip import StripTheory
+    from rotorcore.equilibrium import solve_equilibrium
+    from rotorcore.params import RotorParameters
+    from rotorcore.structure.beam import BladeModel
+
+    params = RotorParameters(omega_v=1.2, omega_w=1.15, omega_phi=2.5)
+    blade = BladeModel(params, n_lag=2, n_flap=2, n_torsion=2)
+    settings = PanelSettings(wake_model="prescribed", n_chord=n_chord, n_span=6, dpsi=math.radians(dpsi_deg),
+                             last_row_factor=1 - 1e-3)
+    pitch = math.radians(pitch_deg)
+    aero = PanelAerodynamics(params, settings, pitch, hover_wake(params, settings, pitch).model.wake)
+    return params, blade, aero, solve_equilibrium(blade, StripTheory(params), pitch).q
+
+
+@pytest.fixture(scope="session")
+def coarse_flutter_case():
+    """Builder of the coarse 3-D flutter-case chain: coarse_flutter_case(n_chord, dpsi_deg, pitch_deg)."""
+    return _coarse_flutter_case

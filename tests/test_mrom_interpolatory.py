@@ -8,28 +8,17 @@ import numpy as np
 import pytest
 import scipy.linalg as la
 
-from rotorcore.aero.panel_aero import PanelAerodynamics, PanelSettings, hover_wake
-from rotorcore.aero.strip import StripTheory
 from rotorcore.aeroelastic3d import (direct_wake_space, linearize_panel, modal_wake_space, panel_roots,
                                      panel_time_response, root_matched_wake, solve_panel_equilibrium)
-from rotorcore.equilibrium import solve_equilibrium
 from rotorcore.mrom_balanced import balanced_basis
 from rotorcore.mrom_interpolatory import gramian_projection, interpolation_vectors, observability_gramian
-from rotorcore.params import RotorParameters
-from rotorcore.structure.beam import BladeModel
 
 
 @pytest.fixture(scope="module")
-def chain():
+def chain(coarse_flutter_case):
     """The flutter_boundary rotor (1.2, 1.15, 2.5) at 10 deg, coarse: 12 x 6 panels, 15 deg step, prescribed wake."""
-    params = RotorParameters(omega_v=1.2, omega_w=1.15, omega_phi=2.5)
-    blade = BladeModel(params, n_lag=2, n_flap=2, n_torsion=2)
-    settings = PanelSettings(wake_model="prescribed", n_chord=12, n_span=6, dpsi=math.radians(15),
-                             last_row_factor=1 - 1e-3)
-    pitch = math.radians(10)
-    hw = hover_wake(params, settings, pitch)
-    aero = PanelAerodynamics(params, settings, pitch, hw.model.wake)
-    peq = solve_panel_equilibrium(blade, aero, initial=solve_equilibrium(blade, StripTheory(params), pitch).q)
+    params, blade, aero, q0 = coarse_flutter_case(n_chord=12, dpsi_deg=15.0, pitch_deg=10.0)
+    peq = solve_panel_equilibrium(blade, aero, initial=q0)
     lin = linearize_panel(blade, aero, peq)
     direct = panel_roots(lin, blade, direct_wake_space(lin), coupling_steps=5)
     return params, blade, lin, peq, direct
@@ -81,6 +70,11 @@ def test_gramian_projection_keeps_the_reduced_wake_stable_where_galerkin_does_no
     for k in (4, 12, 30):
         basis = gramian_projection(w, rng.standard_normal((w.n_wake, k)), gram)
         assert np.abs(la.eigvals(basis.transition)).max() <= 1 + 1e-12
+
+
+def test_wake_to_body_is_the_map_body_from_wake_applies(chain):
+    w = chain[2].wake
+    assert np.array_equal(w.wake_to_body(), w.body_from_wake(np.eye(w.n_wake)))
 
 
 def test_dense_gramian_refuses_a_wake_too_large_for_it(chain, monkeypatch):

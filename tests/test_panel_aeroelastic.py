@@ -10,24 +10,13 @@ import numpy as np
 import pytest
 
 from rotorcore.aero import bem, kernels, loads
-from rotorcore.aero.panel_aero import PanelAerodynamics, PanelSettings, hover_wake
-from rotorcore.aero.strip import ProfileDrag, StripTheory
-from rotorcore.equilibrium import solve_equilibrium, solve_loads_equilibrium
-from rotorcore.params import RotorParameters
-from rotorcore.structure.beam import BladeModel
+from rotorcore.aero.strip import ProfileDrag
+from rotorcore.equilibrium import solve_loads_equilibrium
 
 
 @pytest.fixture(scope="module")
-def case():
-    params = RotorParameters(omega_v=1.2, omega_w=1.15, omega_phi=2.5)
-    blade = BladeModel(params, n_lag=2, n_flap=2, n_torsion=2)
-    settings = PanelSettings(wake_model="prescribed", n_chord=16, n_span=6, dpsi=math.radians(10),
-                             last_row_factor=1 - 1e-3)
-    pitch = math.radians(8)
-    hw = hover_wake(params, settings, pitch)
-    aero = PanelAerodynamics(params, settings, pitch, hw.model.wake)
-    q0 = solve_equilibrium(blade, StripTheory(params), pitch).q
-    return params, blade, aero, q0
+def case(coarse_flutter_case):
+    return coarse_flutter_case(n_chord=16, dpsi_deg=10.0, pitch_deg=8.0)
 
 
 def test_generalized_forces_are_the_virtual_work_of_the_panel_forces(case):
