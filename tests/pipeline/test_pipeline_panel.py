@@ -424,7 +424,17 @@ def test_root_matched_method_reuses_the_balanced_basis_and_matches_the_direct_ro
     assert err.loc["root_matched", "max_real_error_per_rev"] < 1e-7
     assert err.loc["root_matched", "max_frequency_rel_error"] < 1e-7
     assert err.loc["balanced", "max_real_error_per_rev"] > 1e-4
-    for column in ("tip_lag_error", "tip_flap_error", "tip_torsion_error"):
-        assert np.isfinite(err.loc["root_matched", column]) and np.isfinite(err.loc["balanced", column])
+    # the tip-history errors, recomputed from time_response.csv: max |x - x_direct| / max |x_direct|
+    resp = pd.read_csv(run["outputs"] / "studies" / "smoke" / "time_response.csv")
+    direct = resp[resp["method"] == "direct"].sort_values("psi_deg")
+    for method in ("balanced", "root_matched"):
+        reduced = resp[resp["method"] == method].sort_values("psi_deg")
+        assert len(reduced) == len(direct) > 10
+        for column, name in (("tip_lag", "tip_lag_error"), ("tip_flap", "tip_flap_error"),
+                             ("tip_torsion_deg", "tip_torsion_error")):
+            expected = (np.abs(reduced[column].to_numpy() - direct[column].to_numpy()).max()
+                        / np.abs(direct[column].to_numpy()).max())
+            assert err.loc[method, name] == pytest.approx(expected, rel=1e-9)
+    assert err.loc["root_matched", "tip_torsion_error"] < err.loc["balanced", "tip_torsion_error"]
     report = (run["outputs"] / "studies" / "smoke" / "report.md").read_text()
     assert "## Reduced wakes against the direct wake" in report
