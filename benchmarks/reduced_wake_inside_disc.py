@@ -4,7 +4,7 @@ and the structural roots of flap 1 and torsion 1 lie well inside it, where the 2
     python benchmarks/reduced_wake_inside_disc.py [--pitch 8] [--modes 20,40,80,160] [override ...]
 
 For one pitch of the `flutter_boundary` rotor (default discretisation, any Hydra overrides after the options)
-it builds the 3-D equilibrium and its linear model once (``pipeline.stages._panel.equilibrium_chain``, the
+it builds the 3-D equilibrium and its linear model once (``pipeline.stages._wakes.equilibrium_chain``, the
 flutter stage's chain), the balanced and the eigenmode (MROM) bases of one rigid-geometry hover wake as the
 `mrom` stage does (``rigid_basis``), and prints for each reduced wake and mode count the relative error of the aerodynamic part of the
 structural Schur complement S(z) (``rotorcore.coupled.schur_complement`` minus its uncoupled value)
@@ -35,8 +35,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from pipeline.app import compose_config  # noqa: E402
 from pipeline.plan import build_plan  # noqa: E402
 from pipeline.stages import default_registry  # noqa: E402
-from pipeline.stages._panel import (equilibrium_chain, panel_settings, rigid_basis, rigid_rotor,  # noqa: E402
-                                    wake_space)
+from pipeline.stages._panel import panel_settings, rigid_rotor  # noqa: E402
+from pipeline.stages._wakes import equilibrium_chain, rigid_basis, wake_space  # noqa: E402
 from rotorcore.aero.panel_aero import hover_wake  # noqa: E402
 from rotorcore.aeroelastic3d import _resolvent, panel_roots  # noqa: E402
 from rotorcore.coupled import assemble_coupled, schur_complement  # noqa: E402

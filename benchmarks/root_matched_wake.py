@@ -32,7 +32,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from pipeline.app import compose_config  # noqa: E402
 from pipeline.plan import build_plan  # noqa: E402
 from pipeline.stages import default_registry  # noqa: E402
-from pipeline.stages._panel import equilibrium_chain, panel_settings, rigid_basis, rigid_rotor  # noqa: E402
+from pipeline.stages._panel import panel_settings, rigid_rotor  # noqa: E402
+from pipeline.stages._wakes import equilibrium_chain, rigid_basis  # noqa: E402
 from rotorcore.aero.panel_aero import hover_wake  # noqa: E402
 from rotorcore.aeroelastic3d import (direct_wake_space, modal_wake_space, panel_roots,  # noqa: E402
                                      panel_time_response, root_matched_wake)

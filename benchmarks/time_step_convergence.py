@@ -4,7 +4,7 @@
 
 The paper marches at 0.25 deg; the pipeline's default is 5 deg.  For one pitch of the `time_response` rotor
 (flutter_boundary properties; any Hydra overrides after the options) this builds the equilibrium and linear
-model at each step (the flutter stage's chain, ``pipeline.stages._panel.equilibrium_chain``) and prints the
+model at each step (the flutter stage's chain, ``pipeline.stages._wakes.equilibrium_chain``) and prints the
 lag 1, flap 1 and torsion 1 roots s [per rev] of the direct wake, with the wake size and the wall time.
 Measured at 13 deg: lag 1 Re s = -0.0622 / -0.0626 / -0.0638 at 5 / 2.5 / 1.25 deg, so the step does not
 explain the missing flutter onset (paper: 11 deg).  BLAS threads are capped at one.
@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from root_matched_wake import linearize_config  # noqa: E402
 
-from pipeline.stages._panel import equilibrium_chain  # noqa: E402
+from pipeline.stages._wakes import equilibrium_chain  # noqa: E402
 from rotorcore.aeroelastic3d import direct_wake_space, panel_roots  # noqa: E402
 
 

@@ -17,8 +17,8 @@ from __future__ import annotations
 from .. import codec
 from . import StageOutput, importable, is_available, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero
-from ._panel import (BASIS_MODULES, CHAIN_MODULES, basis_from_arrays, blade_model, linear_from_arrays, roots_output,
-                     wake_space)
+from ._chain import CHAIN_MODULES, blade_model, linear_from_arrays
+from ._wakes import BASIS_MODULES, basis_from_arrays, roots_output, wake_space
 
 
 class EigenStage:

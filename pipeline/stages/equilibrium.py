@@ -18,7 +18,8 @@ import numpy as np
 from .. import codec
 from . import StageOutput, importable, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero, deg
-from ._panel import CHAIN_MODULES, blade_model, panel_aero, wake_from_arrays
+from ._chain import CHAIN_MODULES, blade_model, panel_aero
+from ._panel import wake_from_arrays
 
 
 class EquilibriumStage:

@@ -22,7 +22,8 @@ import numpy as np
 from . import StageOutput, importable
 from . import is_available
 from ._models import MODEL_MODULES, blade_and_aero, deg
-from ._panel import BASIS_MODULES, CHAIN_MODULES, equilibrium_chain, roots_output, wake_space
+from ._chain import CHAIN_MODULES
+from ._wakes import BASIS_MODULES, equilibrium_chain, roots_output, wake_space
 
 
 def first_root_real(s: np.ndarray, modes, order, family: str) -> float:

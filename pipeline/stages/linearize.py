@@ -9,7 +9,8 @@ from __future__ import annotations
 from .. import codec
 from . import StageOutput, importable, is_available, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero, deg
-from ._panel import CHAIN_MODULES, blade_model, linear_arrays, panel_aero, wake_from_arrays
+from ._chain import CHAIN_MODULES, blade_model, linear_arrays, panel_aero
+from ._panel import wake_from_arrays
 
 
 class LinearizeStage:
@@ -39,7 +40,7 @@ class LinearizeStage:
         """``rotorcore.aeroelastic3d.linearize_panel`` about the stored equilibrium (its panel solution is
         recomputed from q0: one steady solve). Datasets: structure M, C, K [per rev], q0, pitch; load
         sensitivities rhs_q, rhs_y, force_q, force_y, force_phi, force_phi_rate; the equilibrium-geometry
-        panel system eq_A11, eq_A12, eq_S and layout; dpsi [rad] (``_panel.linear_arrays``)."""
+        panel system eq_A11, eq_A12, eq_S and layout; dpsi [rad] (``_chain.linear_arrays``)."""
         from rotorcore.aeroelastic3d import PanelEquilibrium, linearize_panel
         from rotorcore.equilibrium import LoadIteration
 

@@ -27,7 +27,8 @@ import math
 import numpy as np
 
 from . import StageOutput, importable, is_available, unavailable_output
-from ._panel import BASIS_MODULES, CHAIN_MODULES, basis_from_arrays, blade_model, linear_from_arrays
+from ._chain import CHAIN_MODULES, blade_model, linear_from_arrays
+from ._wakes import BASIS_MODULES, basis_from_arrays
 
 
 class MromErrorStage:

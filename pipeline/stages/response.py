@@ -13,8 +13,8 @@ import time
 from .. import codec
 from . import StageOutput, importable, is_available, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero, deg
-from ._panel import (BASIS_MODULES, CHAIN_MODULES, basis_from_arrays, blade_model, linear_from_arrays,
-                     wake_space)
+from ._chain import CHAIN_MODULES, blade_model, linear_from_arrays
+from ._wakes import BASIS_MODULES, basis_from_arrays, wake_space
 
 
 class ResponseStage:

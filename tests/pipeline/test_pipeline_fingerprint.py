@@ -52,3 +52,20 @@ def test_physics_stage_fingerprint_covers_the_modules_it_calls():
     closure = module_closure(registry["eigen"].code_modules)
     assert {"rotorcore.stability", "rotorcore.aero.strip", "rotorcore.structure.beam",
             "pipeline.stages.eigen"} <= set(closure)
+
+
+def test_chain_and_wake_helpers_stay_out_of_the_geometry_fingerprint():
+    """Editing the aeroelastic chain's helpers (``_chain``) or the reduced wakes (``_wakes``, the basis
+    modules) must not recompute the free-wake geometry, influence or hover stages; the stages that run them
+    must see the edit."""
+    from pipeline.stages import default_registry
+
+    registry = default_registry()
+    helpers = {"pipeline.stages._chain", "pipeline.stages._wakes", "rotorcore.mrom_balanced",
+               "rotorcore.aeroelastic3d"}
+    for name in ("geometry", "influence", "hover"):
+        assert not helpers & set(module_closure(registry[name].code_modules)), name
+    for name in ("eigen", "response", "flutter", "mrom_error"):
+        assert helpers <= set(module_closure(registry[name].code_modules)), name
+    chain = set(module_closure(registry["linearize"].code_modules))
+    assert "pipeline.stages._chain" in chain and "pipeline.stages._wakes" not in chain

@@ -72,7 +72,8 @@ def test_every_panel_stage_runs_and_stores_its_arrays(run):
     # they are eigen-triplets of the wake-only T of the stored influence matrices: T X = X diag(z), Y^T X = I
     from rotorcore.mrom import wake_only_system
 
-    from pipeline.stages._panel import basis_from_arrays, system_from_arrays
+    from pipeline.stages._panel import system_from_arrays
+    from pipeline.stages._wakes import basis_from_arrays
 
     wake = wake_only_system(system_from_arrays(influence.arrays))
     b = basis_from_arrays(basis.arrays, basis.meta["method"])
@@ -393,7 +394,7 @@ def test_flutter_search_chain_reproduces_the_grid_artifacts(run):
     same direct roots, and the mrom stage's basis."""
     from pipeline.plan import build_plan
     from pipeline.stages import default_registry
-    from pipeline.stages._panel import basis_from_arrays, equilibrium_chain, wake_space
+    from pipeline.stages._wakes import basis_from_arrays, equilibrium_chain, wake_space
     from rotorcore.aeroelastic3d import panel_roots
 
     plan = build_plan(run["compose"](), default_registry())

@@ -1,0 +1,96 @@
+"""Reduced and direct wakes of the coupled blade, shared by the eigen, response, flutter and mrom_error stages:
+a stored basis <-> rotorcore object, the wake block of a method (``wake_space``), the roots' artifact, and the
+whole chain in one process (``equilibrium_chain``, the flutter search's).
+
+``BASIS_MODULES`` is what these stages run on top of ``_chain.CHAIN_MODULES``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from ._chain import blade_model, panel_aero
+from ._panel import build_basis, complex_from, panel_settings, rigid_rotor
+
+#: what the stages that build a reduced wake also run
+BASIS_MODULES = ("pipeline.stages._wakes", "rotorcore.mrom_balanced")
+
+
+def basis_from_arrays(arrays: Mapping[str, np.ndarray], method: str):
+    """The stored wake basis: a BalancedBasis (method "balanced") or a WakeEigenbasis."""
+    from rotorcore.mrom import WakeEigenbasis
+
+    if method == "balanced":
+        from rotorcore.mrom_balanced import BalancedBasis
+
+        return BalancedBasis(right=np.array(arrays["right"]), left=np.array(arrays["left"]),
+                             hankel=np.array(arrays["hankel"]), transition=np.array(arrays["transition"]))
+
+    return WakeEigenbasis(multipliers=complex_from(arrays, "multipliers"), right=complex_from(arrays, "right"),
+                          left=complex_from(arrays, "left"), method=method)
+
+
+def wake_space(lin, method: str, n_modes: int, static_correction: bool, basis=None, n_blades: int = 1):
+    """The wake block of the coupled system: direct, or reduced on ``basis`` (the mrom stage's artifact).
+    method "root_matched": n_modes balanced directions of ``basis`` plus interpolation at every structural root
+    of this linear model (``rotorcore.aeroelastic3d.root_matched_wake``; n_blades for the phasing subspace);
+    raises RuntimeError if its point iteration does not converge."""
+    from rotorcore.aeroelastic3d import direct_wake_space, modal_wake_space, root_matched_wake
+
+    if method == "direct":
+        return direct_wake_space(lin)
+    if basis is None:
+        raise ValueError(f"method {method!r} needs a wake basis from the mrom stage")
+    if method == "root_matched":
+        rm = root_matched_wake(lin, basis, int(n_modes), n_blades=int(n_blades),
+                               static_correction=bool(static_correction))
+        if not rm.converged:
+            raise RuntimeError(f"root_matched wake: the interpolation points did not settle in {rm.iterations} "
+                               f"iterations (last change {rm.changes[-1]:.1e}); use method balanced or mrom here")
+        return rm.space
+    return modal_wake_space(lin, basis, int(n_modes), static_correction=bool(static_correction))
+
+
+def roots_output(roots) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+    """Eigen-stage arrays/meta from a list of StructuralRoot: s [per rev], z, order, damping_ratio, mode labels."""
+    s = np.array([r.s for r in roots], dtype=complex)
+    arrays = {"s": s, "z": np.array([r.z for r in roots], dtype=complex),
+              "order": np.array([int(r.order) for r in roots], dtype=int),
+              "damping_ratio": -s.real / np.maximum(np.abs(s), 1e-300),
+              "iterations": np.array([int(r.iterations) for r in roots], dtype=int)}
+    return arrays, {"mode": [str(r.mode) for r in roots]}
+
+
+def equilibrium_chain(config: Mapping[str, Any], pitch_deg: float, basis_n_modes: int | None = None,
+                      basis_kind: str = "mrom"):
+    """Everything from the rigid hover wake to the linear model at one pitch, in one process (used by the
+    flutter search between grid points). Returns (blade, lin, basis or None); raises EquilibriumError.
+    basis_kind : "mrom" (eigenbasis, the mrom stage's "auto"), "balanced" or "root_matched" (the balanced basis,
+    as the mrom stage builds it)."""
+    from rotorcore.aero.panel_aero import hover_wake
+    from rotorcore.aeroelastic3d import linearize_panel, solve_panel_equilibrium
+
+    pitch = math.radians(pitch_deg)
+    params, blade = blade_model(config)
+    settings = panel_settings(config)
+    hw = hover_wake(rigid_rotor(config["rotor"]), settings, pitch)
+    aero = panel_aero(config, params, pitch, hw.model.wake)
+    peq = solve_panel_equilibrium(blade, aero)
+    lin = linearize_panel(blade, aero, peq, phasing=config.get("phasing", "collective"))
+    basis = rigid_basis(config, hw, basis_n_modes, basis_kind) if basis_n_modes else None
+    return blade, lin, basis
+
+
+def rigid_basis(config: Mapping[str, Any], hover, n_modes: int, basis_kind: str = "mrom"):
+    """The reduced-wake basis of the rigid-blade hover wake ``hover`` (``bem.HoverSolution``), as the ``mrom``
+    stage builds it: basis_kind "mrom" (eigenbasis, "auto"), "balanced" or "root_matched" (the balanced basis)."""
+    from rotorcore.aero.panel_aero import dynamic_system
+    from rotorcore.mrom import wake_only_system
+
+    wake = wake_only_system(dynamic_system(hover.model.system, panel_settings(config)))
+    return build_basis(wake, "balanced" if basis_kind in ("balanced", "root_matched") else "auto", int(n_modes),
+                       int(config["rotor"]["n_blades"]), config.get("phasing", "collective"))
