@@ -1,7 +1,8 @@
 """Reduced wakes against the direct one on the coupled blade: every structural root and the 10-revolution time
-histories, for the paper's MROM, the balanced wake and the root-matched wake (rotorcore.mrom_interpolatory).
+histories, for the paper's MROM, the balanced wake, the band-limited balanced wake of the equilibrium
+(rotorcore.mrom_band, band --band per rev) and the root-matched wake (rotorcore.mrom_interpolatory).
 
-    python benchmarks/root_matched_wake.py [--pitch 11,13] [--balanced 0,10,20] [override ...]
+    python benchmarks/root_matched_wake.py [--pitch 11,13] [--balanced 0,10,20] [--band 4] [override ...]
 
 For each pitch of the `time_response` rotor (flutter_boundary properties, default discretisation; any Hydra
 overrides after the options) it builds the equilibrium and linear model once (the flutter stage's chain) and the
@@ -37,6 +38,7 @@ from pipeline.stages._wakes import equilibrium_chain, rigid_basis  # noqa: E402
 from rotorcore.aero.panel_aero import hover_wake  # noqa: E402
 from rotorcore.aeroelastic3d import (direct_wake_space, modal_wake_space, panel_roots,  # noqa: E402
                                      panel_time_response, root_matched_wake)
+from rotorcore.mrom_band import band_balanced_basis  # noqa: E402
 
 
 def linearize_config(overrides, pitch):
@@ -51,6 +53,7 @@ def main(argv=None):
     ap.add_argument("--pitch", default="11,13")
     ap.add_argument("--balanced", default="0,4,10,20")
     ap.add_argument("--revolutions", type=float, default=10.0)
+    ap.add_argument("--band", type=float, default=4.0, help="band_balanced band [per rev] (mrom.band_per_rev)")
     args, overrides = ap.parse_known_args(argv)
     for pitch in [float(p) for p in args.pitch.split(",")]:
         config = linearize_config(overrides, pitch)
@@ -83,6 +86,10 @@ def main(argv=None):
         models = [("mrom-4", lambda: modal_wake_space(lin, eig, 4), t_eig),
                   ("mrom-20", lambda: modal_wake_space(lin, eig, 20), t_eig)]
         models += [(f"balanced-{r}", (lambda r=r: modal_wake_space(lin, bal, r)), t_bal) for r in (4, 20, 40)]
+        t0 = time.perf_counter()
+        band = band_balanced_basis(lin, 40, args.band, n_blades=n_blades)
+        t_band = time.perf_counter() - t0
+        models += [(f"band-balanced-{r}", (lambda r=r: modal_wake_space(lin, band, r)), t_band) for r in (4, 20, 40)]
         info = {}
         for nb in [int(b) for b in args.balanced.split(",")]:
             def build(nb=nb):

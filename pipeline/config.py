@@ -28,14 +28,16 @@ class Method(str, Enum):
     mrom = "mrom"            # the paper's wake eigenmodes (largest |z|)
     balanced = "balanced"    # balanced truncation of the wake-only system (rotorcore.mrom_balanced)
     root_matched = "root_matched"   # balanced directions + interpolation at the structural roots (mrom_interpolatory)
+    band_balanced = "band_balanced"  # balanced on the blade's ports, gramians limited to a frequency band (mrom_band)
 
 
-#: the reduced wake models (each needs a basis from the ``mrom`` stage and n_modes > 0; root_matched uses the
-#: balanced basis: n_modes balanced directions, plus 4 states per structural root)
-REDUCED_METHODS = (Method.mrom, Method.balanced, Method.root_matched)
+#: the reduced wake models (each needs n_modes > 0 and a basis: from the ``mrom`` stage on the rigid geometry,
+#: root_matched on the balanced one (n_modes balanced directions, plus 4 states per structural root);
+#: band_balanced from the ``band_basis`` stage on the equilibrium's linear model)
+REDUCED_METHODS = (Method.mrom, Method.balanced, Method.root_matched, Method.band_balanced)
 #: the reduced wakes of the mrom_convergence part (harmonic motion of a blade mode; root_matched is built on
 #: the coupled roots, which that part does not compute)
-CONVERGENCE_METHODS = (Method.mrom, Method.balanced)
+CONVERGENCE_METHODS = (Method.mrom, Method.balanced, Method.band_balanced)
 
 
 class ClusterKind(str, Enum):
@@ -118,9 +120,17 @@ class StructureConfig:
 
 @dataclass
 class MromConfig:
-    """Wake-eigenmode reduced-order model (panel model only); n_modes is a sweep axis."""
+    """Reduced wakes (panel model only); n_modes is a sweep axis.
+
+    static_correction : the static correction (paper Eqs. 20-21) for every reduced wake.
+    band_per_rev : method band_balanced, the frequency band 0..band_per_rev [per rev] of its gramians (and the
+        weight of the rate ports); must stay below the time step's Nyquist rate 180 / dpsi_deg.
+    band_nodes : method band_balanced, Gauss-Legendre nodes of the band's quadrature (>= 2).
+    """
 
     static_correction: bool = MISSING
+    band_per_rev: float = 4.0
+    band_nodes: int = 32
 
 
 @dataclass
@@ -351,6 +361,14 @@ def validate(cfg: DictConfig | Config) -> Config:
         if obj.aero.model is AeroModel.strip2d and method in sweep.response_methods:
             fail("sweep.response_methods", f"method '{method.value}' needs aero=panel3d (the strip model has no "
                  "wake)")
+    band = obj.mrom.band_per_rev
+    if not (_finite(band) and band > 0):
+        fail("mrom.band_per_rev", f"must be > 0 per rev, got {band!r}")
+    if _finite(obj.solver.dpsi_deg) and obj.solver.dpsi_deg > 0 and band * obj.solver.dpsi_deg > 180.0:
+        fail("mrom.band_per_rev", f"{band!r} per rev is above the Nyquist rate of solver.dpsi_deg = "
+             f"{obj.solver.dpsi_deg!r} ({180.0 / obj.solver.dpsi_deg:.4g} per rev)")
+    if isinstance(obj.mrom.band_nodes, bool) or not isinstance(obj.mrom.band_nodes, int) or obj.mrom.band_nodes < 2:
+        fail("mrom.band_nodes", f"must be an integer >= 2, got {obj.mrom.band_nodes!r}")
     if sweep.response_methods and not sweep.response_pitch_deg:
         fail("sweep.response_methods", "needs sweep.response_pitch_deg (the pitches it is computed at)")
     if obj.aero.model is AeroModel.panel3d:
@@ -374,8 +392,8 @@ def validate(cfg: DictConfig | Config) -> Config:
         mc = obj.mrom_convergence
         if obj.aero.model is not AeroModel.panel3d or not any(m in sweep.methods for m in CONVERGENCE_METHODS) \
                 or not any(n > 0 for n in sweep.n_modes):
-            fail("parts", "mrom_convergence needs aero=panel3d, method 'mrom' or 'balanced' and n_modes > 0 in "
-                 "the sweep")
+            fail("parts", "mrom_convergence needs aero=panel3d, method 'mrom', 'balanced' or 'band_balanced' and "
+                 "n_modes > 0 in the sweep")
         if not mc.motions or any(m not in ("pitch", "plunge") for m in mc.motions):
             fail("mrom_convergence.motions", f"must list 'pitch' and/or 'plunge', got {list(mc.motions)}")
         if not mc.frequencies_per_rev or any(not (_finite(k) and k >= 0) for k in mc.frequencies_per_rev):

@@ -47,8 +47,10 @@ def _curves(frame: pd.DataFrame, extra: tuple[str, ...] = ()):
         yield label, group
 
 
-_METHOD_COLORS = {"direct": "tab:blue", "mrom": "tab:orange", "balanced": "tab:green", "root_matched": "tab:red"}
-_METHOD_NAMES = {"mrom": "MROM", "balanced": "balanced", "root_matched": "root-matched"}
+_METHOD_COLORS = {"direct": "tab:blue", "mrom": "tab:orange", "balanced": "tab:green", "root_matched": "tab:red",
+                  "band_balanced": "tab:purple"}
+_METHOD_NAMES = {"mrom": "MROM", "balanced": "balanced", "root_matched": "root-matched",
+                 "band_balanced": "band-balanced"}
 
 
 def _model_label(row) -> str:
@@ -69,7 +71,7 @@ def _style(row) -> dict:
     if row["aero_model"] == "strip2d":
         return {"color": "k", "ls": "--", "marker": "x"}
     method = row.get("method", "direct")
-    style = {"color": _METHOD_COLORS.get(method, "tab:purple"), "ls": "-", "marker": "o"}
+    style = {"color": _METHOD_COLORS.get(method, "tab:brown"), "ls": "-", "marker": "o"}
     if method != "direct" and int(row.get("n_modes", 0)) < int(row.get("_max_modes", 0)):
         style.update(ls=":", marker="s")
     return style

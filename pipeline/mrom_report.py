@@ -53,35 +53,70 @@ def build_mrom_tables(plan, store) -> dict[str, pd.DataFrame]:
             "_spectrum": pd.DataFrame(spectra, columns=["pitch_deg", "real", "imag", "basis"])}
 
 
+def markdown(tables) -> list[str]:
+    """Report section: per reduced wake, collective and state count, the worst wake-dependent generalised-force
+    and sectional-lift errors over the motions and frequencies, with the static correction (issue 5's case)."""
+    err = tables["mrom_error"]
+    err = err[err["static_correction"].astype(bool)]
+    if not len(err):
+        return []
+    worst = (err.groupby(["method", "pitch_deg", "n_modes", "n_kept"], sort=False)[["rel_error", "lift_rel_error"]]
+             .max().reset_index())
+    worst["within_2_percent"] = worst[["rel_error", "lift_rel_error"]].max(axis=1) <= 0.02
+    freqs = ", ".join(f"{k:g}" for k in sorted(err["frequency_per_rev"].unique()))
+    lines = ["## Reduced wakes for prescribed harmonic motion", "",
+             f"Worst relative error over the motions ({', '.join(dict.fromkeys(err['motion']))}) and the frequencies "
+             f"({freqs} per rev), with the static correction, of the wake-dependent generalised force "
+             "(`rel_error`) and sectional lift (`lift_rel_error`, max over strips); every case is in "
+             "`mrom_error.csv`.", "",
+             "| method | pitch_deg | n_modes | n_kept | rel_error | lift_rel_error | within_2_percent |",
+             "|---|---|---|---|---|---|---|"]
+    for _, r in worst.iterrows():
+        lines.append(f"| {r['method']} | {r['pitch_deg']:g} | {int(r['n_modes'])} | {int(r['n_kept'])} | "
+                     f"{r['rel_error']:.4g} | {r['lift_rel_error']:.4g} | {'yes' if r['within_2_percent'] else 'no'} |")
+    return lines + [""]
+
+
+_METHOD_TITLES = {"mrom": "paper's MROM (wake eigenmodes, largest |z|)",
+                  "balanced": "balanced truncation (Kutta input -> body potential)",
+                  "band_balanced": "band-balanced (blade ports, band 0..mrom.band_per_rev)"}
+
+
 def write_mrom_figures(tables, study_dir: Path) -> list[Path]:
+    """``mrom_error.png``: per reduced wake (columns) and metric (rows), the worst error over the motions
+    (pitch, plunge) and the frequencies of the study against the states kept, one colour per collective,
+    solid with and dotted without static correction; the 2 % line of issue 5.  ``wake_spectrum.png``."""
     files = []
     err = tables["mrom_error"]
-    metrics = [("rel_error", "||Q_red − Q_direct|| / ||Q_direct|| [-] (generalised force)")]
+    metrics = [("rel_error", "worst ||Q_red − Q_direct|| / ||Q_direct|| [-]\n(wake part of generalised force)")]
     if "lift_rel_error" in err and err["lift_rel_error"].notna().any():
-        metrics.append(("lift_rel_error", "max |L_red − L_direct| / max |L_direct| [-] (sectional lift)"))
-    n_motion = max(1, err["motion"].nunique())
-    fig, axes = plt.subplots(len(metrics), n_motion, figsize=(6.5 * n_motion, 4.6 * len(metrics)),
-                             constrained_layout=True, squeeze=False)
+        metrics.append(("lift_rel_error", "worst max|L_red − L_direct| / max|L_direct| [-]\n"
+                                          "(wake part of sectional lift, over strips)"))
+    methods = list(dict.fromkeys(err["method"])) or ["mrom"]
+    pitches = sorted(err["pitch_deg"].unique())
+    freqs = ", ".join(f"{k:g}" for k in sorted(err["frequency_per_rev"].unique()))
+    motions = " and ".join(dict.fromkeys(err["motion"]))
+    fig, axes = plt.subplots(len(metrics), len(methods), figsize=(4.6 * len(methods), 3.9 * len(metrics)),
+                             constrained_layout=True, squeeze=False, sharey="row")
     for row, (metric, ylabel) in enumerate(metrics):
-        for ax, (motion, group) in zip(axes[row], err.groupby("motion", sort=False)):
-            cases = list(dict.fromkeys(zip(group["pitch_deg"], group["frequency_per_rev"])))
-            for (method, pitch, k, static), g in group.groupby(["method", "pitch_deg", "frequency_per_rev",
-                                                                "static_correction"], sort=False):
-                style = {(True, "mrom"): "-o", (False, "mrom"): ":s", (True, "balanced"): "--^",
-                         (False, "balanced"): "-.v"}[(bool(static), method)]
-                ax.semilogy(g["n_kept"], g[metric], style, ms=4,
-                            color=plt.cm.viridis(cases.index((pitch, k)) / max(1, len(cases) - 1)),
-                            label=f"{'eigenmodes' if method == 'mrom' else 'balanced'}, θ={pitch:g}°, k={k:g}/rev, "
-                                  f"{'with' if static else 'no'} static corr.")
-            ax.axhline(0.02, color="r", lw=0.8, ls="--")
-            ax.set_xlabel("wake states kept (eigenmodes: conjugate pairs whole) [-]")
-            ax.set_ylabel(ylabel)
-            ax.set_title(f"harmonic {motion}: first {'torsion' if motion == 'pitch' else 'flap'} mode, unit "
-                         "amplitude (red: 2 %)", fontsize=10)
-            ax.grid(alpha=0.3, which="both")
+        for col, method in enumerate(methods):
+            ax = axes[row][col]
+            g = err[err["method"] == method]
+            worst = g.groupby(["pitch_deg", "static_correction", "n_kept"])[metric].max().reset_index()
+            for (pitch, static), w in worst.groupby(["pitch_deg", "static_correction"], sort=True):
+                color = plt.cm.viridis(pitches.index(pitch) / max(1, len(pitches) - 1))
+                ax.semilogy(w["n_kept"], w[metric], "-o" if static else ":s", ms=4, color=color,
+                            label=f"θ = {pitch:g}°, {'with' if static else 'without'} static correction")
+            ax.axhline(0.02, color="r", lw=0.8, ls="--", label="2 % (issue 5)")
+            ax.set_xlabel("wake states kept [-] (eigenmodes: conjugate pairs whole)")
+            if col == 0:
+                ax.set_ylabel(ylabel)
             if row == 0:
-                ax.legend(fontsize=5)
-    fig.suptitle("Reduced wake vs the direct wake: wake-dependent generalised force Q and sectional lift L")
+                ax.set_title(_METHOD_TITLES.get(method, method), fontsize=9)
+            ax.grid(alpha=0.3, which="both")
+    axes[0][0].legend(fontsize=6, loc="lower left")
+    fig.suptitle(f"Reduced wake vs the direct wake, unit harmonic {motions} (first torsion / flap mode) at "
+                 f"{freqs} per rev: worst over motions and frequencies (all cases in mrom_error.csv)", fontsize=9)
     path = study_dir / "mrom_error.png"
     fig.savefig(path, dpi=110, metadata=_METADATA)
     plt.close(fig)

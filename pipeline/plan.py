@@ -103,6 +103,7 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
     reduced = [m for m in methods + response_only if m in REDUCED_METHODS]
     use_mrom = panel and bool(reduced) and bool(mrom_modes)
     models = [aero_model] + ([AeroModel.strip2d] if panel and cfg.sweep.compare_strip2d else [])
+    band_settings = {"band_per_rev": float(cfg.mrom.band_per_rev), "band_nodes": int(cfg.mrom.band_nodes)}
 
     # the MROM convergence part runs the aeroelastic chain up to the linearisation (and its roots) as well
     convergence = "mrom_convergence" in parts and panel and use_mrom
@@ -112,10 +113,14 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
         needed += ["geometry"]
     if hover:
         needed += ["hover"]
+    # band_balanced is built on each equilibrium's linear model (band_basis stage), the others on the rigid
+    # geometry's wake (mrom stage)
+    rigid_basis_methods = [m for m in reduced if m is not Method.band_balanced]
+    use_band = use_mrom and Method.band_balanced in reduced
     if aeroelastic and panel:
-        needed += ["influence"] + (["mrom"] if use_mrom else [])
+        needed += ["influence"] + (["mrom"] if use_mrom and rigid_basis_methods else [])
     if aeroelastic:
-        needed += ["equilibrium", "linearize", "eigen"]
+        needed += ["equilibrium", "linearize"] + (["band_basis"] if use_band else []) + ["eigen"]
         if convergence:
             needed.append("mrom_error")
         if response_pitches:
@@ -126,6 +131,8 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                "influence": f"aero={aero_model.value} has no influence matrices",
                "mrom": (f"aero={aero_model.value} has no wake eigenmodes" if not panel else
                         "no method 'mrom', 'balanced' or 'root_matched' with n_modes > 0 in the sweep"),
+               "band_basis": (f"aero={aero_model.value} has no wake" if not panel else
+                              "no method 'band_balanced' with n_modes > 0 in the sweep"),
                "hover": "the study has no rigid-rotor hover part",
                "equilibrium": "the study has no aeroelastic part", "linearize": "the study has no aeroelastic part",
                "eigen": "the study has no aeroelastic part",
@@ -184,7 +191,7 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                     geometry = geometry_task({k: rotor[k] for k in _GEOMETRY_ROTOR_FIELDS}, wake, pitch, at)
                     influence = task("influence", {}, {"geometry": ("geometry", geometry.key)}, at)
                     panel_up[pitch] = {"geometry": ("geometry", geometry.key)}
-                    for method in (reduced if use_mrom else []):
+                    for method in (rigid_basis_methods if use_mrom else []):
                         if method in response_only and pitch not in response_pitches:
                             continue
                         # eigenbasis config unchanged from version 1 of the plan (its cache keys stay valid)
@@ -199,6 +206,12 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                 eq = task("equilibrium", {**physics, "newton": newton, "pitch_deg": pitch}, geo_up, at)
                 lin = task("linearize", {**physics, **({"pitch_deg": pitch} if is_panel else {})},
                            {"equilibrium": ("equilibrium", eq.key), **geo_up}, at)
+                if is_panel and use_band and not (Method.band_balanced in response_only
+                                                  and pitch not in response_pitches):
+                    band = task("band_basis", {**physics, "pitch_deg": pitch, "n_modes": max(mrom_modes),
+                                               **band_settings},
+                                {"linearize": ("linearize", lin.key)}, {**at, "basis": "band_balanced"})
+                    panel_up[pitch]["basis:band_balanced"] = ("band_basis", band.key)
                 if convergence and is_panel and pitch in eigen_pitches:
                     mc = cfg.mrom_convergence
                     for method in [m for m in reduced if m in CONVERGENCE_METHODS and m not in response_only]:
@@ -246,7 +259,8 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                     static = bool(cfg.mrom.static_correction) if method_name != "direct" else False
                     task("flutter", {**physics, "method": method_name, "n_modes": n_modes,
                                      "static_correction": static, "mode": mode_name,
-                                     "pitch_grid_deg": sorted(keys), "pitch_xtol_deg": 0.01},
+                                     "pitch_grid_deg": sorted(keys), "pitch_xtol_deg": 0.01,
+                                     **(band_settings if method_name == Method.band_balanced.value else {})},
                          {f"eigen@{p:g}": ("eigen", k) for p, k in sorted(keys.items())},
                          {**point, "method": method_name, "n_modes": n_modes, "mode": mode_name})
     return plan

@@ -148,7 +148,7 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
                                                                     and labels.get("aero_model") == "panel3d")
         group = (task.stage, labels.get("method", "direct") if method_specific else "shared",
                  int(labels.get("n_modes", 0)) if method_specific else 0, labels.get("aero_model"))
-        if task.stage == "mrom":                      # the basis belongs to its reduced method
+        if task.stage in ("mrom", "band_basis"):      # the basis belongs to its reduced method
             group = (task.stage, labels.get("basis", "mrom"), 0, labels.get("aero_model"))
         timing = store.timing(task.stage, task.key)
         entry = cpu.setdefault(group, {"cpu_s": 0.0, "wall_s": 0.0, "n_tasks": 0})
@@ -161,7 +161,8 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
     for row in cpu_rows:  # CPU time relative to the direct wake, same stage and model (paper Table 2)
         direct = next((r for r in cpu_rows if r["stage"] == row["stage"] and r["aero_model"] == row["aero_model"]
                        and r["method"] == "direct"), None)
-        if direct is not None and row["method"] in ("direct", "mrom", "balanced", "root_matched"):
+        if direct is not None and row["method"] in ("direct", "mrom", "balanced", "root_matched",
+                                                                  "band_balanced"):
             row["ratio_to_direct"] = row["cpu_s"] / direct["cpu_s"] if direct["cpu_s"] > 0 else math.nan
             if "march_cpu_s" in row and "march_cpu_s" in direct and direct["march_cpu_s"] > 0:
                 row["march_ratio_to_direct"] = row["march_cpu_s"] / direct["march_cpu_s"]
@@ -317,6 +318,9 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
     if unstable:
         head, sep, tail = text.partition("## Figures")
         text = head + "\n".join(unstable) + "\n\n" + sep + tail
+    if mrom_tables is not None:
+        head, sep, tail = text.partition("## Figures")
+        text = head + "\n".join(mrom_report.markdown(mrom_tables)) + "\n" + sep + tail
     if hover_tables is not None:
         from . import hover_report
 
@@ -466,7 +470,8 @@ def _markdown(study_name: str, tables: dict[str, pd.DataFrame], figure_files: li
         parts += ["## Reduced wakes against the direct wake", "",
                   "Worst structural root (|d Re s| per rev, |d Im s| / Im s) and worst tip-history difference over "
                   "the march relative to the direct peak (`reduced_wake_error.csv`). `root_matched` reproduces the "
-                  "direct roots by construction (rational interpolation at them): its check is the time history.",
+                  "direct roots by construction (rational interpolation at them): its check is the time history. "
+                  "`band_balanced` is balanced on the blade's own inputs and loads in the band 0..mrom.band_per_rev.",
                   "", _md_table(reduced, ["configuration", "omega_v", "pitch_deg", "method", "n_modes",
                                           "max_real_error_per_rev",
                                           "max_frequency_rel_error", "worst_root", "tip_lag_error",

@@ -21,8 +21,8 @@ import numpy as np
 
 from ..store import Artifact
 
-STAGE_ORDER = ("geometry", "hover", "influence", "mrom", "equilibrium", "linearize", "eigen", "response", "flutter",
-               "mrom_error", "report")
+STAGE_ORDER = ("geometry", "hover", "influence", "mrom", "equilibrium", "linearize", "band_basis", "eigen", "response",
+               "flutter", "mrom_error", "report")
 
 
 class StageUnavailable(RuntimeError):
@@ -74,8 +74,9 @@ def is_available(artifact: Artifact) -> bool:
 
 def default_registry() -> dict[str, Stage]:
     """The physics stages of the package, by name."""
-    from . import eigen, equilibrium, flutter, geometry, hover, influence, linearize, mrom, mrom_error, response
+    from . import (band_basis, eigen, equilibrium, flutter, geometry, hover, influence, linearize, mrom, mrom_error,
+                   response)
 
-    stages = (geometry.STAGE, hover.STAGE, influence.STAGE, mrom.STAGE, equilibrium.STAGE, linearize.STAGE, eigen.STAGE,
-              response.STAGE, flutter.STAGE, mrom_error.STAGE)
+    stages = (geometry.STAGE, hover.STAGE, influence.STAGE, mrom.STAGE, equilibrium.STAGE, linearize.STAGE,
+              band_basis.STAGE, eigen.STAGE, response.STAGE, flutter.STAGE, mrom_error.STAGE)
     return {stage.name: stage for stage in stages}

@@ -17,12 +17,21 @@ from ._chain import blade_model, panel_aero
 from ._panel import build_basis, complex_from, panel_settings, rigid_rotor
 
 #: what the stages that build a reduced wake also run
-BASIS_MODULES = ("pipeline.stages._wakes", "rotorcore.mrom_balanced")
+BASIS_MODULES = ("pipeline.stages._wakes", "rotorcore.mrom_balanced", "rotorcore.mrom_band")
 
 
 def basis_from_arrays(arrays: Mapping[str, np.ndarray], method: str):
-    """The stored wake basis: a BalancedBasis (method "balanced") or a WakeEigenbasis."""
+    """The stored wake basis: a BalancedBasis (method "balanced"), a BandBalancedBasis ("band_balanced", the
+    ``band_basis`` stage's) or a WakeEigenbasis."""
     from rotorcore.mrom import WakeEigenbasis
+
+    if method == "band_balanced":
+        from rotorcore.mrom_band import BandBalancedBasis
+
+        radius = np.asarray(arrays["reduced_radius"], dtype=float)
+        return BandBalancedBasis(right=np.array(arrays["right"]), left=np.array(arrays["left"]),
+                                 hankel=np.array(arrays["hankel"]), transition=np.array(arrays["transition"]),
+                                 reduced_radius={k + 1: float(r) for k, r in enumerate(radius)})
 
     if method == "balanced":
         from rotorcore.mrom_balanced import BalancedBasis
@@ -38,7 +47,9 @@ def wake_space(lin, method: str, n_modes: int, static_correction: bool, basis=No
     """The wake block of the coupled system: direct, or reduced on ``basis`` (the mrom stage's artifact).
     method "root_matched": n_modes balanced directions of ``basis`` plus interpolation at every structural root
     of this linear model (``rotorcore.aeroelastic3d.root_matched_wake``; n_blades for the phasing subspace);
-    raises RuntimeError if its point iteration does not converge."""
+    raises RuntimeError if its point iteration does not converge.  method "band_balanced": the leading n_modes
+    of the ``band_basis`` stage's basis; raises RuntimeError if that reduced wake has a multiplier |z| >= 1
+    (band-limited balancing does not guarantee stability)."""
     from rotorcore.aeroelastic3d import direct_wake_space, modal_wake_space, root_matched_wake
 
     if method == "direct":
@@ -52,6 +63,11 @@ def wake_space(lin, method: str, n_modes: int, static_correction: bool, basis=No
             raise RuntimeError(f"root_matched wake: the interpolation points did not settle in {rm.iterations} "
                                f"iterations (last change {rm.changes[-1]:.1e}); use method balanced or mrom here")
         return rm.space
+    if method == "band_balanced":
+        radius = basis.radius(int(n_modes))
+        if not radius < 1.0:
+            raise RuntimeError(f"band_balanced wake with n_modes={n_modes}: a reduced multiplier has |z| = "
+                               f"{radius:.6f} >= 1 (unstable reduced wake); change n_modes or mrom.band_per_rev")
     return modal_wake_space(lin, basis, int(n_modes), static_correction=bool(static_correction))
 
 
@@ -70,7 +86,8 @@ def equilibrium_chain(config: Mapping[str, Any], pitch_deg: float, basis_n_modes
     """Everything from the rigid hover wake to the linear model at one pitch, in one process (used by the
     flutter search between grid points). Returns (blade, lin, basis or None); raises EquilibriumError.
     basis_kind : "mrom" (eigenbasis, the mrom stage's "auto"), "balanced" or "root_matched" (the balanced basis,
-    as the mrom stage builds it)."""
+    as the mrom stage builds it), or "band_balanced" (built on ``lin`` with config["band_per_rev"] and
+    config["band_nodes"], as the band_basis stage does)."""
     from rotorcore.aero.panel_aero import hover_wake
     from rotorcore.aeroelastic3d import linearize_panel, solve_panel_equilibrium
 
@@ -81,8 +98,15 @@ def equilibrium_chain(config: Mapping[str, Any], pitch_deg: float, basis_n_modes
     aero = panel_aero(config, params, pitch, hw.model.wake)
     peq = solve_panel_equilibrium(blade, aero)
     lin = linearize_panel(blade, aero, peq, phasing=config.get("phasing", "collective"))
-    basis = rigid_basis(config, hw, basis_n_modes, basis_kind) if basis_n_modes else None
-    return blade, lin, basis
+    if not basis_n_modes:
+        return blade, lin, None
+    if basis_kind == "band_balanced":
+        from rotorcore.mrom_band import band_balanced_basis
+
+        return blade, lin, band_balanced_basis(lin, int(basis_n_modes), float(config["band_per_rev"]),
+                                               nodes=int(config["band_nodes"]),
+                                               n_blades=int(config["rotor"]["n_blades"]))
+    return blade, lin, rigid_basis(config, hw, basis_n_modes, basis_kind)
 
 
 def rigid_basis(config: Mapping[str, Any], hover, n_modes: int, basis_kind: str = "mrom"):

@@ -3,7 +3,8 @@
 Config subset: rotor, structure, aero, panel settings, motions (pitch = first torsion mode, plunge = first
 flap mode, unit amplitude of the generalised coordinate), frequencies_per_rev, n_modes list,
 static_corrections. Upstream: ``linearize`` (the equilibrium panel model and its load sensitivities) and
-``mrom`` (the rigid-geometry basis).
+``mrom`` (the basis: of the rigid geometry from the ``mrom`` stage, or for method band_balanced the
+``band_basis`` stage's, of this equilibrium).
 
 For q^n = q_hat z^n, z = exp(i k dpsi) (k per rev), the body input is u = A11^{-1} (rhs_q + i k rhs_y) q_hat
 and the discrete-time harmonic body potential Phi_b of the linear wake model follows from

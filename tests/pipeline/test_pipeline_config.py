@@ -44,6 +44,10 @@ def test_study_values_and_command_line_precedence(compose):
     ("rotor.structural_coupling=2", "rotor.structural_coupling"),
     ("rotor.omega_w=0.9", "rotor.omega_w"),
     ("sweep.methods=[mrom]", "sweep.methods"),
+    ("sweep.methods=[band_balanced]", "sweep.methods"),
+    ("mrom.band_per_rev=0", "mrom.band_per_rev"),
+    ("mrom.band_per_rev=40", "mrom.band_per_rev"),          # above the Nyquist rate of 5 deg (36 per rev)
+    ("mrom.band_nodes=1", "mrom.band_nodes"),
 ])
 def test_out_of_range_values_name_the_key(compose, override, fragment):
     with pytest.raises(ConfigError) as info:
@@ -87,8 +91,9 @@ def test_malformed_override_exits_nonzero_in_one_line_and_writes_nothing(tmp_pat
     ("flutter_boundary", {"geometry": 15, "influence": 15, "mrom": 30, "equilibrium": 30, "linearize": 30,
                           "eigen": 90, "flutter": 18}),
     ("caradonna_tung", {"geometry": 2, "hover": 2, "equilibrium": 0}),
-    # cpu_time: direct, MROM-4/20, balanced-4/20, root-matched on balanced-4/20 (sharing the balanced basis)
-    ("cpu_time", {"geometry": 1, "mrom": 2, "eigen": 7, "response": 7}),
+    # cpu_time: direct, MROM-4/20, balanced-4/20, root-matched on balanced-4/20 (sharing the balanced basis),
+    # band-balanced-4/20 (one band basis of the equilibrium)
+    ("cpu_time", {"geometry": 1, "mrom": 2, "band_basis": 1, "eigen": 9, "response": 9}),
     ("hodges_ormiston_2d", {"equilibrium": 48, "linearize": 48, "eigen": 48, "response": 6, "flutter": 9}),
     ("smoke", {"equilibrium": 3, "linearize": 3, "eigen": 3, "response": 1, "flutter": 1}),
 ])
@@ -118,6 +123,34 @@ def test_response_methods_run_only_at_the_response_pitches_and_never_in_the_flut
     assert {t.labels["method"] for t in plan.by_stage("flutter")} == {"direct"}
     assert sorted(t.labels["method"] for t in plan.by_stage("response")) == ["direct", "root_matched",
                                                                              "root_matched"]
+
+
+def test_band_balanced_basis_is_one_task_per_linearisation_shared_by_counts_and_stages(compose):
+    """method band_balanced: its basis is built on each equilibrium's linear model (band_basis stage, not the
+    rigid-geometry mrom stage), once for the largest n_modes, and feeds the eigen and response tasks of every
+    count; the band settings enter its key and the flutter search's config."""
+    from pipeline.plan import build_plan
+    from pipeline.stages import default_registry
+
+    cfg = compose("+study=time_response", "sweep.methods=[direct,band_balanced]", "sweep.pitch_deg=[9,11]",
+                  "sweep.response_pitch_deg=[11]", "sweep.flutter_modes=[lag]", "sweep.n_modes=[4,20]")
+    plan = build_plan(cfg, default_registry())
+    assert "mrom" in plan.skipped and not plan.by_stage("mrom")
+    bases = plan.by_stage("band_basis")
+    assert sorted(t.labels["pitch_deg"] for t in bases) == [9.0, 11.0]
+    assert {t.config["n_modes"] for t in bases} == {20} and {t.config["band_per_rev"] for t in bases} == {4.0}
+    keys = {t.labels["pitch_deg"]: t.key for t in bases}
+    for stage in ("eigen", "response"):
+        for t in plan.by_stage(stage):
+            if t.labels["method"] == "band_balanced":
+                assert t.upstream["mrom"] == ("band_basis", keys[t.labels["pitch_deg"]])
+    flutter = [t for t in plan.by_stage("flutter") if t.labels["method"] == "band_balanced"]
+    assert len(flutter) == 2 and all(t.config["band_per_rev"] == 4.0 for t in flutter)
+    other = build_plan(compose("+study=time_response", "sweep.methods=[direct,band_balanced]",
+                               "sweep.pitch_deg=[9,11]", "sweep.response_pitch_deg=[11]", "sweep.n_modes=[4,20]",
+                               "mrom.band_per_rev=3"), default_registry())
+    assert {t.key for t in other.by_stage("band_basis")}.isdisjoint(keys.values())
+    assert {t.key for t in other.by_stage("linearize")} == {t.key for t in plan.by_stage("linearize")}
 
 
 @pytest.mark.parametrize("overrides, key", [

@@ -309,6 +309,9 @@ def test_mrom_convergence_is_exact_with_every_mode_and_static_correction_is_exac
         assert (steady.xs(False, level="static_correction")[metric] > 1e-3).all()
     for name in MROM_FIGURES:
         assert (folder / f"{name}.png").stat().st_size > 10_000
+    report = (folder / "report.md").read_text()
+    assert "## Reduced wakes for prescribed harmonic motion" in report
+    assert "| mrom | 6 | 10000 |" in report and "| yes |" in report          # every mode kept: within 2 %
 
 
 def test_response_fit_table_agrees_with_the_eigen_roots(run):
@@ -439,3 +442,29 @@ def test_root_matched_method_reuses_the_balanced_basis_and_matches_the_direct_ro
     assert err.loc["root_matched", "tip_torsion_error"] < err.loc["balanced", "tip_torsion_error"]
     report = (run["outputs"] / "studies" / "smoke" / "report.md").read_text()
     assert "## Reduced wakes against the direct wake" in report
+
+
+def test_band_balanced_method_runs_end_to_end_and_approaches_the_direct_wake(run):
+    """sweep.methods with band_balanced: one band_basis task per linearisation (no rigid-geometry basis)
+    serves both counts and both the eigen and response stages; more states bring the roots and the tip
+    histories closer to the direct ones (measured on this coarse rotor: worst |d Re s| 0.090 / 0.029 per rev
+    for 2 / 16 states, both on torsion 1 inside the wake's root cluster; tip-history errors 1.6 / 5.7 / 4.3 % and
+    0.07 / 0.16 / 0.69 % in lag / flap / torsion); changing mrom.band_per_rev recomputes the basis and what
+    uses it, nothing upstream."""
+    manifest = run_study(run["compose"]("sweep.methods=[direct,band_balanced]", "sweep.n_modes=[2,16]"))
+    st = statuses(manifest)
+    assert st["band_basis"] == ["computed"] and "mrom" not in st
+    assert set(st["linearize"]) == {"cached"}
+    folder = run["outputs"] / "studies" / "smoke"
+    err = pd.read_csv(folder / "reduced_wake_error.csv").set_index("n_modes")
+    assert set(err["method"]) == {"band_balanced"}
+    assert err.loc[16, "max_real_error_per_rev"] < err.loc[2, "max_real_error_per_rev"]
+    for name in ("tip_lag_error", "tip_flap_error", "tip_torsion_error"):
+        assert err.loc[16, name] < err.loc[2, name], name
+        assert err.loc[16, name] < 0.01, name
+    cpu = pd.read_csv(folder / "cpu_time.csv")
+    assert "band_balanced" in set(cpu[cpu["stage"] == "band_basis"]["method"])
+    again = statuses(run_study(run["compose"]("sweep.methods=[direct,band_balanced]", "sweep.n_modes=[2,16]",
+                                              "mrom.band_per_rev=3")))
+    assert again["band_basis"] == ["computed"] and set(again["linearize"]) == {"cached"}
+    assert sorted(again["eigen"]) == ["cached", "computed", "computed"]         # direct cached
