@@ -126,11 +126,14 @@ class MromConfig:
     band_per_rev : method band_balanced, the frequency band 0..band_per_rev [per rev] of its gramians (and the
         weight of the rate ports); must stay below the time step's Nyquist rate 180 / dpsi_deg.
     band_nodes : method band_balanced, Gauss-Legendre nodes of the band's quadrature (>= 2).
+    root_matched_basis : the directions method root_matched starts from, "band_balanced" (the band_basis
+        stage's basis of the equilibrium) or "balanced" (the mrom stage's balanced basis of the rigid geometry).
     """
 
     static_correction: bool = MISSING
     band_per_rev: float = 4.0
     band_nodes: int = 32
+    root_matched_basis: str = "band_balanced"
 
 
 @dataclass
@@ -369,6 +372,8 @@ def validate(cfg: DictConfig | Config) -> Config:
              f"{obj.solver.dpsi_deg!r} ({180.0 / obj.solver.dpsi_deg:.4g} per rev)")
     if isinstance(obj.mrom.band_nodes, bool) or not isinstance(obj.mrom.band_nodes, int) or obj.mrom.band_nodes < 2:
         fail("mrom.band_nodes", f"must be an integer >= 2, got {obj.mrom.band_nodes!r}")
+    if obj.mrom.root_matched_basis not in (Method.balanced.value, Method.band_balanced.value):
+        fail("mrom.root_matched_basis", f"must be 'band_balanced' or 'balanced', got {obj.mrom.root_matched_basis!r}")
     if sweep.response_methods and not sweep.response_pitch_deg:
         fail("sweep.response_methods", "needs sweep.response_pitch_deg (the pitches it is computed at)")
     if obj.aero.model is AeroModel.panel3d:

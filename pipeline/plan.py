@@ -115,8 +115,11 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
         needed += ["hover"]
     # band_balanced is built on each equilibrium's linear model (band_basis stage), the others on the rigid
     # geometry's wake (mrom stage)
-    rigid_basis_methods = [m for m in reduced if m is not Method.band_balanced]
-    use_band = use_mrom and Method.band_balanced in reduced
+    # (and root_matched on it with mrom.root_matched_basis=band_balanced, the default)
+    band_methods = [m for m in reduced if m is Method.band_balanced or
+                    (m is Method.root_matched and cfg.mrom.root_matched_basis == Method.band_balanced.value)]
+    rigid_basis_methods = [m for m in reduced if m not in band_methods]
+    use_band = use_mrom and bool(band_methods)
     if aeroelastic and panel:
         needed += ["influence"] + (["mrom"] if use_mrom and rigid_basis_methods else [])
     if aeroelastic:
@@ -130,7 +133,8 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
     reasons = {"geometry": f"aero={aero_model.value} has no panel geometry or wake",
                "influence": f"aero={aero_model.value} has no influence matrices",
                "mrom": (f"aero={aero_model.value} has no wake eigenmodes" if not panel else
-                        "no method 'mrom', 'balanced' or 'root_matched' with n_modes > 0 in the sweep"),
+                        "no method 'mrom', 'balanced' or 'root_matched' (on the balanced basis) with n_modes > 0 in "
+                        "the sweep"),
                "band_basis": (f"aero={aero_model.value} has no wake" if not panel else
                               "no method 'band_balanced' with n_modes > 0 in the sweep"),
                "hover": "the study has no rigid-rotor hover part",
@@ -198,7 +202,8 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                         basis_cfg = ({"n_modes": max(mrom_modes), "method": "auto"} if method is Method.mrom else
                                      {"n_modes": max(mrom_modes), "method": "balanced",
                                       "n_blades": int(rotor["n_blades"]), "phasing": cfg.aero.phasing})
-                        # root_matched builds on the balanced basis: the same task (and key) as method balanced
+                        # root_matched with mrom.root_matched_basis=balanced builds on the balanced basis: the
+                        # same task (and key) as method balanced
                         basis = task("mrom", basis_cfg, {"influence": ("influence", influence.key)},
                                      {**at, "basis": "mrom" if method is Method.mrom else "balanced"})
                         panel_up[pitch][f"basis:{method.value}"] = ("mrom", basis.key)
@@ -206,12 +211,13 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                 eq = task("equilibrium", {**physics, "newton": newton, "pitch_deg": pitch}, geo_up, at)
                 lin = task("linearize", {**physics, **({"pitch_deg": pitch} if is_panel else {})},
                            {"equilibrium": ("equilibrium", eq.key), **geo_up}, at)
-                if is_panel and use_band and not (Method.band_balanced in response_only
-                                                  and pitch not in response_pitches):
+                band_here = [m for m in band_methods if m not in response_only or pitch in response_pitches]
+                if is_panel and use_band and band_here:
                     band = task("band_basis", {**physics, "pitch_deg": pitch, "n_modes": max(mrom_modes),
                                                **band_settings},
                                 {"linearize": ("linearize", lin.key)}, {**at, "basis": "band_balanced"})
-                    panel_up[pitch]["basis:band_balanced"] = ("band_basis", band.key)
+                    for method in band_here:
+                        panel_up[pitch][f"basis:{method.value}"] = ("band_basis", band.key)
                 if convergence and is_panel and pitch in eigen_pitches:
                     mc = cfg.mrom_convergence
                     for method in [m for m in reduced if m in CONVERGENCE_METHODS and m not in response_only]:
@@ -260,7 +266,8 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                     task("flutter", {**physics, "method": method_name, "n_modes": n_modes,
                                      "static_correction": static, "mode": mode_name,
                                      "pitch_grid_deg": sorted(keys), "pitch_xtol_deg": 0.01,
-                                     **(band_settings if method_name == Method.band_balanced.value else {})},
+                                     **({"basis": "band_balanced", **band_settings}
+                                        if Method(method_name) in band_methods else {})},
                          {f"eigen@{p:g}": ("eigen", k) for p, k in sorted(keys.items())},
                          {**point, "method": method_name, "n_modes": n_modes, "mode": mode_name})
     return plan

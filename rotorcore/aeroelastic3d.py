@@ -176,6 +176,8 @@ def root_matched_wake(lin: PanelLinearModel, balanced, n_balanced: int, *, n_bla
         the time_response rotor (benchmarks/root_matched_wake.py), 10-rev tip-history error, worst component,
         11 / 13 deg: derivative with 4 / 10 / 20 balanced directions 2.4 / 1.5 / 0.9 % and 2.4 / 0.7 / 0.1 %
         (48 / 54 / 64 states); previous 7.6 / 1.7 / 2.2 % and 8.4 / 1.9 / 0.4 % (28 / 34 / 44-46 states).
+        On the band-limited balanced basis of the equilibrium (``rotorcore.mrom_band``, band 4 per rev) instead
+        of the rigid geometry's balanced one: 1.8 / 0.17 / 0.08 % and 0.28 / 0.15 / 0.07 % (same states).
     n_blades : blades of the rotor, for the blade-phasing restriction of the gramian (``lin.phasing``).
     """
     from .mrom_interpolatory import gramian_projection, interpolation_vectors, observability_gramian

@@ -44,9 +44,10 @@ def basis_from_arrays(arrays: Mapping[str, np.ndarray], method: str):
 
 
 def wake_space(lin, method: str, n_modes: int, static_correction: bool, basis=None, n_blades: int = 1):
-    """The wake block of the coupled system: direct, or reduced on ``basis`` (the mrom stage's artifact).
-    method "root_matched": n_modes balanced directions of ``basis`` plus interpolation at every structural root
-    of this linear model (``rotorcore.aeroelastic3d.root_matched_wake``; n_blades for the phasing subspace);
+    """The wake block of the coupled system: direct, or reduced on ``basis`` (the mrom or band_basis stage's).
+    method "root_matched": n_modes directions of ``basis`` (band-balanced or balanced) plus interpolation at
+    every structural root of this linear model (``rotorcore.aeroelastic3d.root_matched_wake``; n_blades for the
+    phasing subspace);
     raises RuntimeError if its point iteration does not converge.  method "band_balanced": the leading n_modes
     of the ``band_basis`` stage's basis; raises RuntimeError if that reduced wake has a multiplier |z| >= 1
     (band-limited balancing does not guarantee stability)."""

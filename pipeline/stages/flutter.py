@@ -4,7 +4,8 @@ Strip model -- config subset: rotor, structure, aero, mode (lag | flap | torsion
 (the swept range), n_scan; ``rotorcore.stability.flutter_onset``.
 
 Panel model -- config subset: rotor, structure, aero, panel settings, method, n_modes, static_correction,
-mode, pitch_grid_deg, pitch_xtol_deg; upstream ``eigen@<pitch>`` for every grid pitch. Re s of the first
+mode, pitch_grid_deg, pitch_xtol_deg (and for a wake on the band-limited basis: basis = "band_balanced",
+band_per_rev, band_nodes); upstream ``eigen@<pitch>`` for every grid pitch. Re s of the first
 root of the family (order 1) on the grid gives the first bracket where it goes from < 0 to >= 0; Brent's
 method on the pitch then evaluates the whole chain (hover wake, equilibrium, linearisation, MROM basis of
 that pitch's rigid geometry, roots) inside the bracket until the pitch is known to pitch_xtol_deg.
@@ -95,7 +96,7 @@ class FlutterStage:
                 return evaluated[pitch_deg]
             try:
                 blade, lin, basis = equilibrium_chain(config, pitch_deg, basis_n_modes=n_modes,
-                                                      basis_kind=config["method"])
+                                                      basis_kind=config.get("basis", config["method"]))
             except EquilibriumError as exc:
                 raise RuntimeError(f"flutter search: no equilibrium at {pitch_deg:.4g} deg inside the bracket "
                                    f"[{low:g}, {high:g}] deg: {exc}") from exc

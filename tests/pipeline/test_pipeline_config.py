@@ -48,6 +48,7 @@ def test_study_values_and_command_line_precedence(compose):
     ("mrom.band_per_rev=0", "mrom.band_per_rev"),
     ("mrom.band_per_rev=40", "mrom.band_per_rev"),          # above the Nyquist rate of 5 deg (36 per rev)
     ("mrom.band_nodes=1", "mrom.band_nodes"),
+    ("mrom.root_matched_basis=eigen", "mrom.root_matched_basis"),
 ])
 def test_out_of_range_values_name_the_key(compose, override, fragment):
     with pytest.raises(ConfigError) as info:
@@ -119,7 +120,8 @@ def test_response_methods_run_only_at_the_response_pitches_and_never_in_the_flut
     assert sorted((e["method"], e["pitch_deg"], e["n_modes"]) for e in eig if e["method"] == "root_matched") == \
         [("root_matched", 11.0, 4), ("root_matched", 11.0, 20)]
     assert sum(e["method"] == "direct" for e in eig) == 3
-    assert [t.labels["pitch_deg"] for t in plan.by_stage("mrom")] == [11.0]      # the balanced basis, once
+    assert [t.labels["pitch_deg"] for t in plan.by_stage("band_basis")] == [11.0]   # its basis, once
+    assert not plan.by_stage("mrom")
     assert {t.labels["method"] for t in plan.by_stage("flutter")} == {"direct"}
     assert sorted(t.labels["method"] for t in plan.by_stage("response")) == ["direct", "root_matched",
                                                                              "root_matched"]

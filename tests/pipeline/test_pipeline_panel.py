@@ -417,12 +417,14 @@ def test_flutter_search_chain_reproduces_the_grid_artifacts(run):
 
 
 def test_root_matched_method_reuses_the_balanced_basis_and_matches_the_direct_roots(run):
-    """sweep.methods with balanced and root_matched: one balanced basis task serves both; the root-matched
-    wake's structural roots equal the direct ones (reduced_wake_error.csv: 1e-7 per rev), the balanced wake
-    of the same n_modes misses them; the table carries the tip-history errors of both."""
-    manifest = run_study(run["compose"]("sweep.methods=[direct,balanced,root_matched]"))
+    """sweep.methods with balanced and root_matched on the balanced basis (mrom.root_matched_basis=balanced):
+    one balanced basis task serves both; the root-matched wake's structural roots equal the direct ones
+    (reduced_wake_error.csv: 1e-7 per rev), the balanced wake of the same n_modes misses them; the table
+    carries the tip-history errors of both."""
+    manifest = run_study(run["compose"]("sweep.methods=[direct,balanced,root_matched]",
+                                        "mrom.root_matched_basis=balanced"))
     st = statuses(manifest)
-    assert len(st["mrom"]) == 1                                           # the shared balanced basis
+    assert len(st["mrom"]) == 1 and "band_basis" not in st                # the shared balanced basis
     err = pd.read_csv(run["outputs"] / "studies" / "smoke" / "reduced_wake_error.csv").set_index("method")
     assert set(err.index) == {"balanced", "root_matched"}
     assert err.loc["root_matched", "max_real_error_per_rev"] < 1e-7
@@ -442,6 +444,13 @@ def test_root_matched_method_reuses_the_balanced_basis_and_matches_the_direct_ro
     assert err.loc["root_matched", "tip_torsion_error"] < err.loc["balanced", "tip_torsion_error"]
     report = (run["outputs"] / "studies" / "smoke" / "report.md").read_text()
     assert "## Reduced wakes against the direct wake" in report
+    # by default root_matched starts from the band-limited basis of the equilibrium, shared with band_balanced
+    st = statuses(run_study(run["compose"]("sweep.methods=[direct,band_balanced,root_matched]")))
+    assert "mrom" not in st and len(st["band_basis"]) == 1
+    err = pd.read_csv(run["outputs"] / "studies" / "smoke" / "reduced_wake_error.csv").set_index("method")
+    assert err.loc["root_matched", "max_real_error_per_rev"] < 1e-7
+    for name in ("tip_lag_error", "tip_flap_error", "tip_torsion_error"):
+        assert err.loc["root_matched", name] < err.loc["band_balanced", name], name
 
 
 def test_band_balanced_method_runs_end_to_end_and_approaches_the_direct_wake(run):
@@ -468,3 +477,24 @@ def test_band_balanced_method_runs_end_to_end_and_approaches_the_direct_wake(run
                                               "mrom.band_per_rev=3")))
     assert again["band_basis"] == ["computed"] and set(again["linearize"]) == {"cached"}
     assert sorted(again["eigen"]) == ["cached", "computed", "computed"]         # direct cached
+
+
+def test_flutter_search_chain_builds_the_band_basis_the_stage_stores(run):
+    """The flutter search of a band-limited wake (flutter config basis = band_balanced + band settings, as
+    the plan writes it) builds in process the basis the band_basis stage stores for that pitch."""
+    from pipeline.plan import build_plan
+    from pipeline.stages import default_registry
+    from pipeline.stages._wakes import basis_from_arrays, equilibrium_chain
+
+    overrides = ("sweep.methods=[direct,band_balanced]", "sweep.n_modes=[2,16]", "sweep.pitch_deg=[4,6]",
+                 "sweep.flutter_modes=[lag]", "sweep.response_pitch_deg=[]")
+    plan = build_plan(run["compose"](*overrides), default_registry())
+    search = next(t for t in plan.by_stage("flutter") if t.labels["method"] == "band_balanced")
+    assert search.config["basis"] == "band_balanced" and search.config["band_per_rev"] == 4.0
+    run_study(run["compose"](*overrides))
+    task = next(t for t in plan.by_stage("band_basis") if t.labels["pitch_deg"] == 6.0)
+    stored = basis_from_arrays(run["store"].read("band_basis", task.key).arrays, "band_balanced")
+    _, _, basis = equilibrium_chain(search.config, 6.0, basis_n_modes=16, basis_kind=search.config["basis"])
+    np.testing.assert_allclose(basis.hankel, stored.hankel, rtol=1e-8)
+    for n in (2, 16):
+        assert basis.radius(n) == pytest.approx(stored.radius(n), abs=1e-10)
