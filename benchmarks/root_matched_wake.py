@@ -10,7 +10,8 @@ rigid-geometry MROM and balanced bases as the `mrom` stage does, then prints per
 states, the worst |d Re s| [per rev] and |d Im s / Im s| over every structural root against the direct model,
 the worst tip-history error max|x_r - x_d| / max|x_d| over 10 revolutions from the 10 % perturbation (lag,
 flap, torsion), the basis construction time and the march time.  The root-matched wake adds 4 states per
-structural root (value and z-derivative of the wake response) to the balanced count given.
+structural root (value and z-derivative of the wake response) to the count of band-limited ("band", the
+pipeline's default mrom.root_matched_basis) or balanced ("bal") directions it starts from.
 BLAS threads are capped at one.
 """
 
@@ -91,14 +92,15 @@ def main(argv=None):
         t_band = time.perf_counter() - t0
         models += [(f"band-balanced-{r}", (lambda r=r: modal_wake_space(lin, band, r)), t_band) for r in (4, 20, 40)]
         info = {}
-        for nb in [int(b) for b in args.balanced.split(",")]:
-            def build(nb=nb):
-                rm = root_matched_wake(lin, bal, nb, n_blades=n_blades)
-                info[nb] = (f"{rm.iterations} iterations, last point change {rm.changes[-1]:.1e}"
-                            + ("" if rm.converged else ", NOT converged"))
-                return rm.space
-            build.balanced = nb
-            models.append((f"root-matched+bal-{nb}", build, t_bal if nb else 0.0))
+        for label, start, t_start in (("band", band, t_band), ("bal", bal, t_bal)):
+            for nb in [int(b) for b in args.balanced.split(",")]:
+                def build(nb=nb, start=start, tag=f"{label}-{nb}"):
+                    rm = root_matched_wake(lin, start, nb, n_blades=n_blades)
+                    info[tag] = (f"{rm.iterations} iterations, last point change {rm.changes[-1]:.1e}"
+                                 + ("" if rm.converged else ", NOT converged"))
+                    return rm.space
+                build.tag = f"{label}-{nb}"
+                models.append((f"root-matched+{label}-{nb}", build, t_start if nb else 0.0))
         for name, make, t_basis in models:
             t0 = time.perf_counter()
             space = make()
@@ -112,7 +114,7 @@ def main(argv=None):
             t_march = time.perf_counter() - t0
             errs = [np.max(np.abs(getattr(rr, c) - getattr(rd, c))) / np.max(np.abs(getattr(rd, c)))
                     for c in ("tip_lag", "tip_flap", "tip_torsion")]
-            extra = info.get(getattr(make, "balanced", None), "")
+            extra = info.get(getattr(make, "tag", None), "")
             print(f"{name:22s} {space.A.shape[0]:6d} {max(d_re):10.2e} {max(d_im):9.2e} {errs[0]:7.2%} "
                   f"{errs[1]:7.2%} {errs[2]:7.2%} {t_build:8.1f} {t_direct / t_march:8.0f}  "
                   f"{droots[worst].mode}{droots[worst].order} {extra}", flush=True)

@@ -61,8 +61,9 @@ def _model_label(row) -> str:
     if method == "direct":
         return "3-D panel, direct wake"
     name = _METHOD_NAMES.get(method, method)
-    suffix = "+bal-" if method == "root_matched" else "-"
-    return f"3-D panel, {name}{suffix}{int(row['n_modes'])}"
+    if method == "root_matched":            # n_modes directions of its starting basis + 4 states per root
+        return f"3-D panel, {name} on {int(row['n_modes'])} directions"
+    return f"3-D panel, {name}-{int(row['n_modes'])}"
 
 
 def _style(row) -> dict:
