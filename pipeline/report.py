@@ -23,6 +23,7 @@ import numpy as np
 import pandas as pd
 
 from .cache import stage_key
+from .config import Method
 from .plan import Plan
 from .stages import is_available
 from .store import ArtifactStore, CorruptArtifact, atomic_write_bytes
@@ -161,8 +162,7 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
     for row in cpu_rows:  # CPU time relative to the direct wake, same stage and model (paper Table 2)
         direct = next((r for r in cpu_rows if r["stage"] == row["stage"] and r["aero_model"] == row["aero_model"]
                        and r["method"] == "direct"), None)
-        if direct is not None and row["method"] in ("direct", "mrom", "balanced", "root_matched",
-                                                                  "band_balanced"):
+        if direct is not None and row["method"] in {m.value for m in Method}:
             row["ratio_to_direct"] = row["cpu_s"] / direct["cpu_s"] if direct["cpu_s"] > 0 else math.nan
             if "march_cpu_s" in row and "march_cpu_s" in direct and direct["march_cpu_s"] > 0:
                 row["march_ratio_to_direct"] = row["march_cpu_s"] / direct["march_cpu_s"]

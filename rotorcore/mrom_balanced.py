@@ -102,6 +102,22 @@ def _psd_factor(x: np.ndarray, rel_tol: float = 1e-14) -> np.ndarray:
     return v[:, keep] * np.sqrt(w[keep])
 
 
+def square_root_projection(lp: np.ndarray, lq: np.ndarray, n_modes: int | None, subspace: np.ndarray | None = None,
+                           keep_tol: float = 1e-14) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The square-root balancing projection from gramian factors P = L_p L_p^T, Q = L_q L_q^T (Tombs & Laub):
+    SVD L_q^T L_p = U S E^T, V = L_p E_r S_r^{-1/2}, W = L_q U_r S_r^{-1/2} (W^T V = I), lifted by ``subspace``
+    (the blade-phasing basis E, or None).  r = n_modes, at most the singular values above keep_tol of the largest
+    (a zero one cannot be inverted); n_modes None keeps those above 1e-12.  Returns (V, W, all singular values)."""
+    u, s, vt = la.svd(lq.T @ lp, full_matrices=False)
+    k = int(np.sum(s > 1e-12 * s[0])) if n_modes is None else int(min(n_modes, np.sum(s > keep_tol * s[0])))
+    scale = 1.0 / np.sqrt(s[:k])
+    right = (lp @ vt[:k].T) * scale
+    left = (lq @ u[:, :k]) * scale
+    if subspace is not None:
+        right, left = subspace @ right, subspace @ left
+    return right, left, s
+
+
 def phasing_subspace(n_blades: int, n_per_blade: int, phasing: str | None) -> np.ndarray | None:
     """Orthonormal basis E (N_b n, n) of the wake (or Kutta) vectors with a blade phasing: "collective" (the
     same strengths on every blade), "differential" (two blades, opposite strengths) or None (no restriction).
@@ -159,13 +175,6 @@ def balanced_basis(wake: WakeOnlySystem, n_modes: int | None = None, *, n_blades
     except ValueError:
         raise ValueError(f"no balanced wake basis: the gramians of the wake-only system did not converge "
                          f"(max |z| = {radius:.6f}, scaled by {gamma:.6f})") from None
-    lp, lq = _psd_factor(p), _psd_factor(q)
-    u, s, vt = la.svd(lq.T @ lp, full_matrices=False)
-    k = int(np.sum(s > 1e-12 * s[0])) if n_modes is None else int(min(n_modes, s.size))
-    scale = 1.0 / np.sqrt(s[:k])
-    right = (lp @ vt[:k].T) * scale
-    left = (lq @ u[:, :k]) * scale
-    if e is not None:
-        right, left = e @ right, e @ left
+    right, left, s = square_root_projection(_psd_factor(p), _psd_factor(q), n_modes, e)
     return BalancedBasis(right=right, left=left, hankel=s, transition=left.T @ wake.apply(right),
                          spectral_radius=radius, scale=gamma)

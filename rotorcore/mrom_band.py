@@ -50,7 +50,8 @@ import numpy as np
 import scipy.linalg as la
 
 from .mrom import WakeOnlySystem
-from .mrom_balanced import BalancedBasis, phasing_subspace
+from .aeroelastic3d import _kutta_input_maps
+from .mrom_balanced import BalancedBasis, phasing_subspace, square_root_projection
 
 #: largest (phasing-restricted) wake for the dense per-node LU
 DENSE_BAND_LIMIT = 8000
@@ -86,8 +87,8 @@ def aeroelastic_ports(lin, weight: float) -> tuple[np.ndarray, np.ndarray]:
     if not weight > 0.0:
         raise ValueError(f"the port weight must be positive, got {weight!r}")
     w, loads = lin.wake, lin.loads
-    k = w.kutta_index
-    inputs = np.hstack([loads.a11_solve(loads.rhs_q)[k], weight * loads.a11_solve(loads.rhs_y)[k]])
+    u_q, u_y = _kutta_input_maps(lin)                  # the maps root matching uses for its directions
+    inputs = np.hstack([u_q, weight * u_y])
     c_body = -w.wake_to_body()
     outputs = np.vstack([loads.force_phi @ c_body, weight * (loads.force_phi_rate @ c_body)])
     return inputs, outputs
@@ -142,14 +143,7 @@ def band_limited_basis(wake: WakeOnlySystem, inputs: np.ndarray, outputs: np.nda
     t = wake.transition_matrix()
     b = wake.kutta_injection @ inputs
     t_s, b_s, c_s = (e.T @ t @ e, e.T @ b, outputs @ e) if e is not None else (t, b, outputs)
-    lp, lq = band_gramian_factors(t_s, b_s, c_s, theta_max, nodes)
-    u, s, vt = la.svd(lq.T @ lp, full_matrices=False)
-    k = int(np.sum(s > 1e-12 * s[0])) if n_modes is None else int(min(n_modes, np.sum(s > 1e-14 * s[0])))
-    inv_sqrt = 1.0 / np.sqrt(s[:k])
-    right = (lp @ vt[:k].T) * inv_sqrt
-    left = (lq @ u[:, :k]) * inv_sqrt
-    if e is not None:
-        right, left = e @ right, e @ left
+    right, left, s = square_root_projection(*band_gramian_factors(t_s, b_s, c_s, theta_max, nodes), n_modes, e)
     return BandBalancedBasis(right=right, left=left, hankel=s, transition=left.T @ wake.apply(right),
                              band_per_rev=float("nan"), nodes=int(nodes))
 

@@ -13,11 +13,18 @@ from typing import Any
 
 import numpy as np
 
-from ._chain import blade_model, panel_aero
+from ._chain import blade_model, linear_from_arrays, panel_aero
 from ._panel import build_basis, complex_from, panel_settings, rigid_rotor
 
 #: what the stages that build a reduced wake also run
 BASIS_MODULES = ("pipeline.stages._wakes", "rotorcore.mrom_balanced", "rotorcore.mrom_band")
+
+
+def stored_linear_model(config: Mapping[str, Any], linearize):
+    """(blade, PanelLinearModel) of a stage downstream of ``linearize`` (its artifact), for config's rotor,
+    structure and phasing."""
+    _, blade = blade_model(config)
+    return blade, linear_from_arrays(linearize.arrays, blade, config["phasing"])
 
 
 def basis_from_arrays(arrays: Mapping[str, np.ndarray], method: str):

@@ -17,13 +17,14 @@ from __future__ import annotations
 import numpy as np
 
 from . import StageOutput, importable, is_available, unavailable_output
-from ._chain import CHAIN_MODULES, blade_model, linear_from_arrays
+from ._chain import CHAIN_MODULES
+from ._wakes import BASIS_MODULES, stored_linear_model
 
 
 class BandBasisStage:
     name = "band_basis"
     version = 1
-    code_modules = ("pipeline.stages.band_basis", "rotorcore.mrom_band", *CHAIN_MODULES)
+    code_modules = ("pipeline.stages.band_basis", *CHAIN_MODULES, *BASIS_MODULES)
     units = {"right": "-", "left": "-", "hankel": "generalised force per Kutta input", "transition": "-",
              "reduced_radius": "-"}
 
@@ -35,8 +36,7 @@ class BandBasisStage:
 
         if not is_available(upstream["linearize"]):
             return unavailable_output(upstream["linearize"].meta.get("reason", "no linear system"))
-        _, blade = blade_model(config)
-        lin = linear_from_arrays(upstream["linearize"].arrays, blade, config["phasing"])
+        blade, lin = stored_linear_model(config, upstream["linearize"])
         basis = band_balanced_basis(lin, int(config["n_modes"]), float(config["band_per_rev"]),
                                     nodes=int(config["band_nodes"]), n_blades=int(config["rotor"]["n_blades"]))
         radius = np.array([basis.radius(k) for k in range(1, basis.n_available + 1)])

@@ -17,8 +17,8 @@ from __future__ import annotations
 from .. import codec
 from . import StageOutput, importable, is_available, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero
-from ._chain import CHAIN_MODULES, blade_model, linear_from_arrays
-from ._wakes import BASIS_MODULES, basis_from_arrays, roots_output, wake_space
+from ._chain import CHAIN_MODULES
+from ._wakes import BASIS_MODULES, basis_from_arrays, roots_output, stored_linear_model, wake_space
 
 
 class EigenStage:
@@ -41,8 +41,7 @@ class EigenStage:
         if config["aero"]["model"] == "panel3d":
             from rotorcore.aeroelastic3d import panel_roots
 
-            _, blade = blade_model(config)
-            lin = linear_from_arrays(upstream["linearize"].arrays, blade, config["phasing"])
+            blade, lin = stored_linear_model(config, upstream["linearize"])
             basis = (basis_from_arrays(upstream["mrom"].arrays, upstream["mrom"].meta.get("method", ""))
                      if config["method"] != "direct" else None)
             space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis,

@@ -28,8 +28,8 @@ import math
 import numpy as np
 
 from . import StageOutput, importable, is_available, unavailable_output
-from ._chain import CHAIN_MODULES, blade_model, linear_from_arrays
-from ._wakes import BASIS_MODULES, basis_from_arrays
+from ._chain import CHAIN_MODULES
+from ._wakes import BASIS_MODULES, basis_from_arrays, stored_linear_model
 
 
 class MromErrorStage:
@@ -47,8 +47,7 @@ class MromErrorStage:
 
         if not is_available(upstream["linearize"]):
             return unavailable_output(upstream["linearize"].meta.get("reason", "no linear system"))
-        _, blade = blade_model(config)
-        lin = linear_from_arrays(upstream["linearize"].arrays, blade, config["phasing"])
+        blade, lin = stored_linear_model(config, upstream["linearize"])
         basis = basis_from_arrays(upstream["mrom"].arrays, upstream["mrom"].meta.get("method", ""))
         dpsi = lin.dpsi
         coordinate = {"pitch": blade.torsion_slice.start, "plunge": blade.flap_slice.start}

@@ -13,8 +13,8 @@ import time
 from .. import codec
 from . import StageOutput, importable, is_available, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero, deg
-from ._chain import CHAIN_MODULES, blade_model, linear_from_arrays
-from ._wakes import BASIS_MODULES, basis_from_arrays, wake_space
+from ._chain import CHAIN_MODULES
+from ._wakes import BASIS_MODULES, basis_from_arrays, stored_linear_model, wake_space
 
 
 class ResponseStage:
@@ -53,8 +53,7 @@ class ResponseStage:
         from rotorcore.aeroelastic3d import panel_time_response
         from rotorcore.equilibrium import Equilibrium
 
-        _, blade = blade_model(config)
-        lin = linear_from_arrays(upstream["linearize"].arrays, blade, config["phasing"])
+        blade, lin = stored_linear_model(config, upstream["linearize"])
         basis = (basis_from_arrays(upstream["mrom"].arrays, upstream["mrom"].meta.get("method", ""))
                  if config["method"] != "direct" else None)
         eq = codec.to_dataclass(Equilibrium, upstream["equilibrium"])
