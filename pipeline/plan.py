@@ -208,7 +208,10 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                                      {**at, "basis": "mrom" if method is Method.mrom else "balanced"})
                         panel_up[pitch][f"basis:{method.value}"] = ("mrom", basis.key)
                 geo_up = {r: v for r, v in panel_up.get(pitch, {}).items() if r == "geometry"} if is_panel else {}
-                eq = task("equilibrium", {**physics, "newton": newton, "pitch_deg": pitch}, geo_up, at)
+                # the steady equilibrium is the same for every blade phasing of the perturbation model: editing
+                # aero.phasing re-runs linearize and later only
+                steady = {k: v for k, v in physics.items() if k != "phasing"}
+                eq = task("equilibrium", {**steady, "newton": newton, "pitch_deg": pitch}, geo_up, at)
                 lin = task("linearize", {**physics, **({"pitch_deg": pitch} if is_panel else {})},
                            {"equilibrium": ("equilibrium", eq.key), **geo_up}, at)
                 band_here = [m for m in band_methods if m not in response_only or pitch in response_pitches]

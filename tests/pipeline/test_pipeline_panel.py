@@ -187,6 +187,22 @@ def test_mrom_with_every_wake_mode_reproduces_the_direct_roots(run):
         assert full.loc[key, "imag_per_rev"] == pytest.approx(row["imag_per_rev"], abs=1e-6)
 
 
+def test_changing_blade_phasing_reuses_the_equilibrium(run):
+    """aero.phasing changes the perturbation model only: the steady equilibrium (and the rigid wake, its
+    eigenbasis) are reused, linearize and the roots recomputed, and they differ from the collective ones."""
+    manifest = run_study(run["compose"]("aero.phasing=differential"))
+    st = statuses(manifest)
+    for stage in ("geometry", "influence", "mrom", "equilibrium"):
+        assert set(st[stage]) == {"cached"}, stage
+    for stage in ("linearize", "eigen", "response"):
+        assert set(st[stage]) == {"computed"}, stage
+    eig = pd.read_csv(run["outputs"] / "studies" / "smoke" / "eigenvalues.csv")
+    collective = run["tables"]["eigenvalues"]
+    pick = lambda t: t[(t["method"] == "direct") & (t["mode"] == "flap") & (t["order"] == 1)].iloc[0]
+    assert abs(pick(eig)["real_per_rev"] - pick(collective)["real_per_rev"]) > 1e-3
+    run_study(run["compose"]())                     # the module's outputs back to the collective run (cached)
+
+
 def test_changing_omega_v_reuses_geometry_influence_and_basis(run):
     manifest = run_study(run["compose"]("rotor.omega_v=0.8"))
     st = statuses(manifest)
