@@ -267,7 +267,7 @@ def main(argv=None):
         print("\nCollective sweep, 28 x 10, 5 deg, 2 + 20 far: the same study unchanged at any collective")
         print(f"{'theta deg':>9s} {'plain':>8s} {'roll-up':>8s} {'free':>8s} {'free iter':>9s} {'last chg':>8s} "
               f"{'C_Q free':>9s} {'uniform mom.':>12s}")
-        for th in (0.0, 2.0, 4.0, 8.0, 12.0):
+        for th in (0.0, 2.0, 4.0, 5.0, 8.0, 12.0):
             hp = prescribed(rotor, collective_deg=th, rollup=False)
             hr = prescribed(rotor, collective_deg=th)
             hf = free(rotor, collective_deg=th)
@@ -283,7 +283,8 @@ def main(argv=None):
 
     if "convergence" in sections:
         print("\nConvergence of C_T (default study: free wake, 2 + 20 far; prescribed roll-up beside), incompressible")
-        sweeps = [("n_chord", (28, 36, 44)), ("n_span", (10, 16, 24)), ("dpsi_deg", (5.0, 2.5)),
+        # chordwise by doublings: C_T converges slowly there (+1.3 % / +1.0 % for 28 -> 56 -> 112, free wake)
+        sweeps = [("n_chord", (28, 56, 112)), ("n_span", (10, 16, 24)), ("dpsi_deg", (5.0, 2.5)),
                   ("far_rev", (10.0, 20.0, 40.0)), ("n_rev", (1.0, 2.0, 4.0))]
         if args.quick:
             sweeps = [(k, v[:2]) for k, v in sweeps]

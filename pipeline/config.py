@@ -157,6 +157,7 @@ class RotorVariant:
     omega_v: Optional[float] = None
     omega_w: Optional[float] = None
     omega_phi: Optional[float] = None
+    structural_coupling: Optional[float] = None   # Hodges-Ormiston R in [0, 1] (study flutter_sensitivity)
 
 
 @dataclass
@@ -355,6 +356,9 @@ def validate(cfg: DictConfig | Config) -> Config:
             value = getattr(variant, name)
             if value is not None and not (_finite(value) and value > 0):
                 fail(f"sweep.configurations[{i}].{name}", f"must be > 0, got {value!r}")
+        coupling = variant.structural_coupling
+        if coupling is not None and not (_finite(coupling) and 0.0 <= coupling <= 1.0):
+            fail(f"sweep.configurations[{i}].structural_coupling", f"must lie in [0, 1], got {coupling!r}")
         if variant.omega_v is not None and sweep.omega_v is not None:
             fail(f"sweep.configurations[{i}].omega_v", "set omega_v either per configuration or in "
                  "sweep.omega_v, not both")
@@ -471,7 +475,7 @@ def rotor_variants(cfg: Config) -> list[tuple[str, dict[str, Any]]]:
     out = []
     for i, variant in enumerate(variants):
         rotor = dict(base)
-        for name in ("omega_v", "omega_w", "omega_phi"):
+        for name in ("omega_v", "omega_w", "omega_phi", "structural_coupling"):
             if getattr(variant, name) is not None:
                 rotor[name] = float(getattr(variant, name))
         label = variant.label or (f"config{i}" if cfg.sweep.configurations else "rotor")

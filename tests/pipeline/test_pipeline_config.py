@@ -49,6 +49,7 @@ def test_study_values_and_command_line_precedence(compose):
     ("mrom.band_per_rev=40", "mrom.band_per_rev"),          # above the Nyquist rate of 5 deg (36 per rev)
     ("mrom.band_nodes=1", "mrom.band_nodes"),
     ("mrom.root_matched_basis=eigen", "mrom.root_matched_basis"),
+    ("sweep.configurations=[{label:a,structural_coupling:1.5}]", "sweep.configurations[0].structural_coupling"),
 ])
 def test_out_of_range_values_name_the_key(compose, override, fragment):
     with pytest.raises(ConfigError) as info:
@@ -92,6 +93,9 @@ def test_malformed_override_exits_nonzero_in_one_line_and_writes_nothing(tmp_pat
     ("flutter_boundary", {"geometry": 15, "influence": 15, "mrom": 30, "equilibrium": 30, "linearize": 30,
                           "eigen": 90, "flutter": 18}),
     ("caradonna_tung", {"geometry": 2, "hover": 2, "equilibrium": 0}),
+    # 5 values of R x 15 pitches, panel + strip; one geometry per pitch (R is not in it); 5 x 3 x 2 searches
+    ("flutter_sensitivity", {"geometry": 15, "influence": 15, "mrom": 0, "equilibrium": 150, "linearize": 150,
+                             "eigen": 150, "flutter": 30}),
     # cpu_time: direct, MROM-4/20, balanced-4/20, root-matched on balanced-4/20 (sharing the balanced basis),
     # band-balanced-4/20 (one band basis of the equilibrium)
     ("cpu_time", {"geometry": 1, "mrom": 2, "band_basis": 1, "eigen": 9, "response": 9}),
@@ -107,6 +111,18 @@ def test_study_plans_cover_the_sweep(compose, study, counts):
     assert {stage: len(plan.by_stage(stage)) for stage in counts} == counts
     if cfg.aero.model.value == "strip2d":
         assert set(plan.skipped) >= {"geometry", "influence", "mrom"}
+
+
+def test_configurations_set_the_structural_coupling(compose):
+    """flutter_sensitivity's configurations carry R into every physics task; R = 1 is the rotor group's."""
+    from pipeline.plan import build_plan
+    from pipeline.stages import default_registry
+
+    plan = build_plan(compose("+study=flutter_sensitivity"), default_registry())
+    seen = {(t.labels["configuration"], t.config["rotor"]["structural_coupling"])
+            for t in plan.by_stage("equilibrium")}
+    assert seen == {("R0", 0.0), ("R0.25", 0.25), ("R0.5", 0.5), ("R0.75", 0.75), ("R1", 1.0)}
+    assert compose("+study=flutter_boundary").rotor.structural_coupling == 1.0
 
 
 def test_response_methods_run_only_at_the_response_pitches_and_never_in_the_flutter_search(compose):
