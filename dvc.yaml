@@ -265,6 +265,48 @@ stages:
     metrics:
       - outputs/studies/flutter_boundary/metrics.json:
           cache: false
+  flutter_sensitivity:
+    cmd: python -m pipeline +study=flutter_sensitivity
+    deps:
+      - rotorcore
+      - pipeline
+      - conf/config.yaml
+      - conf/rotor
+      - conf/aero
+      - conf/wake
+      - conf/structure
+      - conf/mrom
+      - conf/hover
+      - conf/solver
+      - conf/sweep
+      - conf/cluster
+      - conf/study/flutter_sensitivity.yaml
+    params:
+      - conf/study/flutter_sensitivity.yaml:
+          - study_name
+          - rotor
+          - sweep
+    outs:
+      - outputs/studies/flutter_sensitivity/equilibrium.csv
+      - outputs/studies/flutter_sensitivity/eigenvalues.csv
+      - outputs/studies/flutter_sensitivity/flutter_boundary.csv
+      - outputs/studies/flutter_sensitivity/time_response.csv
+      - outputs/studies/flutter_sensitivity/cpu_time.csv
+      - outputs/studies/flutter_sensitivity/response_fit.csv
+      - outputs/studies/flutter_sensitivity/reduced_wake_error.csv
+      - outputs/studies/flutter_sensitivity/tip_deflections.png
+      - outputs/studies/flutter_sensitivity/lag_damping.png
+      - outputs/studies/flutter_sensitivity/eigenvalues_vs_pitch.png
+      - outputs/studies/flutter_sensitivity/root_locus.png
+      - outputs/studies/flutter_sensitivity/time_response.png
+      - outputs/studies/flutter_sensitivity/flutter_boundary.png
+      - outputs/studies/flutter_sensitivity/report.md
+      - outputs/studies/flutter_sensitivity/report.stamp.json
+      - outputs/studies/flutter_sensitivity/manifest.json:
+          cache: false
+    metrics:
+      - outputs/studies/flutter_sensitivity/metrics.json:
+          cache: false
   time_response:
     cmd: python -m pipeline +study=time_response
     deps:
