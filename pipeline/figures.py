@@ -253,15 +253,23 @@ def flutter_boundary(tables):
     found = flutter.dropna(subset=["critical_pitch_deg"])
     keys = ["mode", "configuration", "omega_w", "omega_phi", "aero_model", "method", "n_modes"]
     show_model = flutter["aero_model"].nunique() > 1 or flutter["method"].nunique() > 1
+    show_config = flutter["configuration"].nunique() > 1
     markers = {"lag": "o", "flap": "s", "torsion": "^"}
-    for (mode, _, omega_w, omega_phi, model, method, n_modes), group in found.groupby(keys, sort=False):
+    for (mode, config, omega_w, omega_phi, model, method, n_modes), group in found.groupby(keys, sort=False):
         group = group.sort_values("omega_v")
-        label = f"{mode} mode, ω_w={omega_w:g}, ω_φ={omega_phi:g}"
+        label = (f"{config}: " if show_config else "") + f"{mode} mode, ω_w={omega_w:g}, ω_φ={omega_phi:g}"
         if show_model:
             label += f", {model} {method}" + (f"-{int(n_modes)}" if method in _METHOD_NAMES else "")
         ax.plot(group["omega_v"], group["critical_pitch_deg"], marker=markers.get(mode, "o"),
                 ls="-" if len(group) > 1 else "none", label=label)
     if len(found):
+        # the points that never cross say as much as the ones that do: name them in the legend
+        crossed = set(found["configuration"] + "/" + found["aero_model"])
+        stable = [f"{c} ({m})" for c, m in flutter[["configuration", "aero_model"]].drop_duplicates().itertuples(
+            index=False) if f"{c}/{m}" not in crossed]
+        if stable:
+            lines = [", ".join(stable[i:i + 3]) for i in range(0, len(stable), 3)]
+            ax.plot([], [], ls="none", label="no crossing in the swept pitch range:\n" + ",\n".join(lines))
         ax.legend(fontsize=7)
     else:
         swept = ", ".join(sorted(flutter["mode"].unique()))

@@ -93,9 +93,9 @@ def test_malformed_override_exits_nonzero_in_one_line_and_writes_nothing(tmp_pat
     ("flutter_boundary", {"geometry": 15, "influence": 15, "mrom": 30, "equilibrium": 30, "linearize": 30,
                           "eigen": 90, "flutter": 18}),
     ("caradonna_tung", {"geometry": 2, "hover": 2, "equilibrium": 0}),
-    # 5 values of R x 15 pitches, panel + strip; one geometry per pitch (R is not in it); 5 x 3 x 2 searches
-    ("flutter_sensitivity", {"geometry": 15, "influence": 15, "mrom": 0, "equilibrium": 150, "linearize": 150,
-                             "eigen": 150, "flutter": 30}),
+    # 5 values of R x 20 pitches, panel + strip; one geometry per pitch (R is not in it); 5 x 3 x 2 searches
+    ("flutter_sensitivity", {"geometry": 20, "influence": 20, "mrom": 0, "equilibrium": 200, "linearize": 200,
+                             "eigen": 200, "flutter": 30}),
     # cpu_time: direct, MROM-4/20, balanced-4/20, root-matched on balanced-4/20 (sharing the balanced basis),
     # band-balanced-4/20 (one band basis of the equilibrium)
     ("cpu_time", {"geometry": 1, "mrom": 2, "band_basis": 1, "eigen": 9, "response": 9}),
