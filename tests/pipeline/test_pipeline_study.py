@@ -117,3 +117,27 @@ def test_command_line_twice_second_run_all_cached(tmp_path):
     assert {e["status"] for e in manifest["stages"]} == {"cached"}
     assert csv == {n: (tmp_path / "out" / "studies" / "smoke" / f"{n}.csv").read_bytes() for n in TABLES}
     assert list((tmp_path / "out" / "hydra" / "smoke").iterdir())  # Hydra's run logs
+
+
+def test_flutter_figure_names_configurations_and_the_points_that_never_cross():
+    """With several configurations (flutter_sensitivity's values of R) every crossing is labelled with its
+    configuration, and the configuration / model pairs without a crossing are listed in the legend."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pipeline.figures import flutter_boundary
+
+    rows = [("panel3d", "R0", 2.79), ("strip2d", "R0", 3.34), ("panel3d", "R1", math.nan),
+            ("strip2d", "R1", math.nan)]
+    table = pd.DataFrame([{"aero_model": m, "omega_v": 1.2, "omega_w": 1.15, "omega_phi": 2.5, "method": "direct",
+                           "n_modes": 0, "mode": "lag", "critical_pitch_deg": p, "configuration": c}
+                          for m, c, p in rows])
+    fig = flutter_boundary({"flutter_boundary": table})
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    plt.close(fig)
+    assert [lab.split(":")[0] for lab in labels[:2]] == ["R0", "R0"]
+    assert "panel3d" in labels[0] and "strip2d" in labels[1]
+    assert labels[2].startswith("no crossing") and "R1 (panel3d)" in labels[2] and "R1 (strip2d)" in labels[2]
+    assert "R0 (" not in labels[2]
