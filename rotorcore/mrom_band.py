@@ -14,7 +14,7 @@ The blade sees much less of it:
 Measured (rotor of ``mrom_convergence``, 8 deg, default discretisation, 20 states, static correction, max
 over strips of the sectional-lift error of the wake-dependent part for unit harmonic pitch at 0.5 / 1 / 2 per
 rev): plain balanced 4.5 / 4.3 / 6.9 %, balanced on the ports 2.1 / 5.5 / 2.6 %, band-limited on the ports
-(band 4 per rev) 1.2 / 1.2 / 0.5 %.  The sectional lift is not one of the balanced outputs, so this is an
+(band 4 per rev) 1.1 / 0.9 / 0.5 % (``mrom_convergence``'s mrom_error.csv).  The sectional lift is not one of the balanced outputs, so this is an
 out-of-sample check.
 
 System (phasing-restricted like the balanced basis, rotorcore.mrom_balanced.phasing_subspace):
@@ -35,7 +35,8 @@ W^T V = I, Z = W^T T V: the projection of ``mrom_balanced``, so ``modal_wake_spa
 
 Frequency-limited balanced truncation has no a-priori stability guarantee: ``BandBalancedBasis`` carries the
 largest reduced multiplier for each count (``reduced_radius``), and callers should refuse a reduced wake with
-|z| >= 1.  Measured on the paper's rotors: 0.9987-0.9993.
+|z| >= 1.  Measured at the ``paper`` response points (three rotors, 11 and 13 deg): 0.9976-0.9991 with 4
+and 20 states, at most 0.9993 over 1-20.
 
 Cost: one dense LU of the (phasing-restricted) transition per node (1,440 unknowns at the paper's panelling:
 ~0.2 s per node, ~6 s for the default 32 nodes on one core); the basis depends on the linearisation (ports), so

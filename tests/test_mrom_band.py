@@ -99,6 +99,7 @@ def test_ports_are_the_blade_inputs_and_generalised_forces(chain):
     body = -lin.wake.body_from_wake(phi)
     assert np.allclose(c[:n] @ phi, lin.loads.force_phi @ body)
     assert np.allclose(c[n:] @ phi, 4.0 * lin.loads.force_phi_rate @ body)
+    assert np.allclose(b[:, :n], lin.loads.a11_solve(lin.loads.rhs_q)[lin.wake.kutta_index])
     assert np.allclose(b[:, n:], 4.0 * lin.loads.a11_solve(lin.loads.rhs_y)[lin.wake.kutta_index])
 
 
