@@ -307,6 +307,48 @@ stages:
     metrics:
       - outputs/studies/flutter_sensitivity/metrics.json:
           cache: false
+  flutter_velocity_terms:
+    cmd: python -m pipeline +study=flutter_velocity_terms
+    deps:
+      - rotorcore
+      - pipeline
+      - conf/config.yaml
+      - conf/rotor
+      - conf/aero
+      - conf/wake
+      - conf/structure
+      - conf/mrom
+      - conf/hover
+      - conf/solver
+      - conf/sweep
+      - conf/cluster
+      - conf/study/flutter_velocity_terms.yaml
+    params:
+      - conf/study/flutter_velocity_terms.yaml:
+          - study_name
+          - rotor
+          - sweep
+    outs:
+      - outputs/studies/flutter_velocity_terms/equilibrium.csv
+      - outputs/studies/flutter_velocity_terms/eigenvalues.csv
+      - outputs/studies/flutter_velocity_terms/flutter_boundary.csv
+      - outputs/studies/flutter_velocity_terms/time_response.csv
+      - outputs/studies/flutter_velocity_terms/cpu_time.csv
+      - outputs/studies/flutter_velocity_terms/response_fit.csv
+      - outputs/studies/flutter_velocity_terms/reduced_wake_error.csv
+      - outputs/studies/flutter_velocity_terms/tip_deflections.png
+      - outputs/studies/flutter_velocity_terms/lag_damping.png
+      - outputs/studies/flutter_velocity_terms/eigenvalues_vs_pitch.png
+      - outputs/studies/flutter_velocity_terms/root_locus.png
+      - outputs/studies/flutter_velocity_terms/time_response.png
+      - outputs/studies/flutter_velocity_terms/flutter_boundary.png
+      - outputs/studies/flutter_velocity_terms/report.md
+      - outputs/studies/flutter_velocity_terms/report.stamp.json
+      - outputs/studies/flutter_velocity_terms/manifest.json:
+          cache: false
+    metrics:
+      - outputs/studies/flutter_velocity_terms/metrics.json:
+          cache: false
   time_response:
     cmd: python -m pipeline +study=time_response
     deps:

@@ -2,7 +2,12 @@
 
 - ``sync``: in-process, tasks run one after the other at submission (tests, debugging, pdb).
 - ``local``: dask ``LocalCluster`` with ``n_workers`` worker processes x ``threads_per_worker`` threads and
-  the BLAS/OpenMP thread pools capped at ``blas_threads`` in every worker, so 2 workers use 2 cores.
+  the BLAS/OpenMP thread pools capped at ``blas_threads`` in every worker, so 2 workers use 2 cores.  The
+  workers start without dask's default ``MALLOC_TRIM_THRESHOLD_=65536`` (``WORKER_ENV_UNSET``): with it glibc
+  hands every freed block above 64 KiB back to the kernel, and the panel stages, which allocate and free
+  arrays of tens of MB, spend as much time in page faults as in numpy (3-D chain at one pitch: 2.2x the
+  wall time at 8 deg, ``benchmarks/worker_malloc_trim.py``).  An explicit ``MALLOC_TRIM_THRESHOLD_`` in the
+  environment of the run is still passed on.
 - ``address``: a ``distributed.Client`` connected to an existing scheduler (``cluster.address``), the way
   to use any real cluster whose workers see the same ``outputs/`` folder.
 - ``slurm``: ``dask_jobqueue.SLURMCluster(**cluster.jobqueue)`` scaled to ``n_workers`` jobs.
@@ -22,6 +27,8 @@ from .config import ClusterConfig, ClusterKind
 
 BLAS_ENV_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "VECLIB_MAXIMUM_THREADS",
                  "NUMEXPR_NUM_THREADS")
+#: variables of dask's ``distributed.nanny.pre-spawn-environ`` that the local workers do not get
+WORKER_ENV_UNSET = ("MALLOC_TRIM_THRESHOLD_",)
 
 
 class _DoneFuture:
@@ -117,10 +124,15 @@ def make_executor(cluster: ClusterConfig):
         # Worker processes start with these variables, before numpy loads its BLAS.
         saved = {name: os.environ.get(name) for name in env}
         os.environ.update(env)
+        import dask
+
+        # (a None value removes a pre-spawn variable; one set in os.environ still wins, as dask documents)
+        unset = {f"distributed.nanny.pre-spawn-environ.{name}": None for name in WORKER_ENV_UNSET}
         try:
-            local = LocalCluster(n_workers=cluster.n_workers, threads_per_worker=cluster.threads_per_worker,
-                                 processes=True, dashboard_address=None, env=env,
-                                 silence_logs=logging.WARNING)
+            with dask.config.set(unset):
+                local = LocalCluster(n_workers=cluster.n_workers, threads_per_worker=cluster.threads_per_worker,
+                                     processes=True, dashboard_address=None, env=env,
+                                     silence_logs=logging.WARNING)
         finally:
             for name, value in saved.items():
                 if value is None:

@@ -40,6 +40,10 @@ REDUCED_METHODS = (Method.mrom, Method.balanced, Method.root_matched, Method.ban
 CONVERGENCE_METHODS = (Method.mrom, Method.balanced, Method.band_balanced)
 
 
+#: values of aero.blade_velocity (the same tuple as rotorcore.aeroelastic3d.BLADE_VELOCITY_TERMS; a test checks)
+BLADE_VELOCITY_TERMS = ("all", "source", "bernoulli", "none")
+
+
 class ClusterKind(str, Enum):
     sync = "sync"
     local = "local"
@@ -89,6 +93,9 @@ class AeroConfig:
     root_cutout: Optional[float] = None
     airfoil: Optional[str] = None
     phasing: str = "collective"   # blade phasing of the 3-D perturbation model: collective | differential
+    # blade-velocity terms of the 3-D perturbation loads: all | source | bernoulli | none (an ablation: "none"
+    # is the paper's Eqs. 10, 13, 14 as printed; rotorcore.aeroelastic3d.BLADE_VELOCITY_TERMS)
+    blade_velocity: str = "all"
 
 
 @dataclass
@@ -151,13 +158,15 @@ class SolverConfig:
 
 @dataclass
 class RotorVariant:
-    """One blade configuration of a study: overrides of ``rotor`` fields (None keeps the rotor group's)."""
+    """One blade configuration of a study: overrides of ``rotor`` fields and of ``aero.blade_velocity`` (None
+    keeps the rotor group's, or aero's)."""
 
     label: Optional[str] = None
     omega_v: Optional[float] = None
     omega_w: Optional[float] = None
     omega_phi: Optional[float] = None
     structural_coupling: Optional[float] = None   # Hodges-Ormiston R in [0, 1] (study flutter_sensitivity)
+    blade_velocity: Optional[str] = None          # 3-D perturbation loads only (study flutter_velocity_terms)
 
 
 @dataclass
@@ -359,6 +368,9 @@ def validate(cfg: DictConfig | Config) -> Config:
         coupling = variant.structural_coupling
         if coupling is not None and not (_finite(coupling) and 0.0 <= coupling <= 1.0):
             fail(f"sweep.configurations[{i}].structural_coupling", f"must lie in [0, 1], got {coupling!r}")
+        if variant.blade_velocity is not None and variant.blade_velocity not in BLADE_VELOCITY_TERMS:
+            fail(f"sweep.configurations[{i}].blade_velocity", f"must be one of {', '.join(BLADE_VELOCITY_TERMS)}, "
+                 f"got {variant.blade_velocity!r}")
         if variant.omega_v is not None and sweep.omega_v is not None:
             fail(f"sweep.configurations[{i}].omega_v", "set omega_v either per configuration or in "
                  "sweep.omega_v, not both")
@@ -397,6 +409,13 @@ def validate(cfg: DictConfig | Config) -> Config:
             fail("wake.free_wake_rollup_deg", f"must lie in (0, 180] deg or be null (no roll-up), got {rollup!r}")
         if obj.aero.phasing not in ("collective", "differential"):
             fail("aero.phasing", f"must be 'collective' or 'differential', got {obj.aero.phasing!r}")
+    if obj.aero.blade_velocity not in BLADE_VELOCITY_TERMS:
+        fail("aero.blade_velocity", f"must be one of {', '.join(BLADE_VELOCITY_TERMS)}, got "
+             f"{obj.aero.blade_velocity!r}")
+    if obj.aero.model is AeroModel.strip2d and (obj.aero.blade_velocity != "all" or any(
+            v.blade_velocity not in (None, "all") for v in sweep.configurations)):
+        fail("aero.blade_velocity", "selects terms of the 3-D panel perturbation model: it needs aero=panel3d "
+             "(the strip model always keeps its velocity terms)")
     if StudyPart.mrom_convergence in obj.parts:
         mc = obj.mrom_convergence
         if obj.aero.model is not AeroModel.panel3d or not any(m in sweep.methods for m in CONVERGENCE_METHODS) \
@@ -468,8 +487,9 @@ def check_sharpe(obj: Config) -> None:
          "and measured damping are given, but no comparison stage exists yet)")
 
 
-def rotor_variants(cfg: Config) -> list[tuple[str, dict[str, Any]]]:
-    """(configuration label, RotorParameters keyword dict) for every configuration x omega_v of the sweep."""
+def configuration_variants(cfg: Config) -> list[tuple[str, dict[str, Any], str]]:
+    """(configuration label, RotorParameters keyword dict, blade_velocity of the 3-D perturbation loads) for
+    every configuration x omega_v of the sweep."""
     base = {name: getattr(cfg.rotor, name) for name in RotorConfig.__dataclass_fields__}
     variants = cfg.sweep.configurations or [RotorVariant()]
     out = []
@@ -479,6 +499,12 @@ def rotor_variants(cfg: Config) -> list[tuple[str, dict[str, Any]]]:
             if getattr(variant, name) is not None:
                 rotor[name] = float(getattr(variant, name))
         label = variant.label or (f"config{i}" if cfg.sweep.configurations else "rotor")
+        velocity = str(variant.blade_velocity or cfg.aero.blade_velocity)
         for omega_v in (cfg.sweep.omega_v or [rotor["omega_v"]]):
-            out.append((label, {**rotor, "omega_v": float(omega_v)}))
+            out.append((label, {**rotor, "omega_v": float(omega_v)}, velocity))
     return out
+
+
+def rotor_variants(cfg: Config) -> list[tuple[str, dict[str, Any]]]:
+    """(configuration label, RotorParameters keyword dict) for every configuration x omega_v of the sweep."""
+    return [(label, rotor) for label, rotor, _ in configuration_variants(cfg)]

@@ -9,6 +9,10 @@ Every study writes the same set of files (a figure without data says so), so DVC
 - ``time_response.png``: tip perturbations vs azimuth (Figs 11-16); with several blade configurations also
   ``time_response_<configuration>.png``, one per configuration
 - ``flutter_boundary.png``: critical collective vs omega_v per mode family
+
+and, when several configurations are variants of one blade (same omega_v, omega_w, omega_phi: the values of
+R in ``flutter_sensitivity``, the blade-velocity terms in ``flutter_velocity_terms``),
+``damping_by_configuration.png``: the lag and flap damping of those variants on common axes.
 """
 
 from __future__ import annotations
@@ -147,6 +151,48 @@ def lag_damping(tables):
     return fig
 
 
+_BLADE = ["omega_v", "omega_w", "omega_phi"]
+
+
+def damping_by_configuration(tables):
+    """Lag and flap damping of the first roots vs collective, the configurations of one blade (same
+    frequencies) overlaid: 3-D direct solid, 2-D strip dashed, one colour per configuration; one row of axes
+    per blade that has at least two configurations.  None when no blade has."""
+    roots = _first_roots(tables["eigenvalues"])
+    if not len(roots) or "configuration" not in roots.columns:
+        return None
+    roots = roots[(roots["method"] == "direct") & roots["mode"].isin(("lag", "flap"))]
+    blades = [(key, group) for key, group in roots.groupby(_BLADE, sort=False)
+              if group["configuration"].nunique() > 1]
+    if not blades:
+        return None
+    fig, axes = plt.subplots(len(blades), 2, figsize=(12, 4.4 * len(blades)), squeeze=False,
+                             constrained_layout=True)
+    for row, (key, group) in zip(axes, blades):
+        colours = {c: f"C{i}" for i, c in enumerate(pd.unique(group["configuration"]))}
+        # one 2-D curve for the blade (the variants differ in the 3-D model only): black, not a configuration's
+        single_strip = group.loc[group["aero_model"] == "strip2d", "configuration"].nunique() == 1
+        for ax, mode in zip(row, ("lag", "flap")):
+            for (config, model), curve in group[group["mode"] == mode].groupby(["configuration", "aero_model"],
+                                                                               sort=False):
+                curve = curve.sort_values("pitch_deg")
+                strip = model == "strip2d"
+                label = f"{config}: {'2-D strip theory' if strip else '3-D panel, direct wake'}"
+                colour = colours[config]
+                if strip and single_strip:
+                    label, colour = "2-D strip theory", "k"
+                ax.plot(curve["pitch_deg"], -curve["real_per_rev"], color=colour, ls="--" if strip else "-",
+                        marker="x" if strip else "o", ms=3, lw=1.2, label=label)
+            ax.axhline(0.0, color="k", lw=0.8)
+            ax.set_xlabel(PITCH_LABEL)
+            ax.set_ylabel(f"{mode} damping −Re(s)/Ω [per rev] (+ = stable)")
+            ax.set_title(f"first {mode} root, ω_v={key[0]:g}, ω_w={key[1]:g}, ω_φ={key[2]:g}", fontsize=10)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+    fig.suptitle("Damping of the first lag and flap roots, configurations of one blade overlaid")
+    return fig
+
+
 def eigenvalues_vs_pitch(tables):
     """Rows: Re and Im of the first lag/flap/torsion roots, two rows per configuration (paper Figs 9-10)."""
     roots = _first_roots(tables["eigenvalues"])
@@ -245,11 +291,16 @@ def time_response(tables):
     return fig
 
 
+#: the paper's flutter onsets (critical collective, deg) by blade (omega_v, omega_w, omega_phi): Figs 9-10 and
+#: the text ("flutter occurs at a collective pitch angle of 11 deg"), 3-D panel model, direct wake
+PAPER_ONSETS = {(1.2, 1.15, 2.5): 11.0}
+
+
 def flutter_boundary(tables):
     flutter = tables["flutter_boundary"]
     if not len(flutter):
         return None
-    fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
+    fig, ax = plt.subplots(figsize=(6.5, 6.0), constrained_layout=True)
     found = flutter.dropna(subset=["critical_pitch_deg"])
     keys = ["mode", "configuration", "omega_w", "omega_phi", "aero_model", "method", "n_modes"]
     show_model = flutter["aero_model"].nunique() > 1 or flutter["method"].nunique() > 1
@@ -271,15 +322,36 @@ def flutter_boundary(tables):
             return f"{row.configuration} ({row.aero_model}{method})"
 
         crossed = {pair(r) for r in found.itertuples(index=False)}
-        stable = list(dict.fromkeys(pair(r) for r in flutter.itertuples(index=False) if pair(r) not in crossed))
+        unstable: dict[str, list[str]] = {}         # families unstable at every swept pitch, per pair
+        if "swept_range_state" in flutter.columns:
+            for r in flutter.itertuples(index=False):
+                if r.swept_range_state == "unstable":
+                    unstable.setdefault(pair(r), []).append(r.mode)
+        stable = list(dict.fromkeys(pair(r) + (f" [{'/'.join(unstable[pair(r)])} unstable throughout]"
+                                               if pair(r) in unstable else "")
+                                    for r in flutter.itertuples(index=False) if pair(r) not in crossed))
         if stable:
             lines = [", ".join(stable[i:i + 3]) for i in range(0, len(stable), 3)]
             ax.plot([], [], ls="none", label="no crossing in the swept pitch range:\n" + ",\n".join(lines))
-        ax.legend(fontsize=7)
-    else:
+    blades = {(round(float(r.omega_v), 6), round(float(r.omega_w), 6), round(float(r.omega_phi), 6))
+              for r in flutter.itertuples(index=False)}
+    for blade, onset in PAPER_ONSETS.items():
+        if blade in blades:
+            ax.plot([blade[0]], [onset], ls="none", marker="*", ms=12, color="k",
+                    label=f"paper, 3-D lag flutter onset (Figs 9-10), ω_w={blade[1]:g}, ω_φ={blade[2]:g}")
+    if ax.get_legend_handles_labels()[0]:
+        # below the axes: a single-omega_v study puts every point on one vertical line under an inset legend
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13))
+    if not len(found):
         swept = ", ".join(sorted(flutter["mode"].unique()))
-        ax.text(0.5, 0.5, f"no damping zero crossing in the swept pitch range\n(modes searched: {swept})",
-                ha="center", va="center", transform=ax.transAxes)
+        eig = tables.get("eigenvalues")
+        span = ""
+        if eig is not None and len(eig):          # the axis shows the swept pitch range
+            low, high = float(eig["pitch_deg"].min()), float(eig["pitch_deg"].max())
+            ax.set_ylim(low - 0.5, high + 0.5)
+            span = f" {low:g}-{high:g} deg"
+        ax.text(0.5, 0.9, f"no damping zero crossing in the swept pitch range{span}\n(modes searched: {swept})",
+                ha="center", va="top", transform=ax.transAxes)
     ax.set_xlabel("lag frequency ω_v [per rev]")
     ax.set_ylabel("critical collective θ [deg] (nose-up +)")
     ax.set_title("Flutter boundary")
@@ -305,6 +377,12 @@ def write_figures(tables: dict[str, pd.DataFrame], study_dir: Path) -> list[Path
     for name, draw in FIGURES.items():
         fig = draw(tables) or _no_data(name)
         path = study_dir / f"{name}.png"
+        fig.savefig(path, dpi=110, metadata=_METADATA)
+        plt.close(fig)
+        files.append(path)
+    fig = damping_by_configuration(tables)            # only when configurations are variants of one blade
+    if fig is not None:
+        path = study_dir / "damping_by_configuration.png"
         fig.savefig(path, dpi=110, metadata=_METADATA)
         plt.close(fig)
         files.append(path)

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .cache import stage_key, to_plain
-from .config import CONVERGENCE_METHODS, REDUCED_METHODS, AeroModel, Config, Method, check_sharpe, rotor_variants
+from .config import CONVERGENCE_METHODS, REDUCED_METHODS, AeroModel, Config, Method, check_sharpe, configuration_variants
 from .fingerprint import code_fingerprint
 from .stages import STAGE_ORDER, Stage, StageUnavailable
 from .stages._panel import WAKE_FIELDS
@@ -178,7 +178,7 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
     if not aeroelastic:
         return plan
 
-    for label, rotor in rotor_variants(cfg):
+    for label, rotor, blade_velocity in configuration_variants(cfg):
         rotor = to_plain(rotor)
         panel_up: dict[float, dict[str, tuple[str, str]]] = {}
         for model in models:
@@ -188,6 +188,8 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
             physics = {"rotor": rotor, "structure": structure, "aero": aero if is_panel else {"model": model.value}}
             if is_panel:
                 physics.update(wake=wake, dpsi_deg=dpsi_deg, phasing=cfg.aero.phasing)
+                if blade_velocity != "all":     # (absent when "all", so the default's keys stay as they were)
+                    physics["blade_velocity"] = blade_velocity
             eigen_keys: dict[tuple[str, int], dict[float, str]] = {}
             for pitch in all_pitches:
                 at = {**point, "pitch_deg": pitch}
@@ -208,9 +210,9 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                                      {**at, "basis": "mrom" if method is Method.mrom else "balanced"})
                         panel_up[pitch][f"basis:{method.value}"] = ("mrom", basis.key)
                 geo_up = {r: v for r, v in panel_up.get(pitch, {}).items() if r == "geometry"} if is_panel else {}
-                # the steady equilibrium is the same for every blade phasing of the perturbation model: editing
-                # aero.phasing re-runs linearize and later only
-                steady = {k: v for k, v in physics.items() if k != "phasing"}
+                # the steady equilibrium is the same for every blade phasing and blade-velocity model of the
+                # perturbation: editing aero.phasing or aero.blade_velocity re-runs linearize and later only
+                steady = {k: v for k, v in physics.items() if k not in ("phasing", "blade_velocity")}
                 eq = task("equilibrium", {**steady, "newton": newton, "pitch_deg": pitch}, geo_up, at)
                 lin = task("linearize", {**physics, **({"pitch_deg": pitch} if is_panel else {})},
                            {"equilibrium": ("equilibrium", eq.key), **geo_up}, at)

@@ -28,7 +28,7 @@ from .plan import Plan
 from .stages import is_available
 from .store import ArtifactStore, CorruptArtifact, atomic_write_bytes
 
-REPORT_VERSION = 8
+REPORT_VERSION = 9
 STAMP = "report.stamp.json"
 
 EQUILIBRIUM_COLUMNS = ["aero_model", "omega_v", "omega_w", "omega_phi", "pitch_deg", "tip_lag", "tip_flap",
@@ -166,6 +166,7 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
             row["ratio_to_direct"] = row["cpu_s"] / direct["cpu_s"] if direct["cpu_s"] > 0 else math.nan
             if "march_cpu_s" in row and "march_cpu_s" in direct and direct["march_cpu_s"] > 0:
                 row["march_ratio_to_direct"] = row["march_cpu_s"] / direct["march_cpu_s"]
+    _range_states(flutter_rows, eig_rows)
     return {"equilibrium": _frame(eq_rows, EQUILIBRIUM_COLUMNS),
             "eigenvalues": _frame(eig_rows, EIGEN_COLUMNS),
             "flutter_boundary": _frame(flutter_rows, FLUTTER_COLUMNS),
@@ -173,6 +174,31 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
             "cpu_time": _frame(cpu_rows, CPU_COLUMNS),
             "response_fit": _frame(_response_fit_rows(histories, eig_rows), RESPONSE_FIT_COLUMNS),
             "reduced_wake_error": _frame(_reduced_wake_rows(eig_rows, response_rows), REDUCED_ERROR_COLUMNS)}
+
+
+def _range_states(flutter_rows, eig_rows) -> None:
+    """Add ``swept_range_state`` to each flutter row: what the family's first root does over the swept pitch
+    grid (eigenvalues of the same point, method and n_modes): "crossing" (a critical pitch was found),
+    "stable" / "unstable" (Re s < 0 / > 0 at every grid pitch: an empty critical pitch means either), "mixed"
+    (the sign changes on the grid but no crossing was found), "" (no roots of that family on the grid)."""
+    signs: dict[tuple, list[float]] = {}
+    for r in eig_rows:
+        if int(r["order"]) == 1 and r["imag_per_rev"] >= 0:
+            key = tuple(r[name] for name in _POINT) + (r["method"], int(r["n_modes"]), r["mode"])
+            signs.setdefault(key, []).append(float(r["real_per_rev"]))
+    for row in flutter_rows:
+        real = signs.get(tuple(row[name] for name in _POINT) + (row["method"], int(row["n_modes"]), row["mode"]), [])
+        if math.isfinite(row["critical_pitch_deg"]):
+            state = "crossing"
+        elif not real:
+            state = ""
+        elif max(real) < 0:
+            state = "stable"
+        elif min(real) > 0:
+            state = "unstable"
+        else:
+            state = "mixed"
+        row["swept_range_state"] = state
 
 
 def _reduced_wake_rows(eig_rows, response_rows) -> list[dict[str, Any]]:
@@ -410,7 +436,21 @@ def _key_results(tables: dict[str, pd.DataFrame]) -> pd.DataFrame:
     rows = []
     if not len(eq):
         return pd.DataFrame(rows)
-    for _, group in eq[eq["converged"].astype(bool)].groupby(_POINT, sort=False):
+    converged = eq[eq["converged"].astype(bool)]
+    groups = [(key, group) for key, group in converged.groupby(_POINT, sort=False)]
+    if len(eig):
+        # a configuration whose steady state is another's (blade-velocity variants share one equilibrium per
+        # pitch, listed under the first configuration): the deflections of that blade's equilibrium
+        own = list(groups)
+        seen = {key for key, _ in own}
+        direct = eig[eig["method"] == "direct"]
+        for key, _ in direct.groupby(_POINT, sort=False):
+            if key in seen:
+                continue
+            same = [g for k, g in own if k[0] == key[0] and k[2:] == key[2:]]
+            if len(same) == 1:
+                groups.append((key, same[0].assign(configuration=key[1])))
+    for _, group in groups:
         top = group.loc[group["pitch_deg"].idxmax()]
         row = {name: top[name] for name in ("aero_model", "configuration", "omega_v", "omega_w", "omega_phi")}
         row.update({"pitch_deg": top["pitch_deg"], "tip_flap": top["tip_flap"], "tip_lag": top["tip_lag"],
@@ -453,9 +493,10 @@ def _markdown(study_name: str, tables: dict[str, pd.DataFrame], figure_files: li
     flutter = tables["flutter_boundary"]
     if len(flutter):
         parts += ["## Flutter boundary", "",
-                  "Critical collective pitch (empty: no zero crossing of the damping in the swept range).", "",
-                  _md_table(flutter, ["aero_model", "configuration", "omega_v", "omega_w", "omega_phi", "method",
-                                      "n_modes", "mode", "critical_pitch_deg"]), ""]
+                  "Critical collective pitch (empty: no zero crossing of the damping in the swept range; "
+                  "`swept_range_state` then says whether that root is stable or unstable at every swept pitch).",
+                  "", _md_table(flutter, ["aero_model", "configuration", "omega_v", "omega_w", "omega_phi", "method",
+                                          "n_modes", "mode", "critical_pitch_deg", "swept_range_state"]), ""]
     fit = tables.get("response_fit")
     if fit is not None and len(fit):
         worst = fit.loc[fit.groupby(["pitch_deg", "method", "n_modes"])["real_rel_error"].idxmax()]

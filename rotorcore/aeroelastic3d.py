@@ -4,6 +4,7 @@ with the wake direct (full) or reduced (MROM), paper §3-5 and THEORY.md §4.5-5
     aero = PanelAerodynamics(params, settings, pitch, hover_wake(params, settings, pitch).model.wake)
     peq  = solve_panel_equilibrium(blade, aero)                       # outer load / geometry loop
     lin  = linearize_panel(blade, aero, peq)                          # M, C, K + panel sensitivities
+    lin  = linearize_panel(blade, aero, peq, blade_velocity="none")   # the paper's Eqs. 10, 13, 14 literally
     space = direct_wake_space(lin)  or  modal_wake_space(lin, basis, n_modes, static_correction)
     roots = panel_roots(lin, blade, space)                            # labelled structural roots, per rev
     resp  = panel_time_response(lin, blade, space, peq.equilibrium, n_steps)
@@ -16,7 +17,7 @@ model when every mode is kept.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -31,6 +32,13 @@ from .aero.strip import StripTheory
 from .mrom import DirectWake, WakeEigenbasis, WakeOnlySystem, WakeStateSpace, wake_only_system
 from .response import TimeResponse
 from .stability import eigenanalysis
+
+#: which blade-velocity terms of the panel perturbation model ``linearize_panel`` keeps (THEORY.md §4.5-4.6):
+#: "all" (the default, the physics), "source" (E3 q' in the source strengths only: the paper's Eq. 13 has
+#: no F_A4 q'), "bernoulli" (F_A4 q' in the pressure only: the paper's Eqs. 10 and 14 have no E3 q'), "none"
+#: (the paper's Eqs. 10, 13 and 14 as printed).  An ablation, to measure what the paper's equations would
+#: give; only "all" is physically consistent (the 2-D strip theory keeps both effects).
+BLADE_VELOCITY_TERMS = ("all", "source", "bernoulli", "none")
 
 
 @dataclass(frozen=True)
@@ -75,6 +83,8 @@ class PanelLinearModel:
     wake : WakeOnlySystem of the equilibrium geometry
     dpsi : time step = wake shedding step [rad]
     structure_roots : labelled roots of ``structure`` alone (the continuation start)
+    phasing : blade phasing of the perturbation ("collective" or "differential")
+    blade_velocity : the blade-velocity terms ``loads`` keeps (``BLADE_VELOCITY_TERMS``; "all" by default)
     """
 
     structure: LinearSystem
@@ -83,15 +93,31 @@ class PanelLinearModel:
     dpsi: float
     structure_roots: object
     phasing: str
+    blade_velocity: str = "all"
 
 
-def linearize_panel(blade, aero: PanelAerodynamics, peq: PanelEquilibrium, phasing: str = "collective") -> PanelLinearModel:
+def linearize_panel(blade, aero: PanelAerodynamics, peq: PanelEquilibrium, phasing: str = "collective",
+                    blade_velocity: str = "all") -> PanelLinearModel:
+    """The perturbation model about ``peq``: structure with profile drag (strip term, always with its velocity
+    derivatives) and the panel-load sensitivities on the frozen equilibrium matrices.
+
+    blade_velocity : which blade-velocity terms of the panel loads to keep, one of ``BLADE_VELOCITY_TERMS``:
+        "all" keeps E3 q' (sources, rhs_y) and F_A4 q' (Bernoulli, force_y); "source" drops force_y;
+        "bernoulli" drops rhs_y; "none" drops both (the paper's equations as printed).
+    """
+    if blade_velocity not in BLADE_VELOCITY_TERMS:
+        raise ValueError(f"blade_velocity must be one of {', '.join(BLADE_VELOCITY_TERMS)}, got {blade_velocity!r}")
     eq = peq.equilibrium
     structure = linearize(blade, ProfileDrag(blade.params), eq)
     loads = aero.linearize(blade, eq.q, peq.loads.solution.mu_body, peq.loads.model, phasing=phasing)
+    if blade_velocity in ("bernoulli", "none"):
+        loads = replace(loads, rhs_y=np.zeros_like(loads.rhs_y))
+    if blade_velocity in ("source", "none"):
+        loads = replace(loads, force_y=np.zeros_like(loads.force_y))
     wake = wake_only_system(dynamic_system(peq.loads.model.system, aero.settings))
     return PanelLinearModel(structure=structure, loads=loads, wake=wake, dpsi=aero.settings.dpsi,
-                            structure_roots=eigenanalysis(structure, blade), phasing=phasing)
+                            structure_roots=eigenanalysis(structure, blade), phasing=phasing,
+                            blade_velocity=blade_velocity)
 
 
 def direct_wake_space(lin: PanelLinearModel) -> WakeStateSpace:

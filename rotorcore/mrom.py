@@ -325,6 +325,14 @@ class LastRowStabilisation:
         return self.decay > self.initial_decay
 
 
+#: what else makes a wake-only system unstable (measured on the Table-1 rotor, 28 x 10 panels: the prescribed
+#: wake at 0, 0.25 and 0.5 deg collective, |z| 1.011 / 1.002 / 0.9995 whatever the last-row decay; 0.75 deg is
+#: stabilised at decay 0.004)
+_UNSTABLE_HINT = (" (an unconverged hover wake, or one lying close to the rotor plane at very low thrust, where "
+                  "the returning wake passes through the next blade: on the Table-1 rotor below about 0.75 deg "
+                  "collective)")
+
+
 def stabilise_last_row(panel: DiscretePanelSystem, margin: float = 5e-4, max_decay: float = 0.05,
                        max_iterations: int = 12) -> LastRowStabilisation:
     """Raise the last-row decay of ``panel`` until the wake-only system has |z| <= 1 - margin near z = 1.
@@ -367,11 +375,11 @@ def stabilise_last_row(panel: DiscretePanelSystem, margin: float = 5e-4, max_dec
         if d > max_decay:
             raise ValueError(f"last-row decay would exceed {max_decay:g} to bring the wake-only system inside "
                              f"|z| = {target:g} (|z| = {r:.6f} at decay {previous[0]:.3g}); the wake is unstable "
-                             f"for another reason than the accumulated last row")
+                             f"for another reason than the accumulated last row{_UNSTABLE_HINT}")
         system, r = radius(d)
     raise ValueError(f"last-row decay search did not reach |z| <= {target:g} in {max_iterations} steps "
                      f"(|z| = {r:.6f} at decay {d:.3g}); the wake is unstable for another reason than the "
-                     f"accumulated last row (an unconverged hover wake?)")
+                     f"accumulated last row{_UNSTABLE_HINT}")
 
 
 # --------------------------------------------------------------------------------------------------------

@@ -183,3 +183,33 @@ def test_sectional_lift_sensitivities(case, linearised):
     np.testing.assert_allclose(lin.strip_lift_phi_rate[2, on], params.density_ratio * panels.areas[on]
                                * panels.normals[on, 2], rtol=1e-12)
     assert np.all(lin.strip_lift_phi_rate[np.arange(strips.size) != 2][:, on] == 0)
+
+
+def test_blade_velocity_ablation_drops_exactly_its_terms_and_the_source_term_damps_flap(case):
+    """linearize_panel(blade_velocity=...) keeps E3 q' (rhs_y) and F_A4 q' (force_y) by default and drops the
+    ones the paper's printed equations omit; nothing else changes.  THEORY §4.5: E3 (the blade's own velocity
+    in the source strengths) is what produces the aerodynamic flap damping, so without it the flap root loses
+    most of its damping (measured on this coarse case at 8 deg: flap Re s -0.23 per rev with E3, -0.10 without)."""
+    from rotorcore.aeroelastic3d import (BLADE_VELOCITY_TERMS, direct_wake_space, linearize_panel, panel_roots,
+                                         solve_panel_equilibrium)
+    from pipeline.config import BLADE_VELOCITY_TERMS as CONFIG_TERMS
+    assert CONFIG_TERMS == BLADE_VELOCITY_TERMS
+    params, blade, aero, q0 = case
+    peq = solve_panel_equilibrium(blade, aero, initial=q0)
+    lins = {v: linearize_panel(blade, aero, peq, blade_velocity=v) for v in BLADE_VELOCITY_TERMS}
+    full = lins["all"].loads
+    assert np.max(np.abs(full.rhs_y)) > 0 and np.max(np.abs(full.force_y)) > 0
+    for v, lin in lins.items():
+        assert lin.blade_velocity == v
+        kept = {"rhs_y": v in ("all", "source"), "force_y": v in ("all", "bernoulli")}
+        for name, keep in kept.items():
+            np.testing.assert_array_equal(getattr(lin.loads, name), getattr(full, name) if keep else 0.0)
+        for name in ("rhs_q", "force_q", "force_phi", "force_phi_rate"):
+            np.testing.assert_array_equal(getattr(lin.loads, name), getattr(full, name))
+    flap = {}
+    for v in ("all", "bernoulli"):
+        roots = panel_roots(lins[v], blade, direct_wake_space(lins[v]), coupling_steps=5)
+        flap[v] = next(r.s for r in roots if r.mode == "flap")
+    assert flap["all"].real < 0 and flap["bernoulli"].real > 0.5 * flap["all"].real, flap
+    with pytest.raises(ValueError, match="blade_velocity"):
+        linearize_panel(blade, aero, peq, blade_velocity="paper")

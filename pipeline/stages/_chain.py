@@ -61,8 +61,9 @@ def linear_arrays(lin) -> dict[str, np.ndarray]:
     return out
 
 
-def linear_from_arrays(arrays: Mapping[str, np.ndarray], blade, phasing: str):
-    """Rebuild the PanelLinearModel (A11 factorised again, wake-only system and structural roots recomputed)."""
+def linear_from_arrays(arrays: Mapping[str, np.ndarray], blade, phasing: str, blade_velocity: str = "all"):
+    """Rebuild the PanelLinearModel (A11 factorised again, wake-only system and structural roots recomputed);
+    ``blade_velocity`` only labels it (the stored sensitivities already hold the terms that were kept)."""
     import scipy.linalg as sla
     from rotorcore.aeroelastic3d import PanelLinearModel
     from rotorcore.coupled import PanelLoadLinearization
@@ -79,4 +80,4 @@ def linear_from_arrays(arrays: Mapping[str, np.ndarray], blade, phasing: str):
                                    a11_solve=lambda b: sla.lu_solve(lu, b))
     return PanelLinearModel(structure=structure, loads=loads, wake=wake_only_system(system),
                             dpsi=float(arrays["dpsi"]), structure_roots=eigenanalysis(structure, blade),
-                            phasing=phasing)
+                            phasing=phasing, blade_velocity=blade_velocity)

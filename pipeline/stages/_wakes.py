@@ -24,7 +24,8 @@ def stored_linear_model(config: Mapping[str, Any], linearize):
     """(blade, PanelLinearModel) of a stage downstream of ``linearize`` (its artifact), for config's rotor,
     structure and phasing."""
     _, blade = blade_model(config)
-    return blade, linear_from_arrays(linearize.arrays, blade, config["phasing"])
+    return blade, linear_from_arrays(linearize.arrays, blade, config["phasing"],
+                                     config.get("blade_velocity", "all"))
 
 
 def basis_from_arrays(arrays: Mapping[str, np.ndarray], method: str):
@@ -105,7 +106,8 @@ def equilibrium_chain(config: Mapping[str, Any], pitch_deg: float, basis_n_modes
     hw = hover_wake(rigid_rotor(config["rotor"]), settings, pitch)
     aero = panel_aero(config, params, pitch, hw.model.wake)
     peq = solve_panel_equilibrium(blade, aero)
-    lin = linearize_panel(blade, aero, peq, phasing=config.get("phasing", "collective"))
+    lin = linearize_panel(blade, aero, peq, phasing=config.get("phasing", "collective"),
+                          blade_velocity=config.get("blade_velocity", "all"))
     if not basis_n_modes:
         return blade, lin, None
     if basis_kind == "band_balanced":

@@ -48,8 +48,10 @@ class LinearizeStage:
         aero = panel_aero(config, params, deg(config["pitch_deg"]), wake_from_arrays(upstream["geometry"].arrays))
         peq = PanelEquilibrium(equilibrium=eq, loads=aero.steady_loads(blade, eq.q),
                                iteration=LoadIteration(step_norms=(), thrust_history=()))
-        lin = linearize_panel(blade, aero, peq, phasing=config["phasing"])
-        return StageOutput(arrays=linear_arrays(lin), meta={"phasing": lin.phasing})
+        lin = linearize_panel(blade, aero, peq, phasing=config["phasing"],
+                              blade_velocity=config.get("blade_velocity", "all"))
+        return StageOutput(arrays=linear_arrays(lin), meta={"phasing": lin.phasing,
+                                                            "blade_velocity": lin.blade_velocity})
 
 
 STAGE = LinearizeStage()

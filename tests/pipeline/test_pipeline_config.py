@@ -2,6 +2,7 @@
 problem, and writes nothing."""
 
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -123,6 +124,37 @@ def test_configurations_set_the_structural_coupling(compose):
             for t in plan.by_stage("equilibrium")}
     assert seen == {("R0", 0.0), ("R0.25", 0.25), ("R0.5", 0.5), ("R0.75", 0.75), ("R1", 1.0)}
     assert compose("+study=flutter_boundary").rotor.structural_coupling == 1.0
+
+
+def test_velocity_terms_study_shares_the_equilibrium_and_the_default_keys(compose):
+    """flutter_velocity_terms: one equilibrium per pitch for the four blade-velocity variants, each variant its
+    own linear model; the "all" variant's tasks are flutter_sensitivity's R = 1 tasks (same keys)."""
+    from pipeline.plan import build_plan
+    from pipeline.stages import default_registry
+
+    plan = build_plan(compose("+study=flutter_velocity_terms"), default_registry())
+    counts = {stage: len(plan.by_stage(stage)) for stage in ("geometry", "equilibrium", "linearize", "eigen",
+                                                              "flutter")}
+    # 20 pitches: panel equilibrium shared by the 4 variants + strip; 4 panel linear models + strip per pitch;
+    # flutter 3 families x (4 variants + strip)
+    assert counts == {"geometry": 20, "equilibrium": 40, "linearize": 100, "eigen": 100, "flutter": 15}
+    panel = [t for t in plan.by_stage("linearize") if t.labels["aero_model"] == "panel3d"]
+    assert {(t.labels["configuration"], t.config.get("blade_velocity", "all")) for t in panel} == \
+        {("all", "all"), ("source", "source"), ("bernoulli", "bernoulli"), ("none", "none")}
+    sensitivity = build_plan(compose("+study=flutter_sensitivity"), default_registry())
+    r1 = {t.key for t in sensitivity.by_stage("linearize") if t.labels["configuration"] == "R1"}
+    assert {t.key for t in panel if t.labels["configuration"] == "all"} <= r1
+
+
+@pytest.mark.parametrize("overrides, fragment", [
+    (("aero=panel3d", "aero.blade_velocity=paper"), "aero.blade_velocity: must be one of all, source"),
+    (("aero.blade_velocity=none",), "aero.blade_velocity: selects terms of the 3-D panel"),
+    (("+study=flutter_velocity_terms", "sweep.configurations=[{label: x, blade_velocity: E3}]"),
+     "sweep.configurations[0].blade_velocity: must be one of"),
+])
+def test_blade_velocity_errors_name_the_key(compose, overrides, fragment):
+    with pytest.raises(ConfigError, match=re.escape(fragment)):
+        compose(*overrides)
 
 
 def test_response_methods_run_only_at_the_response_pitches_and_never_in_the_flutter_search(compose):

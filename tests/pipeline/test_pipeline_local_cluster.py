@@ -15,6 +15,10 @@ def _blas_env():
     return {name: os.environ.get(name) for name in BLAS_ENV_VARS}
 
 
+def _trim_env():
+    return os.environ.get("MALLOC_TRIM_THRESHOLD_")
+
+
 def test_local_cluster_runs_sweep_on_two_single_threaded_workers(compose, outputs, tmp_path):
     local_cfg = compose("+study=smoke", "cluster=local", "sweep.pitch_deg=[0,3,6,9]")
     executor = make_executor(local_cfg.cluster)
@@ -23,6 +27,10 @@ def test_local_cluster_runs_sweep_on_two_single_threaded_workers(compose, output
         assert len(info) == 2 and all(w["nthreads"] == 1 for w in info.values())
         env = executor.client.run(_blas_env)
         assert all(set(v.values()) == {"1"} for v in env.values()), env
+        # dask's default MALLOC_TRIM_THRESHOLD_=65536 is not set on the workers (it doubles the 3-D stages'
+        # wall time, benchmarks/worker_malloc_trim.py); one set for the run itself would be passed on
+        assert set(executor.client.run(_trim_env).values()) == {_trim_env()}
+        assert "MALLOC_TRIM_THRESHOLD_" not in os.environ or _trim_env() != "65536"
         manifest = run_study(local_cfg, registry=REGISTRY, executor=executor)
     finally:
         executor.close()

@@ -203,6 +203,35 @@ def test_changing_blade_phasing_reuses_the_equilibrium(run):
     run_study(run["compose"]())                     # the module's outputs back to the collective run (cached)
 
 
+def test_blade_velocity_ablation_reuses_the_equilibrium_and_reaches_the_flutter_chain(run):
+    """aero.blade_velocity=none (the paper's printed Eqs. 10, 13, 14) changes the perturbation loads only: the
+    equilibrium and the wake basis are reused; the stored linear model has no blade-velocity sensitivities; the
+    roots differ; and the flutter search's in-process chain builds the same model as the stage."""
+    from pipeline.plan import build_plan
+    from pipeline.stages import default_registry
+    from pipeline.stages._wakes import equilibrium_chain
+
+    manifest = run_study(run["compose"]("aero.blade_velocity=none"))
+    st = statuses(manifest)
+    for stage in ("geometry", "influence", "mrom", "equilibrium"):
+        assert set(st[stage]) == {"cached"}, stage
+    for stage in ("linearize", "eigen", "response"):
+        assert set(st[stage]) == {"computed"}, stage
+    plan = build_plan(run["compose"]("aero.blade_velocity=none"), default_registry())
+    task = plan.by_stage("linearize")[0]
+    art = run["store"].read("linearize", task.key)
+    assert art.meta["blade_velocity"] == "none"
+    assert not np.any(art.arrays["rhs_y"]) and not np.any(art.arrays["force_y"])
+    assert np.any(_artifact(run, "linearize").arrays["rhs_y"])          # the default keeps them
+    _, lin, _ = equilibrium_chain(task.config, 6.0)
+    assert lin.blade_velocity == "none" and not np.any(lin.loads.rhs_y) and not np.any(lin.loads.force_y)
+    np.testing.assert_allclose(lin.loads.force_q, art.arrays["force_q"], rtol=1e-9, atol=1e-12)
+    eig = pd.read_csv(run["outputs"] / "studies" / "smoke" / "eigenvalues.csv")
+    pick = lambda t: t[(t["method"] == "direct") & (t["mode"] == "flap") & (t["order"] == 1)].iloc[0]
+    assert pick(eig)["real_per_rev"] > pick(run["tables"]["eigenvalues"])["real_per_rev"] + 1e-2  # less damped
+    run_study(run["compose"]())                     # the module's outputs back to the default run (cached)
+
+
 def test_changing_omega_v_reuses_geometry_influence_and_basis(run):
     manifest = run_study(run["compose"]("rotor.omega_v=0.8"))
     st = statuses(manifest)

@@ -141,9 +141,92 @@ def test_flutter_figure_names_configurations_and_the_points_that_never_cross():
     assert "panel3d" in labels[0] and "strip2d" in labels[1]
     assert labels[2].startswith("no crossing") and "R1 (panel3d)" in labels[2] and "R1 (strip2d)" in labels[2]
     assert "R0 (" not in labels[2]
+    assert labels[3].startswith("paper, 3-D lag flutter onset")     # the paper's 11 deg for this blade
     # a reduced wake that misses the direct wake's crossing is listed with its method
     table = pd.concat([table, table.iloc[[0]].assign(method="mrom", n_modes=4, critical_pitch_deg=math.nan)])
     fig = flutter_boundary({"flutter_boundary": table})
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     plt.close(fig)
-    assert "R0 (panel3d mrom-4)" in labels[-1] and "R0 (panel3d direct)" not in labels[-1]
+    missed = next(lab for lab in labels if lab.startswith("no crossing"))
+    assert "R0 (panel3d mrom-4)" in missed and "R0 (panel3d direct)" not in missed
+
+
+def test_damping_overlay_is_drawn_only_for_variants_of_one_blade():
+    """damping_by_configuration overlays the configurations that share the blade frequencies (lag and flap
+    axes, one curve per configuration, a single 2-D curve drawn once in black); with one configuration per
+    blade there is nothing to overlay."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pipeline.figures import damping_by_configuration
+
+    def rows(config, model, omega_v, sign):
+        return [{"aero_model": model, "configuration": config, "omega_v": omega_v, "omega_w": 1.15,
+                 "omega_phi": 2.5, "pitch_deg": p, "method": "direct", "n_modes": 0, "mode": mode,
+                 "order": 1, "real_per_rev": sign * 0.01 * p, "imag_per_rev": 1.2}
+                for p in (1.0, 2.0, 3.0) for mode in ("lag", "flap")]
+
+    variants = pd.DataFrame(rows("all", "panel3d", 1.2, -1) + rows("all", "strip2d", 1.2, -2)
+                            + rows("none", "panel3d", 1.2, 1))
+    fig = damping_by_configuration({"eigenvalues": variants})
+    assert len(fig.axes) == 2
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    colours = [line.get_color() for line in fig.axes[0].get_lines() if line.get_label() == "2-D strip theory"]
+    plt.close(fig)
+    assert labels == ["all: 3-D panel, direct wake", "2-D strip theory", "none: 3-D panel, direct wake"]
+    assert colours == ["k"]
+    # two blades with one configuration each (the paper study's soft / stiff / flutter blades): no overlay
+    separate = pd.DataFrame(rows("soft", "panel3d", 0.7, -1) + rows("stiff", "panel3d", 1.5, -1))
+    assert damping_by_configuration({"eigenvalues": separate}) is None
+
+
+def test_flutter_rows_say_whether_a_root_without_crossing_is_stable_or_unstable_throughout():
+    """An empty critical pitch means either 'stable at every swept pitch' or 'unstable at every swept pitch'
+    (the paper's printed equations, aero.blade_velocity=none, give the second): swept_range_state tells them
+    apart from the eigenvalues of the same point and wake, and the flutter figure names the unstable ones."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pipeline.figures import flutter_boundary
+    from pipeline.report import _range_states
+
+    point = {"aero_model": "panel3d", "omega_v": 1.2, "omega_w": 1.15, "omega_phi": 2.5, "method": "direct",
+             "n_modes": 0}
+    reals = {("all", "lag"): [-0.01, 0.02], ("all", "flap"): [-0.1, -0.2], ("none", "lag"): [0.01, 0.03],
+             ("none", "flap"): [-0.1, -0.1], ("odd", "lag"): [-0.01, 0.01, -0.01]}
+    eig = [{**point, "configuration": c, "mode": m, "order": 1, "imag_per_rev": 1.2, "real_per_rev": r,
+            "pitch_deg": float(i)} for (c, m), values in reals.items() for i, r in enumerate(values)]
+    eig.append({**point, "configuration": "none", "mode": "lag", "order": 2, "imag_per_rev": 4.0,
+                "real_per_rev": -5.0, "pitch_deg": 0.0})                       # a higher root: not the family's
+    flutter = [{**point, "configuration": c, "mode": m, "critical_pitch_deg": 0.5 if (c, m) == ("all", "lag")
+                else math.nan} for c, m in reals]
+    _range_states(flutter, eig)
+    assert [f["swept_range_state"] for f in flutter] == ["crossing", "stable", "unstable", "stable", "mixed"]
+    fig = flutter_boundary({"flutter_boundary": pd.DataFrame(flutter)})
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    plt.close(fig)
+    missed = next(lab for lab in labels if lab.startswith("no crossing"))
+    assert "none (panel3d) [lag unstable throughout]" in missed and "odd (panel3d)," in missed + ","
+
+
+def test_key_results_list_configurations_that_share_another_ones_equilibrium():
+    """Blade-velocity variants share one equilibrium per pitch (listed under the first configuration): the key
+    results still give each variant its row, with that blade's deflections and its own lag damping."""
+    from pipeline.report import _key_results
+
+    point = {"aero_model": "panel3d", "omega_v": 1.2, "omega_w": 1.15, "omega_phi": 2.5}
+    eq = pd.DataFrame([{**point, "configuration": "all", "pitch_deg": p, "tip_flap": 0.01 * p, "tip_lag": -0.001,
+                        "tip_torsion_deg": -1.0, "thrust_coefficient": 0.001 * p, "converged": True}
+                       for p in (1.0, 2.0)])
+    eig = pd.DataFrame([{**point, "configuration": c, "pitch_deg": p, "method": "direct", "mode": "lag",
+                         "order": 1, "real_per_rev": r * p, "imag_per_rev": 1.2}
+                        for c, r in (("all", -0.01), ("none", 0.02)) for p in (1.0, 2.0)])
+    key = _key_results({"equilibrium": eq, "eigenvalues": eig}).set_index("configuration")
+    assert list(key.index) == ["all", "none"]
+    assert key.loc["none", "tip_flap"] == key.loc["all", "tip_flap"] == pytest.approx(0.02)
+    assert key.loc["none", "min_lag_damping"] == pytest.approx(-0.04)
+    assert key.loc["all", "min_lag_damping"] == pytest.approx(0.01)
