@@ -54,7 +54,9 @@ _POINT = ["aero_model", "configuration", "omega_v", "omega_w", "omega_phi"]
 
 
 #: the modules that write the tables, figures and report.md (their code, not comments, enters the report key)
-REPORT_MODULES = ("pipeline.report", "pipeline.figures", "pipeline.hover_report", "pipeline.mrom_report")
+#: (and the rotorcore modules they compute with at report time: the response fit, the 2-D Cp floor)
+REPORT_MODULES = ("pipeline.report", "pipeline.figures", "pipeline.hover_report", "pipeline.mrom_report",
+                  "rotorcore.modal_fit", "rotorcore.aero.section2d")
 
 
 def report_key(plan: Plan, study_name: str, summary: dict[str, Any] | None = None) -> str:

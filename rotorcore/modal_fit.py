@@ -35,6 +35,19 @@ class ExponentialFit:
         return int(np.argmin(np.abs(self.s - s_target)))
 
 
+def _amplitudes(z: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, float]:
+    """Channel amplitudes (m, n_ch) of x[n] = sum_k a_k z_k^n by least squares on the Vandermonde basis, and
+    the relative RMS misfit.  Each column is scaled to unit peak first: a weak spurious component of an
+    over-sized order may have |z| > 1 (|z| = 1.3 over 650 samples is 1e76), which would otherwise push every
+    true component below the solver's cut-off and make the amplitudes, and the residual, meaningless."""
+    vander = z[None, :] ** np.arange(x.shape[0])[:, None]
+    scale = np.max(np.abs(vander), axis=0)
+    amp, *_ = np.linalg.lstsq(vander / scale, x.astype(complex), rcond=None)
+    amp = amp / scale[:, None]
+    recon = (vander @ amp).real
+    return amp, float(np.linalg.norm(recon - x) / max(np.linalg.norm(x), 1e-300))
+
+
 def fit_exponentials(samples: np.ndarray, dpsi: float, order: int, pencil: int | None = None) -> ExponentialFit:
     """Fit ``order`` damped complex exponentials to ``samples`` (n_samples,) or (n_samples, n_channels).
 
@@ -58,11 +71,7 @@ def fit_exponentials(samples: np.ndarray, dpsi: float, order: int, pencil: int |
     u, sv, vh = u[:, :order], sv[:order], vh[:order]
     # reduced pencil: z are the eigenvalues of S^-1 U^H H1 V
     z = la.eigvals((u.conj().T @ h1 @ vh.conj().T) / sv[:, None])
-    # amplitudes by least squares on the Vandermonde basis, all channels at once
-    vander = z[None, :] ** np.arange(n)[:, None]
-    amp, *_ = np.linalg.lstsq(vander, x.astype(complex), rcond=None)
-    recon = (vander @ amp).real
-    residual = float(np.linalg.norm(recon - x) / max(np.linalg.norm(x), 1e-300))
+    amp, residual = _amplitudes(z, x)
     strength = np.linalg.norm(amp, axis=1)
     s = np.log(z.astype(complex)) / dpsi
     keep = s.imag >= -1e-12

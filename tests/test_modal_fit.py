@@ -37,3 +37,23 @@ def test_too_short_a_history_is_refused():
         fit_exponentials(np.ones(10), 0.1, order=8)
     with pytest.raises(ValueError, match="dpsi"):
         fit_exponentials(np.ones(100), -1.0, order=2)
+
+
+
+def test_residual_stays_meaningful_with_a_spurious_growing_component():
+    """An order larger than the signal's fits round-off with spurious components, some with |z| > 1: the
+    paper study's soft in-plane MROM-4 history at 11 deg (650 samples, order 40) got |z| = 1.31, 1e76 at the
+    end, and the unscaled Vandermonde least squares lost every true component (reported residual 0.999,
+    while the fitted roots were right to 1e-14).  With scaled columns the signal is reconstructed exactly."""
+    from rotorcore.modal_fit import _amplitudes
+
+    dpsi = np.deg2rad(5.0)
+    n = np.arange(650)
+    roots = np.exp(np.array([-0.02 + 1.3j, -0.15 + 1.1j, -0.3 + 2.2j]) * dpsi)
+    z = np.concatenate([roots, roots.conj(), [1.31 * np.exp(0.4j), 1.31 * np.exp(-0.4j)]])
+    a = np.random.default_rng(7).standard_normal((3, 4)) + 1j * np.random.default_rng(8).standard_normal((3, 4))
+    signal = 2 * np.einsum("nk,kc->nc", roots[None, :] ** n[:, None], a).real
+    amp, residual = _amplitudes(z, signal)
+    assert residual < 1e-10
+    np.testing.assert_allclose(amp[:3], a, rtol=1e-8)
+    assert np.max(np.abs(amp[-2:])) * 1.31 ** 649 < 1e-8 * np.abs(signal).max()   # the spurious part ~ 0

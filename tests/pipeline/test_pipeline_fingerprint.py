@@ -69,3 +69,11 @@ def test_chain_and_wake_helpers_stay_out_of_the_geometry_fingerprint():
         assert helpers <= set(module_closure(registry[name].code_modules)), name
     chain = set(module_closure(registry["linearize"].code_modules))
     assert "pipeline.stages._chain" in chain and "pipeline.stages._wakes" not in chain
+
+
+def test_report_key_covers_the_rotorcore_code_the_report_computes_with():
+    """The report fits the time histories (rotorcore.modal_fit) and the 2-D Cp floor (section2d) itself: an
+    edit there must refresh the report of a study whose stage results are all cached."""
+    from pipeline.report import REPORT_MODULES
+
+    assert {"rotorcore.modal_fit", "rotorcore.aero.section2d"} <= set(module_closure(REPORT_MODULES))
