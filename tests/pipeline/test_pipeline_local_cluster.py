@@ -21,6 +21,7 @@ def _trim_env():
 
 def test_local_cluster_runs_sweep_on_two_single_threaded_workers(compose, outputs, tmp_path):
     local_cfg = compose("+study=smoke", "cluster=local", "sweep.pitch_deg=[0,3,6,9]")
+    parent = _trim_env()
     executor = make_executor(local_cfg.cluster)
     try:
         info = executor.client.scheduler_info()["workers"]
@@ -29,8 +30,8 @@ def test_local_cluster_runs_sweep_on_two_single_threaded_workers(compose, output
         assert all(set(v.values()) == {"1"} for v in env.values()), env
         # dask's default MALLOC_TRIM_THRESHOLD_=65536 is not set on the workers (it doubles the 3-D stages'
         # wall time, benchmarks/worker_malloc_trim.py); one set for the run itself would be passed on
-        assert set(executor.client.run(_trim_env).values()) == {_trim_env()}
-        assert "MALLOC_TRIM_THRESHOLD_" not in os.environ or _trim_env() != "65536"
+        # (and starting them leaves this process's environment as it was)
+        assert set(executor.client.run(_trim_env).values()) == {parent} and _trim_env() == parent
         manifest = run_study(local_cfg, registry=REGISTRY, executor=executor)
     finally:
         executor.close()

@@ -37,6 +37,16 @@ def run(tmp_path_factory):
             "outputs": outputs, "store": ArtifactStore(outputs / "cache")}
 
 
+def _assert_reuse(manifest, cached=(), computed=()):
+    """Every task of the ``cached`` stages was read from the cache, every one of ``computed`` recomputed."""
+    st = statuses(manifest)
+    for stage in cached:
+        assert set(st[stage]) == {"cached"}, stage
+    for stage in computed:
+        assert set(st[stage]) == {"computed"}, stage
+    return st
+
+
 def _artifact(run, stage, **labels):
     from pipeline.plan import build_plan
     from pipeline.stages import default_registry
@@ -164,9 +174,7 @@ def test_time_response_starts_at_the_perturbed_equilibrium_for_both_methods(run)
 
 def test_changing_n_modes_within_the_basis_reuses_everything_up_to_linearize(run):
     manifest = run_study(run["compose"]("sweep.n_modes=[2,4]"))
-    st = statuses(manifest)
-    for stage in ("geometry", "influence", "mrom", "equilibrium", "linearize"):
-        assert set(st[stage]) == {"cached"}, stage
+    st = _assert_reuse(manifest, cached=("geometry", "influence", "mrom", "equilibrium", "linearize"))
     # direct and MROM-4 reused, MROM-2 new (eigen and response)
     assert sorted(st["eigen"]) == sorted(st["response"]) == ["cached", "cached", "computed"]
     eig = pd.read_csv(run["outputs"] / "studies" / "smoke" / "eigenvalues.csv")
@@ -191,11 +199,8 @@ def test_changing_blade_phasing_reuses_the_equilibrium(run):
     """aero.phasing changes the perturbation model only: the steady equilibrium (and the rigid wake, its
     eigenbasis) are reused, linearize and the roots recomputed, and they differ from the collective ones."""
     manifest = run_study(run["compose"]("aero.phasing=differential"))
-    st = statuses(manifest)
-    for stage in ("geometry", "influence", "mrom", "equilibrium"):
-        assert set(st[stage]) == {"cached"}, stage
-    for stage in ("linearize", "eigen", "response"):
-        assert set(st[stage]) == {"computed"}, stage
+    _assert_reuse(manifest, cached=("geometry", "influence", "mrom", "equilibrium"),
+                  computed=("linearize", "eigen", "response"))
     eig = pd.read_csv(run["outputs"] / "studies" / "smoke" / "eigenvalues.csv")
     collective = run["tables"]["eigenvalues"]
     pick = lambda t: t[(t["method"] == "direct") & (t["mode"] == "flap") & (t["order"] == 1)].iloc[0]
@@ -212,11 +217,8 @@ def test_blade_velocity_ablation_reuses_the_equilibrium_and_reaches_the_flutter_
     from pipeline.stages._wakes import equilibrium_chain
 
     manifest = run_study(run["compose"]("aero.blade_velocity=none"))
-    st = statuses(manifest)
-    for stage in ("geometry", "influence", "mrom", "equilibrium"):
-        assert set(st[stage]) == {"cached"}, stage
-    for stage in ("linearize", "eigen", "response"):
-        assert set(st[stage]) == {"computed"}, stage
+    _assert_reuse(manifest, cached=("geometry", "influence", "mrom", "equilibrium"),
+                  computed=("linearize", "eigen", "response"))
     plan = build_plan(run["compose"]("aero.blade_velocity=none"), default_registry())
     task = plan.by_stage("linearize")[0]
     art = run["store"].read("linearize", task.key)
@@ -234,11 +236,8 @@ def test_blade_velocity_ablation_reuses_the_equilibrium_and_reaches_the_flutter_
 
 def test_changing_omega_v_reuses_geometry_influence_and_basis(run):
     manifest = run_study(run["compose"]("rotor.omega_v=0.8"))
-    st = statuses(manifest)
-    for stage in ("geometry", "influence", "mrom"):
-        assert set(st[stage]) == {"cached"}, stage
-    for stage in ("equilibrium", "linearize", "eigen", "response"):
-        assert set(st[stage]) == {"computed"}, stage
+    _assert_reuse(manifest, cached=("geometry", "influence", "mrom"),
+                  computed=("equilibrium", "linearize", "eigen", "response"))
     eig = pd.read_csv(run["outputs"] / "studies" / "smoke" / "eigenvalues.csv")
     lag = eig[(eig["method"] == "direct") & (eig["mode"] == "lag") & (eig["order"] == 1)].iloc[0]
     assert lag["omega_v"] == 0.8 and lag["imag_per_rev"] == pytest.approx(0.8, abs=0.05)
@@ -336,9 +335,7 @@ def test_mrom_convergence_is_exact_with_every_mode_and_static_correction_is_exac
     cfg = run["compose"]("parts=[mrom_convergence]", "study_name=mrom_convergence", "sweep.n_modes=[4,10000]",
                          "mrom_convergence.frequencies_per_rev=[0,1]", "sweep.response_pitch_deg=[]")
     manifest = run_study(cfg)
-    st = statuses(manifest)
-    for stage in ("geometry", "influence", "equilibrium", "linearize"):
-        assert set(st[stage]) == {"cached"}, stage
+    st = _assert_reuse(manifest, cached=("geometry", "influence", "equilibrium", "linearize"))
     assert st["mrom_error"] == ["computed"]
     folder = run["outputs"] / "studies" / "mrom_convergence"
     err = pd.read_csv(folder / "mrom_error.csv")
