@@ -248,15 +248,20 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                         up = {"linearize": ("linearize", lin.key), "equilibrium": ("equilibrium", eq.key)}
                         if method in REDUCED_METHODS:
                             up["mrom"] = panel_up[pitch][f"basis:{method.value}"]
+                        eig = None
                         if pitch in eigen_pitches:
                             eig = task("eigen", {**physics, **variant}, up, labels)
                             if method not in response_only:                # (no flutter search on those)
                                 eigen_keys.setdefault((method.value, n_modes), {})[pitch] = eig.key
                         if pitch in response_pitches and (is_panel or model is aero_model):
+                            # the root-matched wake is built once, by the eigen stage; the response marches it
+                            resp_up = ({**up, "eigen": ("eigen", eig.key)}
+                                       if method is Method.root_matched and eig is not None else up)
                             task("response", {**physics, **variant,
                                               "dpsi_deg": dpsi_deg,
                                               "revolutions": float(cfg.solver.response_revolutions),
-                                              "perturbation": float(cfg.solver.response_perturbation)}, up, labels)
+                                              "perturbation": float(cfg.solver.response_perturbation)}, resp_up,
+                                 labels)
             bracket = [min(eigen_pitches), max(eigen_pitches)]
             for mode in (cfg.sweep.flutter_modes if bracket[1] > bracket[0] else []):
                 mode_name = getattr(mode, "value", mode)

@@ -59,25 +59,59 @@ def wake_space(lin, method: str, n_modes: int, static_correction: bool, basis=No
     raises RuntimeError if its point iteration does not converge.  method "band_balanced": the leading n_modes
     of the ``band_basis`` stage's basis; raises RuntimeError if that reduced wake has a multiplier |z| >= 1
     (band-limited balancing does not guarantee stability)."""
-    from rotorcore.aeroelastic3d import direct_wake_space, modal_wake_space, root_matched_wake
+    from rotorcore.aeroelastic3d import direct_wake_space, modal_wake_space
 
     if method == "direct":
         return direct_wake_space(lin)
     if basis is None:
         raise ValueError(f"method {method!r} needs a wake basis from the mrom stage")
     if method == "root_matched":
-        rm = root_matched_wake(lin, basis, int(n_modes), n_blades=int(n_blades),
-                               static_correction=bool(static_correction))
-        if not rm.converged:
-            raise RuntimeError(f"root_matched wake: the interpolation points did not settle in {rm.iterations} "
-                               f"iterations (last change {rm.changes[-1]:.1e}); use method balanced or mrom here")
-        return rm.space
+        return root_matched(lin, basis, n_modes, static_correction, n_blades).space
     if method == "band_balanced":
         radius = basis.radius(int(n_modes))
         if not radius < 1.0:
             raise RuntimeError(f"band_balanced wake with n_modes={n_modes}: a reduced multiplier has |z| = "
                                f"{radius:.6f} >= 1 (unstable reduced wake); change n_modes or mrom.band_per_rev")
     return modal_wake_space(lin, basis, int(n_modes), static_correction=bool(static_correction))
+
+
+def root_matched(lin, basis, n_modes: int, static_correction: bool, n_blades: int = 1):
+    """``rotorcore.aeroelastic3d.root_matched_wake`` on n_modes directions of ``basis``; raises RuntimeError if its
+    point iteration does not converge."""
+    from rotorcore.aeroelastic3d import root_matched_wake
+
+    rm = root_matched_wake(lin, basis, int(n_modes), n_blades=int(n_blades),
+                           static_correction=bool(static_correction))
+    if not rm.converged:
+        raise RuntimeError(f"root_matched wake: the interpolation points did not settle in {rm.iterations} "
+                           f"iterations (last change {rm.changes[-1]:.1e}); use method balanced or mrom here")
+    return rm
+
+
+#: arrays of the eigen stage's artifact that hold a root-matched reduced wake (its whole projection basis)
+ROOT_MATCHED_ARRAYS = ("wake_right", "wake_left", "wake_transition", "wake_points")
+
+
+def root_matched_arrays(rm) -> dict[str, np.ndarray]:
+    """The projection basis of a ``RootMatchedWake`` as eigen-stage arrays (``ROOT_MATCHED_ARRAYS``), so that
+    the response stage rebuilds the same reduced wake without repeating the point iteration."""
+    b = rm.basis
+    return {"wake_right": np.asarray(b.right), "wake_left": np.asarray(b.left),
+            "wake_transition": np.asarray(b.transition), "wake_points": np.asarray(b.points, dtype=complex),
+            "wake_n_balanced": np.array(int(b.n_balanced))}
+
+
+def stored_root_matched_space(lin, arrays: Mapping[str, np.ndarray], static_correction: bool):
+    """The root-matched wake space of the eigen stage's artifact ``arrays`` on this linear model: the same
+    projection (``modal_wake_space`` on the stored basis) that ``root_matched`` ends with."""
+    from rotorcore.aeroelastic3d import modal_wake_space
+    from rotorcore.mrom_interpolatory import ProjectedBasis
+
+    basis = ProjectedBasis(right=np.array(arrays["wake_right"]), left=np.array(arrays["wake_left"]),
+                           transition=np.array(arrays["wake_transition"]),
+                           points=np.asarray(arrays["wake_points"], dtype=complex),
+                           n_balanced=int(np.asarray(arrays["wake_n_balanced"])))
+    return modal_wake_space(lin, basis, basis.n_available, static_correction=bool(static_correction))
 
 
 def roots_output(roots) -> tuple[dict[str, np.ndarray], dict[str, Any]]:

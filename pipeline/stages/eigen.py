@@ -10,6 +10,8 @@ Strip model: the fields of ``rotorcore.stability.Roots``. Panel model: the struc
 discrete-time system (paper Eqs. 13-19) from ``rotorcore.aeroelastic3d.panel_roots``, labelled by
 continuation from the structure alone (``StructuralRoot.mode``), with the multipliers ``z`` and the
 iteration counts; the wake is direct (full) or the MROM on the leading n_modes of the rigid-geometry basis.
+Method root_matched also stores its reduced wake (``_wakes.ROOT_MATCHED_ARRAYS``), which the response stage
+reuses.
 """
 
 from __future__ import annotations
@@ -18,7 +20,8 @@ from .. import codec
 from . import StageOutput, importable, is_available, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero
 from ._chain import CHAIN_MODULES
-from ._wakes import BASIS_MODULES, basis_from_arrays, roots_output, stored_linear_model, wake_space
+from ._wakes import (BASIS_MODULES, basis_from_arrays, root_matched, root_matched_arrays, roots_output,
+                     stored_linear_model, wake_space)
 
 
 class EigenStage:
@@ -44,10 +47,17 @@ class EigenStage:
             blade, lin = stored_linear_model(config, upstream["linearize"])
             basis = (basis_from_arrays(upstream["mrom"].arrays, upstream["mrom"].meta.get("method", ""))
                      if config["method"] != "direct" else None)
-            space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis,
-                               int(config["rotor"]["n_blades"]))
+            extra = {}
+            if config["method"] == "root_matched":
+                # the reduced wake is kept for the response stage (its point iteration is the costly part)
+                rm = root_matched(lin, basis, config["n_modes"], config["static_correction"],
+                                  int(config["rotor"]["n_blades"]))
+                space, extra = rm.space, root_matched_arrays(rm)
+            else:
+                space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis,
+                                   int(config["rotor"]["n_blades"]))
             arrays, meta = roots_output(panel_roots(lin, blade, space))
-            return StageOutput(arrays=arrays, meta={**meta, "n_wake_states": int(space.A.shape[0])})
+            return StageOutput(arrays={**arrays, **extra}, meta={**meta, "n_wake_states": int(space.A.shape[0])})
         if config["method"] != "direct":
             raise NotImplementedError(f"method={config['method']} needs aero=panel3d")
         blade, _ = blade_and_aero(config)

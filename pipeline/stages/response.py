@@ -1,7 +1,8 @@
 """Stage ``response``: time march of the perturbation equations from q_hat(0) = perturbation * q0.
 
 Config subset: rotor, structure, aero, method, n_modes, dpsi_deg [deg], revolutions, perturbation.
-Upstream: ``linearize`` and ``equilibrium``. Datasets: the fields of ``rotorcore.response.TimeResponse``
+Upstream: ``linearize`` and ``equilibrium`` (and for method root_matched the ``eigen`` stage of the same point,
+whose stored reduced wake it marches). Datasets: the fields of ``rotorcore.response.TimeResponse``
 (psi [rad], tip_lag and tip_flap [R, lead/up +], tip_torsion [rad, nose-up +], perturbations about the
 equilibrium).
 """
@@ -14,7 +15,8 @@ from .. import codec
 from . import StageOutput, importable, is_available, unavailable_output
 from ._models import MODEL_MODULES, blade_and_aero, deg
 from ._chain import CHAIN_MODULES
-from ._wakes import BASIS_MODULES, basis_from_arrays, stored_linear_model, wake_space
+from ._wakes import (BASIS_MODULES, ROOT_MATCHED_ARRAYS, basis_from_arrays, stored_linear_model,
+                     stored_root_matched_space, wake_space)
 
 
 class ResponseStage:
@@ -59,13 +61,21 @@ class ResponseStage:
         eq = codec.to_dataclass(Equilibrium, upstream["equilibrium"])
         n_steps = round(config["revolutions"] * 360.0 / config["dpsi_deg"])
         cpu0 = time.process_time()
-        space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis,
+        eigen = upstream.get("eigen")
+        if config["method"] == "root_matched" and eigen is not None and ROOT_MATCHED_ARRAYS[0] in eigen.arrays:
+            # the eigen stage's root-matched wake of this linear model (same projection, no second point iteration)
+            space = stored_root_matched_space(lin, eigen.arrays, config["static_correction"])
+            wake_source = "eigen"
+        else:
+            wake_source = "built"
+            space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis,
                                int(config["rotor"]["n_blades"]))
         cpu1 = time.process_time()
         response = panel_time_response(lin, blade, space, eq, n_steps, perturbation=config["perturbation"])
         cpu2 = time.process_time()
         # CPU seconds of the wake model set-up (MROM projection) and of the time march alone (paper Table 2)
-        return codec.from_dataclass(response, {"n_wake_states": int(space.A.shape[0]),
+        # wake_source: "eigen" when the reduced wake is the eigen stage's stored one, "built" when made here
+        return codec.from_dataclass(response, {"n_wake_states": int(space.A.shape[0]), "wake_source": wake_source,
                                                "setup_cpu_s": cpu1 - cpu0, "march_cpu_s": cpu2 - cpu1})
 
 

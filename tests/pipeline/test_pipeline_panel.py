@@ -514,6 +514,8 @@ def test_root_matched_method_reuses_the_balanced_basis_and_matches_the_direct_ro
     assert err.loc["root_matched", "tip_torsion_error"] < err.loc["balanced", "tip_torsion_error"]
     report = (run["outputs"] / "studies" / "smoke" / "report.md").read_text()
     assert "## Reduced wakes against the direct wake" in report
+    _assert_root_matched_wake_is_built_once(run, "sweep.methods=[direct,balanced,root_matched]",
+                                            "mrom.root_matched_basis=balanced")
     # by default root_matched starts from the band-limited basis of the equilibrium, shared with band_balanced
     st = statuses(run_study(run["compose"]("sweep.methods=[direct,band_balanced,root_matched]")))
     assert "mrom" not in st and len(st["band_basis"]) == 1
@@ -521,6 +523,31 @@ def test_root_matched_method_reuses_the_balanced_basis_and_matches_the_direct_ro
     assert err.loc["root_matched", "max_real_error_per_rev"] < 1e-7
     for name in ("tip_lag_error", "tip_flap_error", "tip_torsion_error"):
         assert err.loc["root_matched", name] < err.loc["band_balanced", name], name
+    _assert_root_matched_wake_is_built_once(run, "sweep.methods=[direct,band_balanced,root_matched]")
+
+
+def _assert_root_matched_wake_is_built_once(run, *overrides):
+    """The response stage marches the eigen stage's stored root-matched wake (no second point iteration), and
+    that stored wake is the one ``root_matched`` ends with."""
+    from pipeline.plan import build_plan
+    from pipeline.stages import default_registry
+    from pipeline.stages._wakes import basis_from_arrays, root_matched, stored_linear_model, stored_root_matched_space
+
+    plan = build_plan(run["compose"](*overrides), default_registry())
+    for resp in [t for t in plan.by_stage("response") if t.labels["method"] == "root_matched"]:
+        eig = next(t for t in plan.by_stage("eigen") if t.labels == resp.labels)
+        assert resp.upstream["eigen"] == ("eigen", eig.key)
+        assert run["store"].read("response", resp.key).meta["wake_source"] == "eigen"
+        stored = run["store"].read("eigen", eig.key)
+        _, lin = stored_linear_model(eig.config, run["store"].read("linearize", eig.upstream["linearize"][1]))
+        stage, key = eig.upstream["mrom"]
+        basis = run["store"].read(stage, key)
+        rm = root_matched(lin, basis_from_arrays(basis.arrays, basis.meta["method"]), eig.config["n_modes"],
+                          eig.config["static_correction"], eig.config["rotor"]["n_blades"])
+        space = stored_root_matched_space(lin, stored.arrays, eig.config["static_correction"])
+        for name in ("A", "B", "C_wake", "D_wake", "C_body", "D_body"):
+            np.testing.assert_allclose(getattr(space, name), getattr(rm.space, name), rtol=0, atol=1e-12,
+                                       err_msg=name)
 
 
 def test_band_balanced_method_runs_end_to_end_and_approaches_the_direct_wake(run):
