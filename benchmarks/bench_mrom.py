@@ -1,7 +1,6 @@
 """Benchmark: cost per time step of the direct wake vs MROM-4/20/40 (static correction), and cost of the basis.
 
 Run from the repository root:  python benchmarks/bench_mrom.py [--fine] [--real] [--real-fine] [--lm] [--convergence]
-                                   [--eigenbasis]
 
 BLAS is capped at one thread before numpy is imported, and every ratio is measured within this one run.
 Systems: synthetic rotor-like panel systems (tests/test_mrom.py::synthetic_rotor_system) of the paper's
@@ -11,9 +10,6 @@ discretisation, 2 blades x 10 strips x 28 chordwise panels, two revolutions of w
 --real adds the real BEM rotor (rotorcore.aero.bem, Landgrebe wake, 8 deg collective, last row 1 - 1e-3) at 5 deg,
 --real-fine the same rotor at the paper's 0.25 deg step (2 x 10 x 2880 = 57,600 wake panels).
 --lm also times the which="LM" Arnoldi basis (slow on long wakes; capped by --lm-maxiter).
---eigenbasis times the 20-mode eigenbasis of the real rotor at 5 deg (2,880 rows), method "dense" (every
-left and right eigenvector) against "structured" (eigvals, then the vectors of the kept modes from the
-Woodbury capacitance; what "auto" uses there), with their multiplier and MROM-20 harmonic-response agreement.
 
 One "step" is ``advance``: what a time march of each model does per azimuth step, given u^n = A11^{-1} w_b^n:
     direct : Phi_b = u - A11^{-1} A12 Phi_w (dense (n_b, n_wake) product + LU solve), Phi_w <- S_h Phi_w + P Phi_b
@@ -197,32 +193,6 @@ def convergence_table(counts=(4, 20, 40, 80, 160, 320, 640, 1280, 2880)):
                     print(f"   {omega:.1f}/rev " + " ".join(f"{e:.3g}" for e in errors), flush=True)
 
 
-def eigenbasis_methods(n_modes: int = 20, repeats: int = 2):
-    """Wall time of the n_modes eigenbasis of the real rotor at 5 deg, "dense" vs "structured", in this run
-    (best of ``repeats``), and how far apart the two bases are."""
-    wake = wake_only_system(real_rotor_panel(5.0))
-    times, bases = {}, {}
-    for method in ("dense", "structured"):
-        best = np.inf
-        for _ in range(repeats):
-            t0 = time.perf_counter()
-            bases[method] = wake_eigenbasis(wake, n_modes=n_modes, method=method)
-            best = min(best, time.perf_counter() - t0)
-        times[method] = best
-    d, s = bases["dense"], bases["structured"]
-    rng = np.random.default_rng(1)
-    u = rng.standard_normal((wake.n_b, 1))[:, 0]
-    history = np.cos(0.5 * np.deg2rad(5.0) * np.arange(300))[:, None] * u[None, :]
-    body_d, _ = ModalWake(wake, d, n_modes).march(history)
-    body_s, _ = ModalWake(wake, s, n_modes).march(history)
-    print(f"\n{n_modes}-mode eigenbasis of the real rotor (n_wake = {wake.n_wake}), best of {repeats}:")
-    print(f"  dense {times['dense']:.2f} s, structured {times['structured']:.2f} s: "
-          f"{times['dense'] / times['structured']:.2f}x")
-    print(f"  kept {d.n_available} / {s.n_available}; max |dz| {np.abs(d.multipliers - s.multipliers).max():.1e}; "
-          f"MROM-{n_modes} body response, max relative difference "
-          f"{np.abs(body_s - body_d).max() / np.abs(body_d).max():.1e}")
-
-
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--fine", action="store_true", help="also run n_wake = 57,600 (dpsi = 0.25 deg)")
@@ -233,8 +203,6 @@ def main(argv=None):
     parser.add_argument("--lm-maxiter", type=int, default=3000, help="ARPACK restarts cap for --lm")
     parser.add_argument("--convergence", action="store_true",
                         help="also print the accuracy-vs-r table of the real rotor (dense eig, ~1-5 min)")
-    parser.add_argument("--eigenbasis", action="store_true",
-                        help="also time the 20-mode eigenbasis of the real rotor, dense vs structured (~1 min)")
     args = parser.parse_args(argv)
     print("BLAS threads capped at 1 (OPENBLAS/OMP/MKL_NUM_THREADS=1); synthetic systems from tests/test_mrom.py")
     results = {"default": bench_system("synthetic, dpsi = 5 deg",
@@ -260,8 +228,6 @@ def main(argv=None):
                                        accuracy=True)
     if args.convergence:
         convergence_table()
-    if args.eigenbasis:
-        eigenbasis_methods()
     print("\ntargets: MROM-20 >= 50x per step at 5 deg, >= 1000x at 57,600; 40-mode basis of 57,600 < 300 s, < 4 GB")
     for name, res in results.items():
         print(f"  {name}: MROM-20 {res['ratios'][20]:.0f}x per step; basis {res['basis_s']:.1f} s, "

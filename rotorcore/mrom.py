@@ -392,7 +392,7 @@ class WakeEigenbasis:
     multipliers : (k,) complex   ordered by :func:`mode_order` (largest |z| first, ties by smallest |arg z|),
                                  a conjugate pair adjacent with Im z > 0 first; k counts both members of a pair
     right, left : (n_wake, k) complex
-    method : "dense", "structured", "arnoldi" or "shift-invert"
+    method : "dense" or "arnoldi"
     """
 
     multipliers: np.ndarray
@@ -497,38 +497,6 @@ def _biorthonormalise(right: np.ndarray, left: np.ndarray) -> np.ndarray:
     return np.linalg.solve(gram, left.T).T
 
 
-def _structured_triplets(wake: WakeOnlySystem, multipliers: np.ndarray, refine: int = 2):
-    """Right and left eigenvectors of T = S_h - P_K G at the given multipliers (eigenvalues of T), from the
-    n_kutta Woodbury capacitance C(z) = I + G (z I - S_h)^{-1} P_K instead of a dense eigenvector solve.
-
-    (z I - T) x = 0  <=>  x = (z I - S_h)^{-1} P_K c  with  C(z) c = 0;
-    y^T (z I - T) = 0 <=>  y = (z I - S_h)^{-T} G^T d  with  C(z)^T d = 0.
-    c, d are the singular vectors of C(z)'s smallest singular value.  Each multiplier is refined ``refine``
-    times by the two-sided Rayleigh quotient y^T T x / y^T x before the final vectors (quadratic in the error
-    of the eigenvalue solver).  Returns (z, X, Y) with unit-norm X columns and y_i^T x_i = 1."""
-    lay = wake.panel.layout
-    inject = wake.kutta_injection.toarray()
-    feedback = wake.kutta_feedback
-    zs, xs, ys = [], [], []
-    for z in np.asarray(multipliers, dtype=complex):
-        for it in range(refine + 1):
-            if abs(z - lay.last_row_factor) < 1e-15 or z == 0.0:     # a pole of (z I - S_h)^{-1}: step off it
-                z = z + 1e-14 * max(1.0, abs(z))
-            r_p = lay.shift_resolve(z, inject)                       # (z I - S_h)^{-1} P_K  (n_wake, n_kutta)
-            u, _, vh = la.svd(np.eye(wake.n_kutta) + feedback @ r_p)
-            x = r_p @ np.conj(vh[-1])                               # right null vector of C(z)
-            y = lay.shift_resolve_transpose(z, feedback.T @ np.conj(u[:, -1]))   # C^T d = 0 with d = conj(u)
-            x = x / np.linalg.norm(x)
-            yx = y @ x
-            if it == refine:
-                break
-            z = complex((y @ wake.apply(x)) / yx)
-        zs.append(z)
-        xs.append(x)
-        ys.append(y / yx)
-    return np.array(zs), np.array(xs).T, np.array(ys).T
-
-
 def wake_eigenbasis(wake: WakeOnlySystem, n_modes: int | None = None, method: str = "auto", *,
                     selection: str | None = None, tol: float = 1e-12, ncv: int | None = None,
                     extra: int | None = None, imag_tol: float = 1e-10, maxiter: int | None = None) -> WakeEigenbasis:
@@ -536,21 +504,12 @@ def wake_eigenbasis(wake: WakeOnlySystem, n_modes: int | None = None, method: st
 
     method : "dense"         scipy.linalg.eig(T, left=True, right=True) on the dense T: all n_wake modes
                              (truncated to n_kept(n_modes) if n_modes is given)
-             "structured"    scipy.linalg.eigvals(T) for every multiplier, then the vectors of the leading
-                             n_modes only, from the n_kutta Woodbury capacitance (``_structured_triplets``):
-                             the multipliers of "dense" (1e-13), 3x faster at the paper's 2,880-row wake
-                             (eigvals is most of the cost; benchmarks/bench_mrom.py --eigenbasis), with smaller
-                             eigenvector residuals (left: 1e-4 against 0.08 for the full-set biorthonormalised
-                             "dense" ones on that wake).  Inside the cluster of last-row modes at z ~ f (one
-                             per strip, equal to 1e-11) single vectors are not unique, so the two bases differ
-                             there: MROM-20 body response 1.5e-4 relative, coupled roots 6e-8 per rev.
              "arnoldi"       scipy.sparse.linalg.eigs(which="LM") on T and on T^T as LinearOperators
                              (O(n_kutta n_wake) per product): the n_modes largest |z|
              "shift-invert"  eigs with sigma = 1 on T and T^T, (T - I)^{-1} applied by the Woodbury solve of
                              ``static_solve``: the n_modes multipliers nearest z = 1.  Converges in a few
                              restarts where "arnoldi" crawls through the rings of nearly equal |z| of a long wake
-             "auto"          "structured" if n_wake <= DENSE_WAKE_LIMIT and n_modes is given ("dense" for
-                             all modes or without a last-row factor below 1), else "shift-invert"
+             "auto"          "dense" if n_wake <= DENSE_WAKE_LIMIT, else "shift-invert"
     selection : ordering rule of :func:`mode_order`, "modulus" (default) or "nearest_one" (default for
                 "shift-invert", whose computed set is the one nearest 1).
     Iterative methods compute n_modes + extra triplets on each side, pair left to right by multiplier and
@@ -558,35 +517,9 @@ def wake_eigenbasis(wake: WakeOnlySystem, n_modes: int | None = None, method: st
     maxiter are ARPACK controls; imag_tol is the relative |Im z| below which a multiplier counts as real.
     """
     if method == "auto":
-        if wake.n_wake > DENSE_WAKE_LIMIT:
-            method = "shift-invert"
-        else:
-            method = "dense" if n_modes is None or wake.panel.layout.last_row_factor >= 1.0 else "structured"
+        method = "dense" if wake.n_wake <= DENSE_WAKE_LIMIT else "shift-invert"
     if selection is None:
         selection = "nearest_one" if method == "shift-invert" else "modulus"
-    if method == "structured":
-        if n_modes is None:
-            raise ValueError("method 'structured' needs n_modes")
-        # every multiplier (no vectors), the leading ones by the selection rule, then their vectors from the
-        # Woodbury capacitance, without the O(n_wake^3) dense eigenvector solves
-        z_all = la.eigvals(wake.transition_matrix())
-        scale = max(np.abs(z_all).max(initial=0.0), 1e-300)
-        is_real = np.abs(z_all.imag) <= imag_tol * scale
-        reps = np.where(is_real, z_all.real + 0.0j, z_all)[is_real | (z_all.imag > 0.0)]
-        order = mode_order(reps, selection)
-        picked, count = [], 0
-        for k in order:
-            if count >= n_modes:
-                break
-            picked.append(reps[k])
-            count += 1 if reps[k].imag == 0.0 else 2
-        z, x, y = _structured_triplets(wake, np.array(picked, dtype=complex))
-        z = np.where(np.array([p.imag == 0.0 for p in picked]), z.real + 0.0j, z)
-        x = np.where((z.imag == 0.0)[None, :], x.real + 0.0j, x)
-        y = np.where((z.imag == 0.0)[None, :], y.real + 0.0j, y)
-        z, right, left = _paired_triplets(z, x, y, imag_tol, dedupe=False, rule=selection)
-        left = _biorthonormalise(right, left)
-        return WakeEigenbasis(multipliers=z, right=right, left=left, method="structured")
     if method == "dense":
         z, vl, vr = la.eig(wake.transition_matrix(), left=True, right=True)
         left = _biorthonormalise(vr, np.conj(vl))          # vl^H T = Z vl^H, so conj(vl) are the left vectors

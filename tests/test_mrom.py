@@ -259,44 +259,6 @@ def test_shift_invert_basis_equals_dense_nearest_one(small):
     assert relative_error(wake.static_solve_transpose(rhs), np.linalg.solve((np.eye(wake.n_wake) - t_ref).T, rhs)) < 1e-12
 
 
-@pytest.mark.parametrize("n_modes", [5, 20])
-def test_structured_basis_equals_the_truncated_dense_one(real_rotor, n_modes):
-    """method "structured" (eigvals, then each leading mode's vectors from the n_kutta Woodbury capacitance):
-    the multipliers and the kept count (pairs whole) of the truncated dense basis, exact eigenvector
-    residuals against plain dense elimination, Y^T X = I, and the same reduced model (its harmonic response);
-    "auto" picks it when n_modes is given.  On the paper's 2,880-row wake it is about 3x faster than "dense",
-    with the coupled roots the same to 6e-8 per rev (benchmarks/bench_mrom.py --eigenbasis)."""
-    panel, wake, dense = real_rotor
-    structured = wake_eigenbasis(wake, n_modes=n_modes, method="structured")
-    assert structured.method == "structured"
-    assert wake_eigenbasis(wake, n_modes=n_modes).method == "structured"
-    r = dense.n_kept(n_modes)
-    assert structured.n_available == r
-    assert np.abs(structured.multipliers - dense.multipliers[:r]).max() < 1e-10
-    t_ref = dense_transition(panel)
-    x, y, z = structured.right, structured.left, structured.multipliers
-    assert (np.linalg.norm(t_ref @ x - x * z, axis=0) / np.linalg.norm(x, axis=0)).max() < 1e-12
-    assert (np.linalg.norm(y.T @ t_ref - z[:, None] * y.T, axis=1) / np.linalg.norm(y, axis=0)).max() < 1e-10
-    assert np.abs(y.T @ x - np.eye(r)).max() < 1e-10
-    u = body_input(panel)
-    history = np.cos(0.5 * np.deg2rad(10.0) * np.arange(120))[:, None] * u[None, :]
-    body_dense, _ = ModalWake(wake, dense, n_modes).march(history)
-    body_structured, _ = ModalWake(wake, structured, n_modes).march(history)
-    assert relative_error(body_structured, body_dense) < 1e-8
-    with pytest.raises(ValueError, match="needs n_modes"):
-        wake_eigenbasis(wake, method="structured")
-
-
-def test_transposed_shift_resolve_equals_dense_solve(real_rotor):
-    panel, _, _ = real_rotor
-    layout = panel.layout
-    shift = layout.shift_matrix().toarray()
-    rhs = np.random.default_rng(5).standard_normal((layout.n_wake, 3))
-    for z in (0.97 + 0.2j, 1.3, -0.5j):
-        expected = np.linalg.solve((z * np.eye(layout.n_wake) - shift).T, rhs)
-        assert np.abs(layout.shift_resolve_transpose(z, rhs) - expected).max() < 1e-12 * np.abs(expected).max()
-
-
 # ---------------------------------------------------------------------------------------------------------
 # Tier 2: model identities (THEORY §5.2, verification ladder item 10)
 # ---------------------------------------------------------------------------------------------------------

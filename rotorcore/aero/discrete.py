@@ -77,19 +77,6 @@ class WakeLayout:
             x[:, r] = previous
         return x.reshape(b.shape)
 
-    def shift_resolve_transpose(self, z: complex, b: np.ndarray) -> np.ndarray:
-        """(z I - S_h)^{-T} b for b (n_wake,) or (n_wake, k), real or complex z != 0, f: within each strip
-        (z - f) y_last = b_last and z y_r - y_{r+1} = b_r, the recursion of ``shift_resolve`` swept backwards."""
-        b = np.asarray(b)
-        rows = b.reshape((self.n_strips, self.n_rows) + b.shape[1:])
-        y = np.empty(rows.shape, dtype=np.result_type(rows, z, float))
-        following = 0.0
-        for r in range(self.n_rows - 1, -1, -1):
-            pivot = (z - self.last_row_factor) if r == self.n_rows - 1 else z
-            following = (rows[:, r] + following) / pivot
-            y[:, r] = following
-        return y.reshape(b.shape)
-
     def kutta_injection_matrix(self, n_body: int) -> sp.csr_matrix:
         """P (n_wake x (n_body + n_strips)): copies mu_K of strip j into wake row 0 of strip j."""
         rows = np.arange(self.n_strips) * self.n_rows
