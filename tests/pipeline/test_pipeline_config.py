@@ -89,10 +89,11 @@ def test_malformed_override_exits_nonzero_in_one_line_and_writes_nothing(tmp_pat
 
 
 @pytest.mark.parametrize("study, counts", [
-    # 3-D (15 pitches: panel + strip comparison); bases: eigen + balanced per pitch; eigen: direct, MROM-4,
-    # MROM-20, balanced-4, balanced-20 + strip; flutter: 3 families x (5 panel methods + strip)
-    ("flutter_boundary", {"geometry": 15, "influence": 15, "mrom": 30, "equilibrium": 30, "linearize": 30,
-                          "eigen": 90, "flutter": 18}),
+    # 3-D: 4 omega_v x 20 pitches (1-15 deg by 1, 17-25 by 2), panel + strip comparison; one geometry and
+    # eigenbasis per pitch (omega_v is not in them); eigen: direct, MROM-4, MROM-20 + strip; flutter:
+    # 4 omega_v x 3 families x (3 panel methods + strip)
+    ("flutter_boundary", {"geometry": 20, "influence": 20, "mrom": 20, "equilibrium": 160, "linearize": 160,
+                          "eigen": 320, "flutter": 48}),
     ("caradonna_tung", {"geometry": 2, "hover": 2, "equilibrium": 0}),
     # 5 values of R x 20 pitches, panel + strip; one geometry per pitch (R is not in it); 5 x 3 x 2 searches
     ("flutter_sensitivity", {"geometry": 20, "influence": 20, "mrom": 0, "equilibrium": 200, "linearize": 200,
