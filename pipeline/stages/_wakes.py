@@ -89,7 +89,7 @@ def root_matched(lin, basis, n_modes: int, static_correction: bool, n_blades: in
 
 
 #: arrays of the eigen stage's artifact that hold a root-matched reduced wake (its whole projection basis)
-ROOT_MATCHED_ARRAYS = ("wake_right", "wake_left", "wake_transition", "wake_points")
+ROOT_MATCHED_ARRAYS = ("wake_right", "wake_left", "wake_transition", "wake_points", "wake_n_balanced")
 
 
 def root_matched_arrays(rm) -> dict[str, np.ndarray]:
