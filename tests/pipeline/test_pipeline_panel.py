@@ -534,7 +534,9 @@ def _assert_root_matched_wake_is_built_once(run, *overrides):
     from pipeline.stages._wakes import basis_from_arrays, root_matched, stored_linear_model, stored_root_matched_space
 
     plan = build_plan(run["compose"](*overrides), default_registry())
-    for resp in [t for t in plan.by_stage("response") if t.labels["method"] == "root_matched"]:
+    responses = [t for t in plan.by_stage("response") if t.labels["method"] == "root_matched"]
+    assert responses
+    for resp in responses:
         eig = next(t for t in plan.by_stage("eigen") if t.labels == resp.labels)
         assert resp.upstream["eigen"] == ("eigen", eig.key)
         assert run["store"].read("response", resp.key).meta["wake_source"] == "eigen"
