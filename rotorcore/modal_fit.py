@@ -39,12 +39,19 @@ def _amplitudes(z: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, float]:
     """Channel amplitudes (m, n_ch) of x[n] = sum_k a_k z_k^n by least squares on the Vandermonde basis, and
     the relative RMS misfit.  Each column is scaled to unit peak first: a weak spurious component of an
     over-sized order may have |z| > 1 (|z| = 1.3 over 650 samples is 1e76), which would otherwise push every
-    true component below the solver's cut-off and make the amplitudes, and the residual, meaningless."""
-    vander = z[None, :] ** np.arange(x.shape[0])[:, None]
-    scale = np.max(np.abs(vander), axis=0)
-    amp, *_ = np.linalg.lstsq(vander / scale, x.astype(complex), rcond=None)
-    amp = amp / scale[:, None]
-    recon = (vander @ amp).real
+    true component below the solver's cut-off and make the amplitudes, and the residual, meaningless.
+    The scaled columns z^n / max(1, |z|)^(N-1) are formed in logarithms, so that no power overflows (|z| = 5
+    over 650 samples is 1e454); the amplitude of such a component then underflows to 0."""
+    n = np.arange(x.shape[0])[:, None]
+    z = np.asarray(z, dtype=complex)
+    log_scale = (x.shape[0] - 1) * np.log(np.maximum(1.0, np.abs(z)))
+    with np.errstate(divide="ignore", invalid="ignore"):  # z = 0: log 0 = -inf gives the column [1, 0, 0, ...]
+        log_z = np.log(z)
+        scaled = np.exp(np.where(n == 0, 0.0, n * log_z[None, :]) - log_scale[None, :])
+    amp_scaled, *_ = np.linalg.lstsq(scaled, x.astype(complex), rcond=None)
+    recon = (scaled @ amp_scaled).real
+    with np.errstate(over="ignore", under="ignore"):
+        amp = amp_scaled * np.exp(-log_scale)[:, None]
     return amp, float(np.linalg.norm(recon - x) / max(np.linalg.norm(x), 1e-300))
 
 

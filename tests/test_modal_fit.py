@@ -39,7 +39,6 @@ def test_too_short_a_history_is_refused():
         fit_exponentials(np.ones(100), -1.0, order=2)
 
 
-
 def test_residual_stays_meaningful_with_a_spurious_growing_component():
     """An order larger than the signal's fits round-off with spurious components, some with |z| > 1: the
     paper study's soft in-plane MROM-4 history at 11 deg (650 samples, order 40) got |z| = 1.31, 1e76 at the
@@ -57,3 +56,22 @@ def test_residual_stays_meaningful_with_a_spurious_growing_component():
     assert residual < 1e-10
     np.testing.assert_allclose(amp[:3], a, rtol=1e-8)
     assert np.max(np.abs(amp[-2:])) * 1.31 ** 649 < 1e-8 * np.abs(signal).max()   # the spurious part ~ 0
+
+
+def test_amplitudes_do_not_overflow_with_a_strongly_growing_spurious_component():
+    """|z| = 5 over 650 samples (1e454) overflowed the unscaled powers: the least squares raised LinAlgError.
+    In logarithms the true amplitudes come back and the spurious one is 0; a z = 0 column is [1, 0, ...]."""
+    from rotorcore.modal_fit import _amplitudes
+
+    dpsi = np.deg2rad(5.0)
+    n = np.arange(650)
+    roots = np.exp(np.array([-0.02 + 1.3j, -0.15 + 1.1j]) * dpsi)
+    z = np.concatenate([roots, roots.conj(), [5.0 * np.exp(0.4j), 5.0 * np.exp(-0.4j), 0.0]])
+    a = np.array([[1.0 + 0.5j], [-0.3 + 0.2j]])
+    signal = 2 * np.einsum("nk,kc->nc", roots[None, :] ** n[:, None], a).real
+    signal[0] += 0.7                                     # the z = 0 component: only the first sample
+    amp, residual = _amplitudes(z, signal)
+    assert residual < 1e-10
+    np.testing.assert_allclose(amp[:2], a, rtol=1e-8)
+    assert np.all(amp[4:6] == 0.0)
+    assert amp[6, 0] == pytest.approx(0.7, abs=1e-8)

@@ -56,14 +56,15 @@ class ResponseStage:
         from rotorcore.equilibrium import Equilibrium
 
         blade, lin = stored_linear_model(config, upstream["linearize"])
-        basis = (basis_from_arrays(upstream["mrom"].arrays, upstream["mrom"].meta.get("method", ""))
-                 if config["method"] != "direct" else None)
         eq = codec.to_dataclass(Equilibrium, upstream["equilibrium"])
         n_steps = round(config["revolutions"] * 360.0 / config["dpsi_deg"])
-        cpu0 = time.process_time()
         eigen = upstream.get("eigen")
-        if config["method"] == "root_matched" and eigen is not None and ROOT_MATCHED_ARRAYS[0] in eigen.arrays:
-            # the eigen stage's root-matched wake of this linear model (same projection, no second point iteration)
+        # the eigen stage's root-matched wake of this linear model (same projection, no second point iteration)
+        stored = config["method"] == "root_matched" and eigen is not None and ROOT_MATCHED_ARRAYS[0] in eigen.arrays
+        basis = (basis_from_arrays(upstream["mrom"].arrays, upstream["mrom"].meta.get("method", ""))
+                 if config["method"] != "direct" and not stored else None)
+        cpu0 = time.process_time()
+        if stored:
             space = stored_root_matched_space(lin, eigen.arrays, config["static_correction"])
             wake_source = "eigen"
         else:
