@@ -84,6 +84,28 @@ def _precheck(argv: Sequence[str]) -> int:
     return 0
 
 
+def _log_traceback_to_files(exc: BaseException, message: str) -> list[str]:
+    """Write ``message`` with the traceback of ``exc`` to the file handlers of the logging tree only (Hydra's
+    ``outputs/hydra/<study>/<time>/pipeline.log``), so that the console shows one error line; return their paths."""
+    record = log.makeRecord(log.name, logging.ERROR, __file__, 0, message, (), (type(exc), exc, exc.__traceback__))
+    files = []
+    for logger in (log, logging.getLogger()):
+        for handler in logger.handlers:
+            if (isinstance(handler, logging.FileHandler) and handler.baseFilename not in files
+                    and handler.baseFilename != os.devnull):
+                handler.handle(record)
+                files.append(handler.baseFilename)
+    return files
+
+
+def _shown_path(path: str) -> str:
+    """``path`` relative to the working folder when it lies inside it."""
+    try:
+        return Path(path).resolve().relative_to(Path.cwd().resolve()).as_posix()
+    except ValueError:
+        return path
+
+
 def _job(cfg: DictConfig) -> None:
     from .run import run_study
 
@@ -93,9 +115,10 @@ def _job(cfg: DictConfig) -> None:
     except Exception as exc:
         if os.environ.get("PIPELINE_DEBUG"):
             raise
-        log.exception("study %s failed", config.study_name)
-        print(f"error: study {config.study_name} failed: {one_line(exc)} (PIPELINE_DEBUG=1 for the "
-              "traceback)", file=sys.stderr)
+        log_files = _log_traceback_to_files(exc, f"study {config.study_name} failed")
+        where = (f"traceback in {_shown_path(log_files[0])}" if log_files
+                 else "PIPELINE_DEBUG=1 for the traceback")
+        print(f"error: study {config.study_name} failed: {one_line(exc)} ({where})", file=sys.stderr)
         raise SystemExit(EXIT_FAILED) from None
     print(f"study {config.study_name}: {manifest['n_computed']} computed, {manifest['n_cached']} cached; "
           f"tables and figures in {Path(config.paths.root) / 'studies' / config.study_name}")
