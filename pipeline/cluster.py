@@ -76,8 +76,12 @@ class DaskExecutor:
     """Wraps a ``distributed.Client``; dependencies are passed as futures so dask orders the tasks."""
 
     def __init__(self, client, cluster=None):
+        from ._worker_logging import QuietTaskFailures
+
         self.client = client
         self.cluster = cluster
+        # a stage's error is reported once by the run (pipeline.app); not also as the worker's "Compute Failed"
+        client.register_plugin(QuietTaskFailures())
 
     @property
     def n_workers(self) -> int:

@@ -132,5 +132,8 @@ class FailingLinearize(Linearize):
             raise RuntimeError("stand-in linearize failure at 4 deg")
         return super().compute(config, upstream)
 
+    def __reduce__(self):  # stays the failing stand-in on a dask worker
+        return (FailingLinearize, (self.name,))
+
 
 FAILING_REGISTRY = {**REGISTRY, "linearize": FailingLinearize("linearize")}

@@ -59,3 +59,33 @@ def test_cluster_address_connects_to_an_existing_scheduler(compose):
         finally:
             executor.close()
     assert statuses(manifest)["eigen"] == ["computed", "computed"]
+
+
+def test_a_stage_error_on_the_workers_is_reported_once_not_as_dask_compute_failed_blocks(compose, capfd):
+    import logging
+
+    import pytest
+    from pipeline_standin import FAILING_REGISTRY
+
+    from pipeline._worker_logging import is_reported_task_failure
+
+    cfg = compose("+study=smoke", "cluster=local", "sweep.pitch_deg=[0,4,8]", "sweep.response_pitch_deg=[]",
+                  "sweep.flutter_modes=[]")
+    executor = make_executor(cfg.cluster)
+    try:
+        with pytest.raises(RuntimeError, match="stand-in linearize failure") as failure:
+            run_study(cfg, registry=FAILING_REGISTRY, executor=executor)
+    finally:
+        executor.close()
+    assert "linearize at" in str(failure.value) and "pitch_deg=4" in str(failure.value)
+    assert "Compute Failed" not in capfd.readouterr().err
+    # the filter drops only that record type: a compute failure of another exception is still logged
+    def record(exc):
+        return logging.LogRecord("distributed.worker", logging.ERROR, __file__, 0, "Compute Failed\nKey: %s",
+                                 ("k", "executing", "task", exc, "tb"), None)
+    from pipeline.sweep import TaskFailed
+
+    assert is_reported_task_failure(record(TaskFailed("linearize at pitch_deg=4: x")))
+    assert is_reported_task_failure(record(repr(TaskFailed("linearize at pitch_deg=4: x"))))
+    assert not is_reported_task_failure(record(ValueError("a bug outside a stage")))
+    assert not is_reported_task_failure(record(repr(ValueError("a bug outside a stage"))))
