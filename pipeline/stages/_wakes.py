@@ -14,10 +14,11 @@ from typing import Any
 import numpy as np
 
 from ._chain import blade_model, linear_from_arrays, panel_aero
-from ._panel import build_basis, complex_from, panel_settings, rigid_rotor
+from ._eigenbasis import BASIS_BUILD_MODULES, stage_basis
+from ._panel import complex_from, panel_settings, rigid_rotor
 
 #: what the stages that build a reduced wake also run
-BASIS_MODULES = ("pipeline.stages._wakes", "rotorcore.mrom_balanced", "rotorcore.mrom_band")
+BASIS_MODULES = ("pipeline.stages._wakes", "rotorcore.mrom_balanced", "rotorcore.mrom_band", *BASIS_BUILD_MODULES)
 
 
 def stored_linear_model(config: Mapping[str, Any], linearize):
@@ -160,5 +161,5 @@ def rigid_basis(config: Mapping[str, Any], hover, n_modes: int, basis_kind: str 
     from rotorcore.mrom import wake_only_system
 
     wake = wake_only_system(dynamic_system(hover.model.system, panel_settings(config)))
-    return build_basis(wake, "balanced" if basis_kind in ("balanced", "root_matched") else "auto", int(n_modes),
+    return stage_basis(wake, "balanced" if basis_kind in ("balanced", "root_matched") else "auto", int(n_modes),
                        int(config["rotor"]["n_blades"]), config.get("phasing", "collective"))

@@ -86,6 +86,7 @@ def test_every_panel_stage_runs_and_stores_its_arrays(run):
     from pipeline.stages._wakes import basis_from_arrays
 
     wake = wake_only_system(system_from_arrays(influence.arrays))
+    assert basis.meta["method"] == "resolvent"               # rotorcore.mrom_resolvent, not the full eig
     b = basis_from_arrays(basis.arrays, basis.meta["method"])
     tx = np.column_stack([wake.apply(b.right[:, k].real) + 1j * wake.apply(b.right[:, k].imag) for k in range(z.size)])
     assert np.abs(tx - b.right * z).max() < 1e-9 * np.abs(b.right).max()

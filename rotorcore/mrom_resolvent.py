@@ -1,0 +1,214 @@
+"""The leading wake eigenmodes of a dense-size wake-only system without its full eigendecomposition.
+
+``rotorcore.mrom.wake_eigenbasis(method="dense")`` computes every left and right eigenvector of the
+(n_wake x n_wake) T with ``scipy.linalg.eig`` and keeps the leading n_modes: about 27 s at the paper's panelling
+(28 x 10 per blade, 5 deg, n_wake = 2,880) and a quarter of the ``flutter_boundary`` study's CPU, paid again at
+every step of an MROM flutter search.  :func:`resolvent_eigenbasis` gives the same modes in about 10 s:
+
+1. all multipliers by ``scipy.linalg.eigvals`` (no Schur vectors);
+2. the n_modes leading ones by :func:`rotorcore.mrom.mode_order` (the paper's largest |z|), grouped into
+   clusters of nearly equal multipliers (closer than 1e-8, transitively).  The accumulated last row gives one
+   multiplier per strip near its factor f, equal to 1e-11 - 1e-15 on the paper's rotor, where single vectors
+   are not determined but their invariant subspace is;
+3. per cluster, right and left invariant subspaces by block inverse iteration with the structured resolvent
+   (:class:`_Resolvent`: a row recursion plus a 2 n_strips capacitance, never the dense T), started from
+   the capacitance's null directions, then the oblique Rayleigh-Ritz of T on them;
+4. left vectors biorthonormalised over the kept set (Y^T X = I).
+
+Every kept mode is checked (relative residuals of T x = z x and T^T y = z y below 1e-10, real vectors for real
+multipliers, independent vectors); if one fails, the dense decomposition is used instead.  The kept vectors are
+accurate to round-off on both sides.  The dense basis's left vectors are not: they are biorthonormalised over
+all 2,880 modes, and their residuals are ~0.1 on the paper's rotor.  The reduced models agree all the same:
+structural roots of MROM-4 / -20 / -40 within 6e-9 / 6e-8 / 4e-7 per rev at 11 deg
+(``benchmarks/bench_mrom.py --resolvent``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as la
+
+from rotorcore.mrom import (DENSE_WAKE_LIMIT, WakeEigenbasis, WakeOnlySystem, _biorthonormalise,
+                            _paired_triplets, mode_order, wake_eigenbasis)
+
+
+class _Resolvent:
+    """(sigma I - T)^{-1} and its transpose for the wake-only T, well scaled for sigma near the last-row factor f.
+
+    T = S_0 + f E_L E_L^T - P_K G with S_0 the pure row shift (nilpotent) and E_L the last-row selector, so
+    sigma I - T = (sigma I - S_0) + U V with U = [P_K, -E_L] (n_wake, 2 n_strips), V = [G; f E_L^T].  The
+    delay part (sigma I - S_0)^{-1} is a row recursion with entries sigma^-r (no 1/(sigma - f) pivot, which is
+    ~1e12 at the accumulated row's multipliers and would make the Woodbury terms cancel); everything near
+    singular sits in the 2 n_strips capacitance C = I + V (sigma I - S_0)^{-1} U.  A multiplier z of T is a
+    sigma where C is singular, with right vectors (z I - S_0)^{-1} U c (C c = 0) and left vectors
+    (z I - S_0)^{-T} V^T d (C^T d = 0).
+    """
+
+    def __init__(self, wake: WakeOnlySystem, sigma: complex):
+        lay = wake.panel.layout
+        sigma = complex(sigma)
+        self.n_strips, self.n_rows = lay.n_strips, lay.n_rows
+        self.sigma = sigma.real if sigma.imag == 0.0 else sigma        # real arithmetic for a real cluster
+        last = np.arange(lay.n_strips) * lay.n_rows + lay.n_rows - 1
+        e_last = np.zeros((lay.n_wake, lay.n_strips))
+        e_last[last, np.arange(lay.n_strips)] = 1.0
+        self.u = np.hstack([wake.kutta_injection.toarray(), -e_last])
+        self.v = np.vstack([wake.kutta_feedback, lay.last_row_factor * e_last.T])
+        self.ru = self.delay(self.u)
+        self.rtv = self.delay(self.v.T, transpose=True)
+        self.capacitance = np.eye(self.u.shape[1]) + self.v @ self.ru
+        self.lu = la.lu_factor(self.capacitance)
+
+    def delay(self, b: np.ndarray, transpose: bool = False) -> np.ndarray:
+        """(sigma I - S_0)^{-1} b, or its transpose: within each strip x_r = (b_r + x_(r-1)) / sigma (rows
+        forward; backward for the transpose)."""
+        rows = b.reshape((self.n_strips, self.n_rows) + b.shape[1:])
+        x = np.empty(rows.shape, dtype=np.result_type(rows, self.sigma))
+        previous = 0.0
+        for r in (reversed(range(self.n_rows)) if transpose else range(self.n_rows)):
+            previous = (rows[:, r] + previous) / self.sigma
+            x[:, r] = previous
+        return x.reshape(b.shape)
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        rb = self.delay(b)
+        return rb - self.ru @ la.lu_solve(self.lu, self.v @ rb)
+
+    def solve_transpose(self, b: np.ndarray) -> np.ndarray:
+        rb = self.delay(b, transpose=True)
+        return rb - self.rtv @ la.lu_solve(self.lu, self.u.T @ rb, trans=1)
+
+    def null_starts(self, m: int) -> tuple[np.ndarray, np.ndarray]:
+        """Right and left start blocks (n_wake, m) from the m smallest singular directions of C."""
+        w_left, _, vh = la.svd(self.capacitance)
+        return self.ru @ np.conj(vh[-m:]).T, self.rtv @ np.conj(w_left[:, -m:])
+
+
+def _clusters(z: np.ndarray, seeds, tol: float) -> list[list[int]]:
+    """Groups of indices of z around the seed indices: members closer than tol * max(1, |z|) to another member
+    (transitively, over all of z) share a group; each seed is in exactly one group."""
+    radius = tol * np.maximum(1.0, np.abs(z))
+    groups: list[list[int]] = []
+    placed: set[int] = set()
+    for seed in seeds:
+        if seed in placed:
+            continue
+        group, frontier = {int(seed)}, [int(seed)]
+        while frontier:
+            i = frontier.pop()
+            for j in np.flatnonzero(np.abs(z - z[i]) <= np.maximum(radius, radius[i])):
+                if int(j) not in group:
+                    group.add(int(j))
+                    frontier.append(int(j))
+        placed |= group
+        groups.append(sorted(group))
+    return groups
+
+
+def _ritz(wake: WakeOnlySystem, x: np.ndarray, y: np.ndarray):
+    """Oblique Rayleigh-Ritz of T on the right/left blocks x, y: (z, right, left) with unit-norm right vectors
+    and left^T right = I, and the largest relative residual of either side."""
+    gram = y.T @ x
+    ritz = la.solve(gram, y.T @ wake.apply(x))
+    z, s = la.eig(ritz)
+    if np.isrealobj(ritz) and np.any(z.imag != 0.0) and np.abs(z.imag).max() <= 1e-12 * max(1.0, np.abs(z).max()):
+        # nearly equal real multipliers returned as a pair with round-off imaginary parts: the real Schur
+        # vectors span the same invariant subspace, and the residual below measures what the diagonal misses
+        t, s = la.schur(ritz, output="real")
+        z = np.diag(t).astype(complex)
+    right = x @ s
+    norms = np.linalg.norm(right, axis=0)
+    right = right / norms
+    left = (y @ la.solve(gram.T, la.inv(s).T)) * norms[None, :]
+    r_right = np.linalg.norm(wake.apply(right) - right * z, axis=0)
+    r_left = np.linalg.norm(wake.apply_transpose(left) - left * z, axis=0) / np.linalg.norm(left, axis=0)
+    return z, right, left, max(r_right.max(), r_left.max())
+
+
+def _cluster_modes(wake: WakeOnlySystem, centre: complex, size: int, residual_tol: float, max_iterations: int):
+    """(z, right, left, residual) of one cluster of ``size`` nearly equal multipliers about ``centre``: block
+    inverse iteration about the centre (shifted by 1e-10), from the capacitance null directions, on the right
+    and on the left invariant subspace, with the oblique Rayleigh-Ritz of T after each step; stops when both
+    residuals are below residual_tol and returns the best step."""
+    # shifted off the multipliers by 1e-10 (relative), well inside the 1e-8 cluster gap, so that the
+    # capacitance is not exactly singular for an exactly repeated multiplier
+    res = _Resolvent(wake, centre + 1e-10 * max(1.0, abs(centre)))
+    x, y = res.null_starts(size)
+    best = None
+    for _ in range(max_iterations):
+        x = la.qr(res.solve(la.qr(x, mode="economic")[0]), mode="economic")[0]
+        y = la.qr(res.solve_transpose(la.qr(y, mode="economic")[0]), mode="economic")[0]
+        found = _ritz(wake, x, y)
+        if best is None or found[3] < best[3]:
+            best = found
+        if found[3] <= residual_tol:
+            break
+    return best
+
+
+def _resolvent_modes(wake: WakeOnlySystem, n_modes: int, selection: str, imag_tol: float,
+                     cluster_tol: float = 1e-8, residual_tol: float = 1e-10, max_iterations: int = 12):
+    """Steps 1-4 of the module docstring: (z, right, left) of the computed modes ordered as the dense basis
+    (whole clusters, so possibly more than n_kept(n_modes)), or None if a computed mode's relative residual
+    ||T x - z x|| / ||x|| or ||T^T y - z y|| / ||y|| stays above residual_tol after max_iterations, a real
+    multiplier got a complex vector, or the vectors are nearly dependent (the caller then falls back to the
+    dense decomposition).
+
+    Clusters are formed over all multipliers, conjugates included: one that touches the real axis (a real
+    member, or a pair with a small imaginary part) holds both members of each pair and is computed in real
+    arithmetic about its real mean; one in the upper half plane in complex arithmetic, its conjugate by
+    conjugation."""
+    z_all = la.eigvals(wake.transition_matrix())
+    scale = max(np.abs(z_all).max(initial=0.0), 1e-300)
+    is_real = np.abs(z_all.imag) <= imag_tol * scale
+    z_all = np.where(is_real, z_all.real + 0.0j, z_all)
+    rep_index = np.flatnonzero(is_real | (z_all.imag > 0.0))
+    reps = z_all[rep_index]
+    wanted, columns = [], 0
+    for k in mode_order(reps, selection):
+        if columns >= n_modes:
+            break
+        wanted.append(int(rep_index[k]))
+        columns += 1 if reps[k].imag == 0.0 else 2
+    zs, xs, ys = [], [], []
+    for g in _clusters(z_all, wanted, cluster_tol):
+        members = z_all[np.array(g)]
+        real_group = bool(np.any(members.imag <= 0.0))
+        if real_group:                      # closed under conjugation: add any partner the chain missed
+            g = sorted(set(g) | {int(np.argmin(np.abs(z_all - np.conj(v)))) for v in members})
+            members = z_all[np.array(g)]
+        centre = members.mean().real if real_group else members.mean()
+        z, x, y, residual = _cluster_modes(wake, centre, members.size, 1e-3 * residual_tol, max_iterations)
+        if not residual <= residual_tol:
+            return None
+        zs.append(z), xs.append(x), ys.append(y)
+    z, x, y = np.concatenate(zs), np.hstack(xs), np.hstack(ys)
+    real = np.abs(z.imag) <= imag_tol * scale
+    if np.any(real & (np.abs(x.imag).max(axis=0) > 1e-8)):   # a real multiplier needs a real vector
+        return None
+    z, x, y = _paired_triplets(z, x, y, imag_tol, dedupe=False, rule=selection)
+    # Left vectors of different clusters are biorthogonal to the right ones only to about residual * ||y|| / gap
+    # (1e-6 between the last-row clusters, 1e-8 apart, of the paper's rotor, with ||y|| up to 800): check that the
+    # right vectors are independent and the correction small, then biorthonormalise over the computed set
+    if la.svdvals(x)[-1] < 1e-8 or np.abs(y.T @ x - np.eye(z.size)).max() > 1e-3:
+        return None
+    return z, x, _biorthonormalise(x, y)
+
+
+def resolvent_eigenbasis(wake: WakeOnlySystem, n_modes: int, selection: str = "modulus",
+                         imag_tol: float = 1e-10) -> WakeEigenbasis:
+    """The n_kept(n_modes) leading modes of ``wake``'s T (rule ``selection`` of ``mode_order``), left^T right = I,
+    as ``wake_eigenbasis(wake, n_modes, method="dense")`` gives them (method "resolvent"); that dense basis
+    itself (method "dense") if a mode does not resolve.  Needs n_wake <= DENSE_WAKE_LIMIT (the multipliers come
+    from a dense eigvals)."""
+    if wake.n_wake > DENSE_WAKE_LIMIT:
+        raise ValueError(f"resolvent_eigenbasis needs a dense-size wake (n_wake <= {DENSE_WAKE_LIMIT}), got "
+                         f"{wake.n_wake}: use wake_eigenbasis(method='shift-invert')")
+    if n_modes < 1:
+        raise ValueError(f"n_modes must be >= 1, got {n_modes}")
+    found = _resolvent_modes(wake, int(n_modes), selection, imag_tol)
+    if found is None:
+        return wake_eigenbasis(wake, n_modes=n_modes, method="dense", selection=selection, imag_tol=imag_tol)
+    z, right, left = found
+    r = WakeEigenbasis(z, right, left, "resolvent").n_kept(n_modes)
+    return WakeEigenbasis(multipliers=z[:r], right=right[:, :r], left=left[:, :r], method="resolvent")

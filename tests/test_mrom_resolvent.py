@@ -1,0 +1,72 @@
+"""The leading wake eigenmodes without the full eigendecomposition (rotorcore.mrom_resolvent), against the
+dense basis of rotorcore.mrom on the small real rotor of tests/test_mrom.py."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rotorcore.mrom import ModalWake
+from rotorcore.mrom_resolvent import resolvent_eigenbasis
+from test_mrom import body_input, dense_transition, real_rotor, relative_error  # noqa: F401  (fixture)
+
+# ---------------------------------------------------------------------------------------------------------
+def _march_history(wake, panel, n_steps=144, seed=11):
+    rng = np.random.default_rng(seed)
+    u = body_input(panel)
+    return (np.cos(np.deg2rad(10.0) * np.arange(n_steps))[:, None] * u[None, :]
+            + 0.1 * rng.standard_normal((n_steps, wake.n_b)))
+
+
+@pytest.mark.parametrize("n_modes", [4, 20])
+def test_resolvent_basis_equals_the_dense_leading_modes(real_rotor, n_modes):
+    panel, wake, dense = real_rotor
+    fast = resolvent_eigenbasis(wake, n_modes)
+    assert fast.method == "resolvent"
+    r = fast.n_kept(n_modes)
+    assert r == dense.n_kept(n_modes) == fast.n_available
+    assert np.abs(fast.multipliers - dense.multipliers[:r]).max() < 1e-12
+    t_ref = dense_transition(panel)
+    x, y, z = fast.right, fast.left, fast.multipliers
+    assert np.abs(y.T @ x - np.eye(r)).max() < 1e-10
+    assert (np.linalg.norm(t_ref @ x - x * z, axis=0) / np.linalg.norm(x, axis=0)).max() < 1e-12
+    assert (np.linalg.norm(y.T @ t_ref - z[:, None] * y.T, axis=1) / np.linalg.norm(y, axis=0)).max() < 1e-10
+    history = _march_history(wake, panel)
+    body_dense, _ = ModalWake(wake, dense, n_modes).march(history)
+    body_fast, _ = ModalWake(wake, fast, n_modes).march(history)
+    assert relative_error(body_fast, body_dense) < 1e-9
+
+
+def test_resolvent_basis_resolves_an_exactly_repeated_multiplier(real_rotor):
+    """With the accumulated rows cut off from the Kutta feedback, f = last_row_factor is a multiplier of T
+    n_strips times over (eigenvectors: the last rows).  One vector per mode by inverse iteration would return
+    the same vector n_strips times; the cluster's invariant subspace gives n_strips independent ones."""
+    from dataclasses import replace
+
+    panel, wake, _ = real_rotor
+    lay = panel.layout
+    feedback = wake.kutta_feedback.copy()
+    feedback[:, lay.n_rows - 1::lay.n_rows] = 0.0
+    cut = replace(wake, kutta_feedback=feedback, transition_dense=None)
+    f = lay.last_row_factor
+    z_all = np.linalg.eigvals(cut.transition_matrix())
+    assert np.sum(np.abs(z_all - f) < 1e-12) == lay.n_strips and np.abs(z_all).max() == pytest.approx(f)
+    fast = resolvent_eigenbasis(cut, lay.n_strips)
+    assert fast.method == "resolvent" and fast.n_available == lay.n_strips
+    assert np.abs(fast.multipliers - f).max() < 1e-12
+    x = fast.right.real
+    assert np.linalg.svd(x, compute_uv=False)[-1] > 0.1                    # independent (unit columns)
+    last = np.arange(lay.n_strips) * lay.n_rows + lay.n_rows - 1
+    assert np.abs(np.delete(x, last, axis=0)).max() < 1e-10                # the last rows, exactly
+    assert np.abs(fast.left.T @ fast.right - np.eye(lay.n_strips)).max() < 1e-10
+
+
+def test_resolvent_basis_falls_back_to_the_dense_decomposition(real_rotor, monkeypatch):
+    import rotorcore.mrom_resolvent as fast
+
+    panel, wake, dense = real_rotor
+    monkeypatch.setattr(fast, "_resolvent_modes", lambda *args, **kwargs: None)
+    basis = resolvent_eigenbasis(wake, 20)
+    r = dense.n_kept(20)
+    assert basis.method == "dense" and basis.n_available == r
+    assert np.array_equal(basis.multipliers, dense.multipliers[:r])
