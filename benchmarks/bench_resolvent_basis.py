@@ -9,8 +9,9 @@ prints, from one run with BLAS capped at one thread:
 - the time of the dense basis (scipy.linalg.eig, every left and right vector) and of the resolvent basis for
   the largest mode count, and their ratio;
 - per mode count: the method the resolvent basis used ("dense" if it fell back), the largest multiplier
-  difference, the worst left-vector residual of each basis, and the largest difference of the structural roots
-  of the coupled MROM (static correction) against the dense basis's [per rev];
+  difference, the worst left-vector residual of each basis (the dense one biorthonormalised over all modes, as
+  ``wake_eigenbasis`` does, and over the kept set only), and the largest difference of the structural roots of
+  the coupled MROM (static correction) against the dense and the kept-set bases [per rev];
 - prefix consistency: the roots of a basis built for n modes against the first n modes of the largest basis
   (what the mrom stage stores for the sweep's largest n_modes, while a flutter search rebuilds its own n).
 """
@@ -28,6 +29,7 @@ for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_v, "1")
 
 import numpy as np  # noqa: E402
+import scipy.linalg as la  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -38,7 +40,8 @@ from pipeline.stages._panel import panel_settings, rigid_rotor  # noqa: E402
 from pipeline.stages._wakes import equilibrium_chain  # noqa: E402
 from rotorcore.aero.panel_aero import dynamic_system, hover_wake  # noqa: E402
 from rotorcore.aeroelastic3d import modal_wake_space, panel_roots  # noqa: E402
-from rotorcore.mrom import WakeEigenbasis, wake_eigenbasis, wake_only_system  # noqa: E402
+from rotorcore.mrom import (WakeEigenbasis, _biorthonormalise, _paired_triplets, wake_eigenbasis,  # noqa: E402
+                            wake_only_system)
 from rotorcore.mrom_resolvent import resolvent_eigenbasis  # noqa: E402
 
 
@@ -61,6 +64,9 @@ def main(argv=None):
         t0 = time.perf_counter()
         dense = wake_eigenbasis(wake, n_modes=max(counts), method="dense")
         t_dense = time.perf_counter() - t0
+        z_d, vl, vr = la.eig(wake.transition_matrix(), left=True, right=True)
+        _, _, raw = _paired_triplets(z_d, vr, np.conj(vl) / np.sum(np.conj(vl) * vr, axis=0), 1e-10, False, "modulus")
+        raw_left = raw
         t0 = time.perf_counter()
         largest = resolvent_eigenbasis(wake, max(counts))
         t_fast = time.perf_counter() - t0
@@ -75,10 +81,14 @@ def main(argv=None):
             r = fast.n_kept(n)
             ref = roots(dense, n)
             prefix = WakeEigenbasis(largest.multipliers[:r], largest.right[:, :r], largest.left[:, :r], "prefix")
+            # the dense vectors with their left ones biorthonormalised over the kept set only (not all modes)
+            kept_left = _biorthonormalise(dense.right[:, :r], raw_left[:, :r])
+            kept = WakeEigenbasis(dense.multipliers[:r], dense.right[:, :r], kept_left, "kept")
             print(f"  n_modes {n:3d} ({fast.method}, {r} kept): max|dz| "
                   f"{np.abs(fast.multipliers - dense.multipliers[:r]).max():.1e}; left residual dense "
                   f"{left_residual(wake, WakeEigenbasis(dense.multipliers[:r], dense.right[:, :r], dense.left[:, :r], 'd')):.1e}"
-                  f", resolvent {left_residual(wake, fast):.1e}; max|ds| vs dense {np.abs(roots(fast, n) - ref).max():.1e}"
+                  f", kept-set {left_residual(wake, kept):.1e}, resolvent {left_residual(wake, fast):.1e}; max|ds| vs "
+                  f"dense {np.abs(roots(fast, n) - ref).max():.1e}, vs kept-set {np.abs(roots(fast, n) - roots(kept, n)).max():.1e}"
                   f", vs first {r} of {max(counts)} {np.abs(roots(fast, n) - roots(prefix, r)).max():.1e} per rev")
 
 

@@ -105,17 +105,22 @@ def _clusters(z: np.ndarray, seeds, tol: float) -> list[list[int]]:
     return groups
 
 
-def _ritz(wake: WakeOnlySystem, x: np.ndarray, y: np.ndarray):
+def _ritz(wake: WakeOnlySystem, x: np.ndarray, y: np.ndarray, real_tol: float):
     """Oblique Rayleigh-Ritz of T on the right/left blocks x, y: (z, right, left) with unit-norm right vectors
-    and left^T right = I, and the largest relative residual of either side."""
+    and left^T right = I, and the largest relative residual of either side.  For real blocks, a conjugate pair
+    of Ritz values with |Im z| <= real_tol (nearly equal real multipliers that round-off split into a pair) is
+    returned as two real modes: the real and imaginary parts of its vector, which span the same invariant
+    subspace, with multiplier Re z; the residual then includes what the dropped Im z misses."""
     gram = y.T @ x
     ritz = la.solve(gram, y.T @ wake.apply(x))
     z, s = la.eig(ritz)
-    if np.isrealobj(ritz) and np.any(z.imag != 0.0) and np.abs(z.imag).max() <= 1e-12 * max(1.0, np.abs(z).max()):
-        # nearly equal real multipliers returned as a pair with round-off imaginary parts: the real Schur
-        # vectors span the same invariant subspace, and the residual below measures what the diagonal misses
-        t, s = la.schur(ritz, output="real")
-        z = np.diag(t).astype(complex)
+    if np.isrealobj(ritz):
+        s = s.astype(complex)
+        for k in np.flatnonzero((z.imag > 0.0) & (z.imag <= real_tol)):
+            j = int(np.argmin(np.abs(z - np.conj(z[k])) + np.where(np.arange(z.size) == k, np.inf, 0.0)))
+            v = s[:, k].copy()
+            s[:, k], s[:, j] = v.real, v.imag
+            z[k] = z[j] = z[k].real
     right = x @ s
     norms = np.linalg.norm(right, axis=0)
     right = right / norms
@@ -125,7 +130,8 @@ def _ritz(wake: WakeOnlySystem, x: np.ndarray, y: np.ndarray):
     return z, right, left, max(r_right.max(), r_left.max())
 
 
-def _cluster_modes(wake: WakeOnlySystem, centre: complex, size: int, residual_tol: float, max_iterations: int):
+def _cluster_modes(wake: WakeOnlySystem, centre: complex, size: int, residual_tol: float, max_iterations: int,
+                   real_tol: float = 0.0):
     """(z, right, left, residual) of one cluster of ``size`` nearly equal multipliers about ``centre``: block
     inverse iteration about the centre (shifted by 1e-10), from the capacitance null directions, on the right
     and on the left invariant subspace, with the oblique Rayleigh-Ritz of T after each step; stops when both
@@ -138,7 +144,7 @@ def _cluster_modes(wake: WakeOnlySystem, centre: complex, size: int, residual_to
     for _ in range(max_iterations):
         x = la.qr(res.solve(la.qr(x, mode="economic")[0]), mode="economic")[0]
         y = la.qr(res.solve_transpose(la.qr(y, mode="economic")[0]), mode="economic")[0]
-        found = _ritz(wake, x, y)
+        found = _ritz(wake, x, y, real_tol)
         if best is None or found[3] < best[3]:
             best = found
         if found[3] <= residual_tol:
@@ -178,7 +184,8 @@ def _resolvent_modes(wake: WakeOnlySystem, n_modes: int, selection: str, imag_to
             g = sorted(set(g) | {int(np.argmin(np.abs(z_all - np.conj(v)))) for v in members})
             members = z_all[np.array(g)]
         centre = members.mean().real if real_group else members.mean()
-        z, x, y, residual = _cluster_modes(wake, centre, members.size, 1e-3 * residual_tol, max_iterations)
+        z, x, y, residual = _cluster_modes(wake, centre, members.size, 1e-3 * residual_tol, max_iterations,
+                                           imag_tol * scale)
         if not residual <= residual_tol:
             return None
         zs.append(z), xs.append(x), ys.append(y)

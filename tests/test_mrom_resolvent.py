@@ -70,3 +70,41 @@ def test_resolvent_basis_falls_back_to_the_dense_decomposition(real_rotor, monke
     r = dense.n_kept(20)
     assert basis.method == "dense" and basis.n_available == r
     assert np.array_equal(basis.multipliers, dense.multipliers[:r])
+
+
+def test_a_round_off_pair_of_nearly_equal_real_multipliers_comes_back_as_two_real_modes():
+    """Two real multipliers equal to round-off can come out of eig as a conjugate pair with Im z ~ 1e-12 (seen
+    in the last-row cluster of the paper's rotor at 8 deg).  The Rayleigh-Ritz step returns them as two real
+    modes spanning the same invariant subspace; a genuine pair (Im z above the tolerance) stays a pair."""
+    from rotorcore.mrom_resolvent import _ritz
+
+    class DenseWake:
+        def __init__(self, t):
+            self.t = t
+
+        def apply(self, x):
+            return self.t @ x
+
+        def apply_transpose(self, y):
+            return self.t.T @ y
+
+    rng = np.random.default_rng(4)
+    q = np.linalg.qr(rng.standard_normal((6, 6)))[0]
+    for eps, pair_kept in ((1e-12, False), (1e-3, True)):
+        block = np.array([[0.999, eps], [-eps, 0.999]])          # multipliers 0.999 +- i eps
+        t = q @ la_block_diag(block, np.diag([0.5, 0.4, 0.3, 0.2])) @ q.T
+        x, y = q[:, :2], q[:, :2]                                 # the exact invariant subspace, both sides
+        z, right, left, residual = _ritz(DenseWake(t), x, y, real_tol=1e-10)
+        assert np.abs(left.T @ right - np.eye(2)).max() < 1e-12
+        if pair_kept:
+            assert np.allclose(np.sort(z.imag), [-1e-3, 1e-3]) and residual < 1e-13
+        else:
+            assert np.all(z.imag == 0.0) and np.allclose(z.real, 0.999, rtol=0.0, atol=1e-14)
+            assert np.abs(right.imag).max() == 0.0 and np.abs(left.imag).max() == 0.0
+            assert np.linalg.svd(right, compute_uv=False)[-1] > 0.5 and residual < 1e-11
+
+
+def la_block_diag(*blocks):
+    from scipy.linalg import block_diag
+
+    return block_diag(*blocks)
