@@ -11,7 +11,8 @@ prints, from one run with BLAS capped at one thread:
 - per mode count: the method the resolvent basis used ("dense" if it fell back), the largest multiplier
   difference, the worst left-vector residual of each basis (the dense one biorthonormalised over all modes, as
   ``wake_eigenbasis`` does, and over the kept set only), and the largest difference of the structural roots of
-  the coupled MROM (static correction) against the dense and the kept-set bases [per rev];
+  the coupled MROM (static correction) against the dense and the kept-set bases [per rev] (the kept set is
+  singular, "nan", when the dense right vectors of a cluster are dependent: their numerical rank is printed);
 - prefix consistency: the roots of a basis built for n modes against the first n modes of the largest basis
   (what the mrom stage stores for the sweep's largest n_modes, while a flutter search rebuilds its own n).
 """
@@ -82,13 +83,19 @@ def main(argv=None):
             ref = roots(dense, n)
             prefix = WakeEigenbasis(largest.multipliers[:r], largest.right[:, :r], largest.left[:, :r], "prefix")
             # the dense vectors with their left ones biorthonormalised over the kept set only (not all modes)
-            kept_left = _biorthonormalise(dense.right[:, :r], raw_left[:, :r])
-            kept = WakeEigenbasis(dense.multipliers[:r], dense.right[:, :r], kept_left, "kept")
+            try:
+                kept_left = _biorthonormalise(dense.right[:, :r], raw_left[:, :r])
+                kept = WakeEigenbasis(dense.multipliers[:r], dense.right[:, :r], kept_left, "kept")
+            except np.linalg.LinAlgError:       # the dense right vectors of a cluster are dependent
+                kept = None
+            rank = np.linalg.matrix_rank(dense.right[:, :r] / np.linalg.norm(dense.right[:, :r], axis=0), tol=1e-8)
             print(f"  n_modes {n:3d} ({fast.method}, {r} kept): max|dz| "
                   f"{np.abs(fast.multipliers - dense.multipliers[:r]).max():.1e}; left residual dense "
                   f"{left_residual(wake, WakeEigenbasis(dense.multipliers[:r], dense.right[:, :r], dense.left[:, :r], 'd')):.1e}"
-                  f", kept-set {left_residual(wake, kept):.1e}, resolvent {left_residual(wake, fast):.1e}; max|ds| vs "
-                  f"dense {np.abs(roots(fast, n) - ref).max():.1e}, vs kept-set {np.abs(roots(fast, n) - roots(kept, n)).max():.1e}"
+                  f", kept-set {left_residual(wake, kept) if kept else math.nan:.1e}, resolvent "
+                  f"{left_residual(wake, fast):.1e} (dense right vectors: rank {rank} of {r}); max|ds| vs dense "
+                  f"{np.abs(roots(fast, n) - ref).max():.1e}, vs kept-set "
+                  f"{np.abs(roots(fast, n) - roots(kept, n)).max() if kept else math.nan:.1e}"
                   f", vs first {r} of {max(counts)} {np.abs(roots(fast, n) - roots(prefix, r)).max():.1e} per rev")
 
 
