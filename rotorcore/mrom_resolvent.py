@@ -17,10 +17,12 @@ every step of an MROM flutter search.  :func:`resolvent_eigenbasis` gives the sa
 
 Every kept mode is checked (relative residuals of T x = z x and T^T y = z y below 1e-10, real vectors for real
 multipliers, independent vectors); if one fails, the dense decomposition is used instead.  The kept vectors are
-accurate to round-off on both sides.  The dense basis's left vectors are not: they are biorthonormalised over
-all 2,880 modes, and their residuals are ~0.1 on the paper's rotor.  The reduced models agree all the same:
-structural roots of MROM-4 / -20 / -40 within 6e-9 / 6e-8 / 4e-7 per rev at 11 deg
-(``benchmarks/bench_mrom.py --resolvent``).
+accurate to round-off on both sides.  The dense basis's are not: its left vectors are biorthonormalised over
+all 2,880 modes (residuals 0.14 at 11 deg, 1.2 at 25 deg on the paper's rotor), and at 8 deg two of its 20
+kept right vectors coincide (rank 18).  The reduced models agree all the same: structural roots of MROM-4 /
+-20 / -40 within 6e-9 / 6e-8 / 4e-7 per rev of the dense basis's at 11 deg, 1e-4 at most over 1-25 deg, and
+within 1e-12 of the dense vectors biorthonormalised over the kept set only, where those are independent
+(``benchmarks/bench_resolvent_basis.py``: 2.6-2.8x faster).
 """
 
 from __future__ import annotations
@@ -213,7 +215,10 @@ def resolvent_eigenbasis(wake: WakeOnlySystem, n_modes: int, selection: str = "m
                          f"{wake.n_wake}: use wake_eigenbasis(method='shift-invert')")
     if n_modes < 1:
         raise ValueError(f"n_modes must be >= 1, got {n_modes}")
-    found = _resolvent_modes(wake, int(n_modes), selection, imag_tol)
+    try:
+        found = _resolvent_modes(wake, int(n_modes), selection, imag_tol)
+    except np.linalg.LinAlgError:            # a singular gram or Ritz eigenvector matrix: not resolved either
+        found = None
     if found is None:
         return wake_eigenbasis(wake, n_modes=n_modes, method="dense", selection=selection, imag_tol=imag_tol)
     z, right, left = found

@@ -65,11 +65,15 @@ def test_resolvent_basis_falls_back_to_the_dense_decomposition(real_rotor, monke
     import rotorcore.mrom_resolvent as fast
 
     panel, wake, dense = real_rotor
-    monkeypatch.setattr(fast, "_resolvent_modes", lambda *args, **kwargs: None)
-    basis = resolvent_eigenbasis(wake, 20)
+    def singular(*args, **kwargs):
+        raise np.linalg.LinAlgError("Singular matrix")
+
     r = dense.n_kept(20)
-    assert basis.method == "dense" and basis.n_available == r
-    assert np.array_equal(basis.multipliers, dense.multipliers[:r])
+    for unresolved in (lambda *args, **kwargs: None, singular):
+        monkeypatch.setattr(fast, "_resolvent_modes", unresolved)
+        basis = resolvent_eigenbasis(wake, 20)
+        assert basis.method == "dense" and basis.n_available == r
+        assert np.array_equal(basis.multipliers, dense.multipliers[:r])
 
 
 def test_a_round_off_pair_of_nearly_equal_real_multipliers_comes_back_as_two_real_modes():
