@@ -158,9 +158,9 @@ def _resolvent_modes(wake: WakeOnlySystem, n_modes: int, selection: str, imag_to
                      cluster_tol: float = 1e-8, residual_tol: float = 1e-10, max_iterations: int = 12):
     """Steps 1-4 of the module docstring: (z, right, left) of the computed modes ordered as the dense basis
     (whole clusters, so possibly more than n_kept(n_modes)), or None if a computed mode's relative residual
-    ||T x - z x|| / ||x|| or ||T^T y - z y|| / ||y|| stays above residual_tol after max_iterations, a real
-    multiplier got a complex vector, or the vectors are nearly dependent (the caller then falls back to the
-    dense decomposition).
+    ||T x - z x|| / ||x|| or ||T^T y - z y|| / ||y|| stays above residual_tol after max_iterations (100 residual_tol
+    for the left vectors after the final biorthonormalisation), a real multiplier got a complex vector, or the
+    right vectors are nearly dependent (the caller then falls back to the dense decomposition).
 
     Clusters are formed over all multipliers, conjugates included: one that touches the real axis (a real
     member, or a pair with a small imaginary part) holds both members of each pair and is computed in real
@@ -197,11 +197,16 @@ def _resolvent_modes(wake: WakeOnlySystem, n_modes: int, selection: str, imag_to
         return None
     z, x, y = _paired_triplets(z, x, y, imag_tol, dedupe=False, rule=selection)
     # Left vectors of different clusters are biorthogonal to the right ones only to about residual * ||y|| / gap
-    # (1e-6 between the last-row clusters, 1e-8 apart, of the paper's rotor, with ||y|| up to 800): check that the
-    # right vectors are independent and the correction small, then biorthonormalise over the computed set
-    if la.svdvals(x)[-1] < 1e-8 or np.abs(y.T @ x - np.eye(z.size)).max() > 1e-3:
+    # (1e-6 - 2e-3 between the last-row clusters, 1e-8 apart, of the paper's rotor, with ||y|| up to 800):
+    # biorthonormalise over the computed set, which mixes mainly the left vectors of nearly equal multipliers,
+    # then check that the right vectors are independent and the corrected left vectors still eigenvectors
+    if la.svdvals(x)[-1] < 1e-8:
         return None
-    return z, x, _biorthonormalise(x, y)
+    y = _biorthonormalise(x, y)
+    r_left = np.linalg.norm(wake.apply_transpose(y) - y * z, axis=0) / np.linalg.norm(y, axis=0)
+    if not r_left.max() <= 100.0 * residual_tol or np.abs(y.T @ x - np.eye(z.size)).max() > 1e-8:
+        return None
+    return z, x, y
 
 
 def resolvent_eigenbasis(wake: WakeOnlySystem, n_modes: int, selection: str = "modulus",
