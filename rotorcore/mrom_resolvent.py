@@ -29,6 +29,9 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg as la
+from scipy.cluster.hierarchy import fcluster, linkage
+
+from rotorcore.aero.discrete import WakeLayout
 
 from rotorcore.mrom import (DENSE_WAKE_LIMIT, WakeEigenbasis, WakeOnlySystem, _biorthonormalise,
                             _paired_triplets, mode_order, wake_eigenbasis)
@@ -51,6 +54,7 @@ class _Resolvent:
         sigma = complex(sigma)
         self.n_strips, self.n_rows = lay.n_strips, lay.n_rows
         self.sigma = sigma.real if sigma.imag == 0.0 else sigma        # real arithmetic for a real cluster
+        self.pure_shift = WakeLayout(lay.n_strips, lay.n_rows, 0.0)   # S_0: no last-row self-loop
         last = np.arange(lay.n_strips) * lay.n_rows + lay.n_rows - 1
         e_last = np.zeros((lay.n_wake, lay.n_strips))
         e_last[last, np.arange(lay.n_strips)] = 1.0
@@ -62,15 +66,17 @@ class _Resolvent:
         self.lu = la.lu_factor(self.capacitance)
 
     def delay(self, b: np.ndarray, transpose: bool = False) -> np.ndarray:
-        """(sigma I - S_0)^{-1} b, or its transpose: within each strip x_r = (b_r + x_(r-1)) / sigma (rows
-        forward; backward for the transpose)."""
+        """(sigma I - S_0)^{-1} b (``WakeLayout.shift_resolve`` with no last-row factor), or its transpose:
+        within each strip y_r = (b_r + y_(r+1)) / sigma, rows backward."""
+        if not transpose:
+            return self.pure_shift.shift_resolve(self.sigma, b)
         rows = b.reshape((self.n_strips, self.n_rows) + b.shape[1:])
-        x = np.empty(rows.shape, dtype=np.result_type(rows, self.sigma))
-        previous = 0.0
-        for r in (reversed(range(self.n_rows)) if transpose else range(self.n_rows)):
-            previous = (rows[:, r] + previous) / self.sigma
-            x[:, r] = previous
-        return x.reshape(b.shape)
+        y = np.empty(rows.shape, dtype=np.result_type(rows, self.sigma, float))
+        following = 0.0
+        for r in reversed(range(self.n_rows)):
+            following = (rows[:, r] + following) / self.sigma
+            y[:, r] = following
+        return y.reshape(b.shape)
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         rb = self.delay(b)
@@ -87,23 +93,15 @@ class _Resolvent:
 
 
 def _clusters(z: np.ndarray, seeds, tol: float) -> list[list[int]]:
-    """Groups of indices of z around the seed indices: members closer than tol * max(1, |z|) to another member
-    (transitively, over all of z) share a group; each seed is in exactly one group."""
-    radius = tol * np.maximum(1.0, np.abs(z))
-    groups: list[list[int]] = []
-    placed: set[int] = set()
-    for seed in seeds:
-        if seed in placed:
-            continue
-        group, frontier = {int(seed)}, [int(seed)]
-        while frontier:
-            i = frontier.pop()
-            for j in np.flatnonzero(np.abs(z - z[i]) <= np.maximum(radius, radius[i])):
-                if int(j) not in group:
-                    group.add(int(j))
-                    frontier.append(int(j))
-        placed |= group
-        groups.append(sorted(group))
+    """Groups of indices of z around the seed indices: single-linkage clusters of the points z in the complex
+    plane at distance tol * max(1, max |z|) (members chained by steps no longer than that share a group,
+    ``scipy.cluster.hierarchy``); each seed is in exactly one group."""
+    points = np.column_stack([z.real, z.imag])
+    labels = fcluster(linkage(points, method="single"), t=tol * max(1.0, float(np.abs(z).max())),
+                      criterion="distance")
+    groups = []
+    for label in dict.fromkeys(labels[np.asarray(seeds, dtype=int)]):
+        groups.append(np.flatnonzero(labels == label).tolist())
     return groups
 
 
