@@ -9,10 +9,11 @@ prints, from one run with BLAS capped at one thread:
 - the time of the dense basis (scipy.linalg.eig, every left and right vector) and of the resolvent basis for
   the largest mode count, and their ratio;
 - per mode count: the method the resolvent basis used ("dense" if it fell back), the largest multiplier
-  difference, the worst left-vector residual of each basis (the dense one biorthonormalised over all modes, as
-  ``wake_eigenbasis`` does, and over the kept set only), and the largest difference of the structural roots of
-  the coupled MROM (static correction) against the dense and the kept-set bases [per rev] (the kept set is
-  singular, "nan", when the dense right vectors of a cluster are dependent: their numerical rank is printed);
+  difference, the worst left-vector residual of each basis (the dense one, ``wake_eigenbasis`` for the
+  largest count truncated, and the dense vectors biorthonormalised over the kept set only), and the largest
+  difference of the structural roots of the coupled MROM (static correction) against the dense and the
+  kept-set bases [per rev] ("nan" when a reference is singular or loses a root; the numerical rank of the
+  dense right vectors is printed);
 - prefix consistency: the roots of a basis built for n modes against the first n modes of the largest basis
   (what the mrom stage stores for the sweep's largest n_modes, while a flutter search rebuilds its own n).
 """
@@ -75,7 +76,12 @@ def main(argv=None):
               f"({largest.method}) for {max(counts)} modes: {t_dense / t_fast:.2f}x")
 
         def roots(basis, n):
-            return np.array([r.s for r in panel_roots(lin, blade, modal_wake_space(lin, basis, n, True))])
+            if basis is None:
+                return math.nan
+            try:
+                return np.array([r.s for r in panel_roots(lin, blade, modal_wake_space(lin, basis, n, True))])
+            except RuntimeError:     # the root tracking lost a root: a degenerate reference (kept-set basis)
+                return math.nan
 
         for n in counts:
             fast = resolvent_eigenbasis(wake, n)
@@ -95,7 +101,7 @@ def main(argv=None):
                   f", kept-set {left_residual(wake, kept) if kept else math.nan:.1e}, resolvent "
                   f"{left_residual(wake, fast):.1e} (dense right vectors: rank {rank} of {r}); max|ds| vs dense "
                   f"{np.abs(roots(fast, n) - ref).max():.1e}, vs kept-set "
-                  f"{np.abs(roots(fast, n) - roots(kept, n)).max() if kept else math.nan:.1e}"
+                  f"{np.abs(roots(fast, n) - roots(kept, n)).max():.1e}"
                   f", vs first {r} of {max(counts)} {np.abs(roots(fast, n) - roots(prefix, r)).max():.1e} per rev")
 
 

@@ -458,7 +458,7 @@ def _paired_triplets(z, x, y, imag_tol, dedupe, rule):
     Only representatives (real, or Im z > 0) are kept and the partner is rebuilt by conjugation, so pairs are
     exact.  dedupe : an Arnoldi run may hold one or both members of a pair; merge coincident representatives.
     """
-    z = np.asarray(z, dtype=complex)
+    z = np.array(z, dtype=complex)
     scale = max(np.abs(z).max(initial=0.0), 1e-300)
     is_real = np.abs(z.imag) <= imag_tol * scale
     if dedupe:
@@ -473,6 +473,20 @@ def _paired_triplets(z, x, y, imag_tol, dedupe, rule):
                 keep[i + 1:] &= ~dup
     else:
         keep = is_real | (z.imag > 0.0)
+        # a round-off pair (nearly equal real multipliers that eig returns as z, conj z with 0 < |Im z| <=
+        # imag_tol): the real and imaginary parts of x (real parts alone would be the same vector twice: the
+        # 8 deg duplicates of the paper's rotor) and the left vectors dual to them, 2 Re y and -2 Im y
+        x, y = x.astype(complex), y.astype(complex)
+        for k in np.flatnonzero(is_real & (z.imag > 0.0)):
+            partners = np.flatnonzero(is_real & (z.imag < 0.0))
+            if partners.size:
+                j = int(partners[np.argmin(np.abs(z[partners] - np.conj(z[k])))])
+                if abs(z[j] - np.conj(z[k])) <= imag_tol * scale:
+                    xk, yk = x[:, k].copy(), y[:, k].copy()
+                    x[:, k], x[:, j] = xk.real, xk.imag
+                    y[:, k], y[:, j] = 2.0 * yk.real, -2.0 * yk.imag
+                    is_real[j] = is_real[k] = True
+                    z[j] = z[k] = z[k].real
     z, x, y, is_real = z[keep], x[:, keep], y[:, keep], is_real[keep]
     z = np.where(is_real, z.real + 0.0j, z)
     x = np.where(is_real[None, :], x.real + 0.0j, x)
@@ -522,13 +536,20 @@ def wake_eigenbasis(wake: WakeOnlySystem, n_modes: int | None = None, method: st
         selection = "nearest_one" if method == "shift-invert" else "modulus"
     if method == "dense":
         z, vl, vr = la.eig(wake.transition_matrix(), left=True, right=True)
-        left = _biorthonormalise(vr, np.conj(vl))          # vl^H T = Z vl^H, so conj(vl) are the left vectors
+        # vl^H T = Z vl^H, so conj(vl) are the left vectors.  All modes: biorthonormalised together.  The kept
+        # n_modes: each scaled to y^T x = 1, then biorthonormalised over the kept set only; over all 2,880
+        # modes of the paper's wake the gram is so ill-conditioned that the kept left vectors lose their
+        # accuracy (residual 0.14 at 11 deg, 1.2 at 25 deg, against 1e-13 over the kept set)
+        if n_modes is None:
+            left = _biorthonormalise(vr, np.conj(vl))
+        else:
+            left = np.conj(vl) / np.sum(np.conj(vl) * vr, axis=0)
         z, right, left = _paired_triplets(z, vr, left, imag_tol, dedupe=False, rule=selection)
-        basis = WakeEigenbasis(multipliers=z, right=right, left=left, method="dense")
         if n_modes is not None:
-            r = basis.n_kept(n_modes)
-            basis = WakeEigenbasis(multipliers=z[:r], right=right[:, :r], left=left[:, :r], method="dense")
-        return basis
+            r = WakeEigenbasis(z, right, left, "dense").n_kept(n_modes)
+            z, right = z[:r], right[:, :r]
+            left = _biorthonormalise(right, left[:, :r])
+        return WakeEigenbasis(multipliers=z, right=right, left=left, method="dense")
     if method not in ("arnoldi", "shift-invert"):
         raise ValueError(f"method must be 'auto', 'dense', 'arnoldi' or 'shift-invert', got {method!r}")
     if n_modes is None:

@@ -16,13 +16,14 @@ every step of an MROM flutter search.  :func:`resolvent_eigenbasis` gives the sa
 4. left vectors biorthonormalised over the kept set (Y^T X = I).
 
 Every kept mode is checked (relative residuals of T x = z x and T^T y = z y below 1e-10, real vectors for real
-multipliers, independent vectors); if one fails, the dense decomposition is used instead.  The kept vectors are
-accurate to round-off on both sides.  The dense basis's are not: its left vectors are biorthonormalised over
-all 2,880 modes (residuals 0.14 at 11 deg, 1.2 at 25 deg on the paper's rotor), and at 8 deg two of its 20
-kept right vectors coincide (rank 18).  The reduced models agree all the same: structural roots of MROM-4 /
--20 / -40 within 6e-9 / 6e-8 / 4e-7 per rev of the dense basis's at 11 deg, 1e-4 at most over 1-25 deg, and
-within 1e-12 of the dense vectors biorthonormalised over the kept set only, where those are independent
-(``benchmarks/bench_resolvent_basis.py``: 2.6-2.8x faster).
+multipliers, independent vectors); if one fails, steps 2-4 are repeated with clusters at 1e-7, then 1e-6
+(clusters closer than their vectors tell apart are then computed as one), and if none resolves, the dense
+decomposition is used instead.  The kept vectors are accurate to round-off on both sides, and so are the
+dense basis's since it biorthonormalises its left vectors over the kept modes and splits round-off pairs into
+two modes (``rotorcore.mrom``; before, over all 2,880 modes, their left residuals were 0.07-1.4 at 11-25 deg,
+and at 8, 13, 14 and 19 deg one or two of the 20 kept right vectors were duplicates).  The structural roots of
+the coupled MROM-4 / -20 / -40 of the two bases agree within 1.2e-12 per rev at 8, 13 and 25 deg, and the
+basis is 2.2-3.4x faster (``benchmarks/bench_resolvent_basis.py``).
 """
 
 from __future__ import annotations
@@ -110,10 +111,15 @@ def _ritz(wake: WakeOnlySystem, x: np.ndarray, y: np.ndarray, real_tol: float):
     and left^T right = I, and the largest relative residual of either side.  For real blocks, a conjugate pair
     of Ritz values with |Im z| <= real_tol (nearly equal real multipliers that round-off split into a pair) is
     returned as two real modes: the real and imaginary parts of its vector, which span the same invariant
-    subspace, with multiplier Re z; the residual then includes what the dropped Im z misses."""
+    subspace, with multiplier Re z.  The residual is that of the Ritz pairs before this conversion, i.e. of the
+    invariant subspace; the conversion itself changes the pair's 2 x 2 real block [[a, b], [-b, a]] by its
+    b = Im z, at most real_tol, the tolerance below which a multiplier counts as real (as the dense basis
+    treats it).  Measured on the converted vectors, the residual would be b ||Im v|| / ||Re v||: 3e-10 in the
+    last-row cluster of the paper's rotor at 13 deg for a pair with b = 4e-11, which is not an inaccuracy."""
     gram = y.T @ x
     ritz = la.solve(gram, y.T @ wake.apply(x))
     z, s = la.eig(ritz)
+    residual = _ritz_residual(wake, x, y, gram, z, s)
     if np.isrealobj(ritz):
         s = s.astype(complex)
         for k in np.flatnonzero((z.imag > 0.0) & (z.imag <= real_tol)):
@@ -121,13 +127,23 @@ def _ritz(wake: WakeOnlySystem, x: np.ndarray, y: np.ndarray, real_tol: float):
             v = s[:, k].copy()
             s[:, k], s[:, j] = v.real, v.imag
             z[k] = z[j] = z[k].real
+    right, left = _ritz_vectors(x, y, gram, s)
+    return z, right, left, residual
+
+
+def _ritz_vectors(x, y, gram, s):
+    """Unit-norm right vectors x s and their left vectors with left^T right = I."""
     right = x @ s
     norms = np.linalg.norm(right, axis=0)
-    right = right / norms
-    left = (y @ la.solve(gram.T, la.inv(s).T)) * norms[None, :]
+    return right / norms, (y @ la.solve(gram.T, la.inv(s).T)) * norms[None, :]
+
+
+def _ritz_residual(wake, x, y, gram, z, s) -> float:
+    """Largest relative residual ||T v - z v|| / ||v|| of the Ritz vectors of (z, s) on either side."""
+    right, left = _ritz_vectors(x, y, gram, s)
     r_right = np.linalg.norm(wake.apply(right) - right * z, axis=0)
     r_left = np.linalg.norm(wake.apply_transpose(left) - left * z, axis=0) / np.linalg.norm(left, axis=0)
-    return z, right, left, max(r_right.max(), r_left.max())
+    return float(max(r_right.max(), r_left.max()))
 
 
 def _cluster_modes(wake: WakeOnlySystem, centre: complex, size: int, residual_tol: float, max_iterations: int,
@@ -153,17 +169,17 @@ def _cluster_modes(wake: WakeOnlySystem, centre: complex, size: int, residual_to
 
 
 def _resolvent_modes(wake: WakeOnlySystem, n_modes: int, selection: str, imag_tol: float,
-                     cluster_tol: float = 1e-8, residual_tol: float = 1e-10, max_iterations: int = 12):
+                     cluster_tols: tuple[float, ...] = (1e-8, 1e-7, 1e-6), residual_tol: float = 1e-10,
+                     max_iterations: int = 12):
     """Steps 1-4 of the module docstring: (z, right, left) of the computed modes ordered as the dense basis
-    (whole clusters, so possibly more than n_kept(n_modes)), or None if a computed mode's relative residual
-    ||T x - z x|| / ||x|| or ||T^T y - z y|| / ||y|| stays above residual_tol after max_iterations (100 residual_tol
-    for the left vectors after the final biorthonormalisation), a real multiplier got a complex vector, or the
-    right vectors are nearly dependent (the caller then falls back to the dense decomposition).
+    (whole clusters, so possibly more than n_kept(n_modes)), or None if no cluster tolerance of cluster_tols
+    (tried in turn, on the same multipliers) resolves every computed mode (the caller then falls back to the
+    dense decomposition): see :func:`_modes_for_clusters` for the checks.
 
-    Clusters are formed over all multipliers, conjugates included: one that touches the real axis (a real
-    member, or a pair with a small imaginary part) holds both members of each pair and is computed in real
-    arithmetic about its real mean; one in the upper half plane in complex arithmetic, its conjugate by
-    conjugation."""
+    A wider tolerance joins nearby clusters.  That is needed where two clusters are closer than their vectors
+    can tell apart: on the paper's rotor at 7 deg a pair 0.99900006 +- 2.1e-8 i sits 6e-8 from a cluster of 8
+    within 7.5e-9 of 0.999, and computed apart their left vectors are biorthogonal to the other's right ones
+    only to 2e-7 (left residual 5e-8 after the correction); joined at 1e-7 the 11 modes resolve to 5e-14."""
     z_all = la.eigvals(wake.transition_matrix())
     scale = max(np.abs(z_all).max(initial=0.0), 1e-300)
     is_real = np.abs(z_all.imag) <= imag_tol * scale
@@ -176,6 +192,28 @@ def _resolvent_modes(wake: WakeOnlySystem, n_modes: int, selection: str, imag_to
             break
         wanted.append(int(rep_index[k]))
         columns += 1 if reps[k].imag == 0.0 else 2
+    for cluster_tol in cluster_tols:
+        try:
+            found = _modes_for_clusters(wake, z_all, wanted, selection, imag_tol * scale, imag_tol, cluster_tol,
+                                        residual_tol, max_iterations)
+        except np.linalg.LinAlgError:    # a singular gram or Ritz eigenvector matrix: not resolved at this tol
+            found = None
+        if found is not None:
+            return found
+    return None
+
+
+def _modes_for_clusters(wake, z_all, wanted, selection, real_tol, imag_tol, cluster_tol, residual_tol,
+                        max_iterations):
+    """The modes of the clusters (tolerance cluster_tol) of z_all holding the wanted indices, or None if a
+    computed mode's relative residual ||T x - z x|| / ||x|| or ||T^T y - z y|| / ||y|| stays above residual_tol
+    after max_iterations (100 residual_tol for the left vectors after the final biorthonormalisation), a real
+    multiplier got a complex vector, or the right vectors are nearly dependent.
+
+    Clusters are formed over all multipliers, conjugates included: one that touches the real axis (a real
+    member, or a pair with a small imaginary part) holds both members of each pair and is computed in real
+    arithmetic about its real mean; one in the upper half plane in complex arithmetic, its conjugate by
+    conjugation."""
     zs, xs, ys = [], [], []
     for g in _clusters(z_all, wanted, cluster_tol):
         members = z_all[np.array(g)]
@@ -185,12 +223,12 @@ def _resolvent_modes(wake: WakeOnlySystem, n_modes: int, selection: str, imag_to
             members = z_all[np.array(g)]
         centre = members.mean().real if real_group else members.mean()
         z, x, y, residual = _cluster_modes(wake, centre, members.size, 1e-3 * residual_tol, max_iterations,
-                                           imag_tol * scale)
+                                           real_tol)
         if not residual <= residual_tol:
             return None
         zs.append(z), xs.append(x), ys.append(y)
     z, x, y = np.concatenate(zs), np.hstack(xs), np.hstack(ys)
-    real = np.abs(z.imag) <= imag_tol * scale
+    real = np.abs(z.imag) <= real_tol
     if np.any(real & (np.abs(x.imag).max(axis=0) > 1e-8)):   # a real multiplier needs a real vector
         return None
     z, x, y = _paired_triplets(z, x, y, imag_tol, dedupe=False, rule=selection)

@@ -222,6 +222,39 @@ def test_dense_basis_biorthonormal_and_invariant(small):
     assert np.allclose(np.sort_complex(np.linalg.eigvals(z_r)), np.sort_complex(z[: z_r.shape[0]]), atol=1e-12)
 
 
+def test_a_round_off_pair_gives_two_independent_real_modes():
+    """eig can return two nearly equal real multipliers as z, conj z with |Im z| ~ 1e-12 (the last-row cluster
+    of the paper's rotor at 8 deg).  They count as real (imag_tol); their real modes are the real and the
+    imaginary part of the vector, with left vectors 2 Re y, -2 Im y, so that the pair stays two independent,
+    biorthonormal modes (the real parts alone are the same vector twice: rank 18 of 20 at 8 deg)."""
+    import scipy.linalg as la
+
+    from rotorcore.mrom import _paired_triplets
+
+    rng = np.random.default_rng(7)
+    q = np.linalg.qr(rng.standard_normal((6, 6)))[0]
+    t = q @ la.block_diag(np.array([[0.999, 2e-12], [-2e-12, 0.999]]), np.diag([0.5, 0.4, 0.3, 0.2])) @ q.T
+    z, vl, vr = la.eig(t, left=True, right=True)
+    assert np.sum(np.abs(z.imag) > 0.0) == 2                  # eig itself returns the pair
+    y = np.conj(vl) / np.sum(np.conj(vl) * vr, axis=0)
+    z2, x2, y2 = _paired_triplets(z, vr, y, 1e-10, dedupe=False, rule="modulus")
+    assert np.all(z2.imag == 0.0) and np.isrealobj(x2.real) and np.abs(x2.imag).max() == 0.0
+    assert np.linalg.svd(x2[:, :2].real / np.linalg.norm(x2[:, :2], axis=0), compute_uv=False)[-1] > 0.5
+    assert np.abs(y2.T @ x2 - np.eye(6)).max() < 1e-10
+    assert np.abs(t @ x2[:, :2] - x2[:, :2] * 0.999).max() < 1e-11
+
+
+def test_dense_basis_left_vectors_biorthonormal_over_the_kept_modes(real_rotor):
+    """With n_modes, the dense basis's left vectors are biorthonormalised over the kept modes only, and stay
+    eigenvectors to round-off (over all modes, the ill-conditioned gram spoils them on the paper's rotor)."""
+    panel, wake, _ = real_rotor
+    t_ref = dense_transition(panel)
+    basis = wake_eigenbasis(wake, n_modes=20, method="dense")
+    x, y, z = basis.right, basis.left, basis.multipliers
+    assert np.abs(y.T @ x - np.eye(z.size)).max() < 1e-10
+    assert (np.linalg.norm(y.T @ t_ref - z[:, None] * y.T, axis=1) / np.linalg.norm(y, axis=0)).max() < 1e-11
+
+
 @pytest.mark.slow
 def test_dense_and_arnoldi_agree_on_leading_modes(small):
     panel, _, dense = small

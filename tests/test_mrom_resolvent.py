@@ -112,3 +112,60 @@ def la_block_diag(*blocks):
     from scipy.linalg import block_diag
 
     return block_diag(*blocks)
+
+
+def test_a_round_off_pair_is_checked_on_its_invariant_subspace():
+    """A non-normal 2 x 2 block [[a, b1], [-b2, a]] has the pair a +- i sqrt(b1 b2) (here 1e-11, a round-off
+    pair) with the real and imaginary parts of its vector 1000 times apart in norm.  The two real modes of the
+    conversion span the exact invariant subspace; their residual with the dropped Im z, b ||Re v|| / ||Im v||,
+    would be 1e-8 and is not an inaccuracy: the residual reported is that of the Ritz pairs (as seen at 13, 14
+    and 19 deg on the paper's rotor, where it sent the basis to the dense fallback)."""
+    from rotorcore.mrom_resolvent import _ritz
+
+    class DenseWake:
+        def __init__(self, t):
+            self.t = t
+
+        def apply(self, x):
+            return self.t @ x
+
+        def apply_transpose(self, y):
+            return self.t.T @ y
+
+    rng = np.random.default_rng(5)
+    q = np.linalg.qr(rng.standard_normal((6, 6)))[0]
+    block = np.array([[0.999, 1e-8], [-1e-14, 0.999]])
+    t = q @ la_block_diag(block, np.diag([0.5, 0.4, 0.3, 0.2])) @ q.T
+    x, y = q[:, :2], q[:, :2]
+    z, right, left, residual = _ritz(DenseWake(t), x, y, real_tol=1e-10)
+    assert np.all(z.imag == 0.0) and np.abs(right.imag).max() == 0.0
+    assert np.linalg.svd(right, compute_uv=False)[-1] > 1e-4          # two independent real modes
+    basis = np.linalg.qr(right)[0]                                      # spanning the invariant subspace
+    assert np.linalg.norm(t @ basis - basis @ (basis.T @ t @ basis)) < 1e-14
+    assert np.abs(left.T @ right - np.eye(2)).max() < 1e-10
+    assert residual < 1e-14
+    converted = (np.linalg.norm(t @ right - right * z.real, axis=0)).max()
+    assert converted > 1e-10                     # what the converted vectors alone would have reported
+
+
+def test_a_wider_cluster_tolerance_is_tried_before_the_dense_fallback(real_rotor, monkeypatch):
+    """If the modes do not resolve with clusters at 1e-8 (two clusters closer than their vectors tell apart),
+    the same multipliers are clustered at 1e-7, then 1e-6, before the dense decomposition is used."""
+    import rotorcore.mrom_resolvent as fast
+
+    panel, wake, dense = real_rotor
+    tried = []
+    real = fast._modes_for_clusters
+
+    def fails_at_the_first(*args):
+        tried.append(args[6])
+        return None if args[6] < 1e-7 else real(*args)
+
+    monkeypatch.setattr(fast, "_modes_for_clusters", fails_at_the_first)
+    basis = fast.resolvent_eigenbasis(wake, 20)
+    assert tried == [1e-8, 1e-7] and basis.method == "resolvent"
+    r = dense.n_kept(20)
+    assert np.abs(basis.multipliers - dense.multipliers[:r]).max() < 1e-12
+    tried.clear()
+    monkeypatch.setattr(fast, "_modes_for_clusters", lambda *args: tried.append(args[6]))
+    assert fast.resolvent_eigenbasis(wake, 20).method == "dense" and tried == [1e-8, 1e-7, 1e-6]
