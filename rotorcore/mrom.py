@@ -456,7 +456,8 @@ def _paired_triplets(z, x, y, imag_tol, dedupe, rule):
     """Order computed triplets by :func:`mode_order`, each conjugate pair as (Im z > 0, its conjugate).
 
     Only representatives (real, or Im z > 0) are kept and the partner is rebuilt by conjugation, so pairs are
-    exact.  dedupe : an Arnoldi run may hold one or both members of a pair; merge coincident representatives.
+    exact.  dedupe : an Arnoldi run may hold one or both members of a pair, or a mode twice; merge
+    representatives with equal multipliers and parallel vectors.  A round-off pair becomes two real modes.
     """
     z = np.array(z, dtype=complex)
     scale = max(np.abs(z).max(initial=0.0), 1e-300)
@@ -466,27 +467,30 @@ def _paired_triplets(z, x, y, imag_tol, dedupe, rule):
         z = np.where(flip, np.conj(z), z)
         x = np.where(flip[None, :], np.conj(x), x)
         y = np.where(flip[None, :], np.conj(y), y)
+        # the same mode found twice: equal multipliers and parallel vectors (nearly equal multipliers with
+        # independent vectors, as in the last-row cluster of the paper's rotor, 1e-8 apart, are distinct modes)
+        unit = x / np.maximum(np.linalg.norm(x, axis=0), 1e-300)
         keep = np.ones(z.size, dtype=bool)
         for i in range(z.size):
             if keep[i]:
-                dup = np.abs(z[i + 1:] - z[i]) <= 1e-8 * scale
+                dup = ((np.abs(z[i + 1:] - z[i]) <= 1e-8 * scale)
+                       & (np.abs(np.conj(unit[:, i]) @ unit[:, i + 1:]) >= 1.0 - 1e-6))
                 keep[i + 1:] &= ~dup
     else:
         keep = is_real | (z.imag > 0.0)
-        # a round-off pair (nearly equal real multipliers that eig returns as z, conj z with 0 < |Im z| <=
-        # imag_tol): the real and imaginary parts of x (real parts alone would be the same vector twice: the
-        # 8 deg duplicates of the paper's rotor) and the left vectors dual to them, 2 Re y and -2 Im y
-        x, y = x.astype(complex), y.astype(complex)
-        for k in np.flatnonzero(is_real & (z.imag > 0.0)):
-            partners = np.flatnonzero(is_real & (z.imag < 0.0))
-            if partners.size:
-                j = int(partners[np.argmin(np.abs(z[partners] - np.conj(z[k])))])
-                if abs(z[j] - np.conj(z[k])) <= imag_tol * scale:
-                    xk, yk = x[:, k].copy(), y[:, k].copy()
-                    x[:, k], x[:, j] = xk.real, xk.imag
-                    y[:, k], y[:, j] = 2.0 * yk.real, -2.0 * yk.imag
-                    is_real[j] = is_real[k] = True
-                    z[j] = z[k] = z[k].real
+    # a round-off pair (nearly equal real multipliers that eig returns as z, conj z with 0 < |Im z| <=
+    # imag_tol): the real and imaginary parts of x (real parts alone would be the same vector twice: the
+    # 8-19 deg duplicates of the paper's rotor) and the left vectors dual to them, 2 Re y and -2 Im y
+    x, y = x.astype(complex), y.astype(complex)
+    for k in np.flatnonzero(keep & is_real & (z.imag > 0.0)):
+        partners = np.flatnonzero(keep & is_real & (z.imag < 0.0))
+        if partners.size:
+            j = int(partners[np.argmin(np.abs(z[partners] - np.conj(z[k])))])
+            if abs(z[j] - np.conj(z[k])) <= imag_tol * scale:
+                xk, yk = x[:, k].copy(), y[:, k].copy()
+                x[:, k], x[:, j] = xk.real, xk.imag
+                y[:, k], y[:, j] = 2.0 * yk.real, -2.0 * yk.imag
+                z[j] = z[k] = z[k].real
     z, x, y, is_real = z[keep], x[:, keep], y[:, keep], is_real[keep]
     z = np.where(is_real, z.real + 0.0j, z)
     x = np.where(is_real[None, :], x.real + 0.0j, x)

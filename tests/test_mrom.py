@@ -244,6 +244,29 @@ def test_a_round_off_pair_gives_two_independent_real_modes():
     assert np.abs(t @ x2[:, :2] - x2[:, :2] * 0.999).max() < 1e-11
 
 
+def test_iterative_pairing_keeps_nearly_equal_modes_and_merges_repeats():
+    """dedupe (the Arnoldi paths): a mode found twice (a complex pair's two members, or the same vector) is one
+    mode; two modes with multipliers 1e-9 apart and independent vectors (a last-row cluster) stay two; a
+    round-off pair becomes two independent real modes."""
+    from rotorcore.mrom import _paired_triplets
+
+    rng = np.random.default_rng(3)
+    q = np.linalg.qr(rng.standard_normal((8, 8)) + 1j * rng.standard_normal((8, 8)))[0]
+    z = np.array([0.9 + 0.1j, 0.9 - 0.1j, 0.999, 0.999 + 1e-9, 0.5 + 1e-13j, 0.5 - 1e-13j])
+    x = np.column_stack([q[:, 0], np.conj(q[:, 0]), q[:, 1].real, q[:, 2].real, q[:, 3], np.conj(q[:, 3])])
+    z2, x2, _ = _paired_triplets(z, x, x.copy(), 1e-10, dedupe=True, rule="modulus")
+    assert z2.size == 6                                  # the pair (2), the two 0.999 modes, the round-off pair
+    assert np.sum(np.abs(z2 - 0.999) < 1e-8) == 2 and np.sum(np.abs(z2 - 0.5) < 1e-12) == 2
+    real = np.abs(z2.imag) == 0.0
+    assert real.sum() == 4 and np.abs(x2[:, real].imag).max() == 0.0
+    unit = x2 / np.linalg.norm(x2, axis=0)
+    assert np.linalg.svd(unit, compute_uv=False)[-1] > 1e-3          # no duplicate vectors
+    repeated = np.array([0.999, 0.999])
+    z3, _, _ = _paired_triplets(repeated, np.column_stack([q[:, 1], 2.0 * q[:, 1]]), np.ones((8, 2)), 1e-10,
+                                dedupe=True, rule="modulus")
+    assert z3.size == 1                                  # the same vector twice
+
+
 def test_dense_basis_left_vectors_biorthonormal_over_the_kept_modes(real_rotor):
     """With n_modes, the dense basis's left vectors are biorthonormalised over the kept modes only, and stay
     eigenvectors to round-off (over all modes, the ill-conditioned gram spoils them on the paper's rotor)."""
