@@ -82,23 +82,13 @@ def test_a_round_off_pair_of_nearly_equal_real_multipliers_comes_back_as_two_rea
     modes spanning the same invariant subspace; a genuine pair (Im z above the tolerance) stays a pair."""
     from rotorcore.mrom_resolvent import _ritz
 
-    class DenseWake:
-        def __init__(self, t):
-            self.t = t
-
-        def apply(self, x):
-            return self.t @ x
-
-        def apply_transpose(self, y):
-            return self.t.T @ y
-
     rng = np.random.default_rng(4)
     q = np.linalg.qr(rng.standard_normal((6, 6)))[0]
     for eps, pair_kept in ((1e-12, False), (1e-3, True)):
         block = np.array([[0.999, eps], [-eps, 0.999]])          # multipliers 0.999 +- i eps
         t = q @ la_block_diag(block, np.diag([0.5, 0.4, 0.3, 0.2])) @ q.T
         x, y = q[:, :2], q[:, :2]                                 # the exact invariant subspace, both sides
-        z, right, left, residual = _ritz(DenseWake(t), x, y, real_tol=1e-10)
+        z, right, left, residual = _ritz(_DenseWake(t), x, y, real_tol=1e-10)
         assert np.abs(left.T @ right - np.eye(2)).max() < 1e-12
         if pair_kept:
             assert np.allclose(np.sort(z.imag), [-1e-3, 1e-3]) and residual < 1e-13
@@ -106,6 +96,19 @@ def test_a_round_off_pair_of_nearly_equal_real_multipliers_comes_back_as_two_rea
             assert np.all(z.imag == 0.0) and np.allclose(z.real, 0.999, rtol=0.0, atol=1e-14)
             assert np.abs(right.imag).max() == 0.0 and np.abs(left.imag).max() == 0.0
             assert np.linalg.svd(right, compute_uv=False)[-1] > 0.5 and residual < 1e-11
+
+
+class _DenseWake:
+    """A wake-only stand-in with a dense T (what ``_ritz`` uses of a WakeOnlySystem)."""
+
+    def __init__(self, t):
+        self.t = t
+
+    def apply(self, x):
+        return self.t @ x
+
+    def apply_transpose(self, y):
+        return self.t.T @ y
 
 
 def la_block_diag(*blocks):
@@ -122,22 +125,12 @@ def test_a_round_off_pair_is_checked_on_its_invariant_subspace():
     and 19 deg on the paper's rotor, where it sent the basis to the dense fallback)."""
     from rotorcore.mrom_resolvent import _ritz
 
-    class DenseWake:
-        def __init__(self, t):
-            self.t = t
-
-        def apply(self, x):
-            return self.t @ x
-
-        def apply_transpose(self, y):
-            return self.t.T @ y
-
     rng = np.random.default_rng(5)
     q = np.linalg.qr(rng.standard_normal((6, 6)))[0]
     block = np.array([[0.999, 1e-8], [-1e-14, 0.999]])
     t = q @ la_block_diag(block, np.diag([0.5, 0.4, 0.3, 0.2])) @ q.T
     x, y = q[:, :2], q[:, :2]
-    z, right, left, residual = _ritz(DenseWake(t), x, y, real_tol=1e-10)
+    z, right, left, residual = _ritz(_DenseWake(t), x, y, real_tol=1e-10)
     assert np.all(z.imag == 0.0) and np.abs(right.imag).max() == 0.0
     assert np.linalg.svd(right, compute_uv=False)[-1] > 1e-4          # two independent real modes
     basis = np.linalg.qr(right)[0]                                      # spanning the invariant subspace
