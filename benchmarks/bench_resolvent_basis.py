@@ -7,7 +7,8 @@ For the `time_response` rotor (flutter_boundary properties, default discretisati
 wake-only system as the mrom stage does and the equilibrium and linear model as the flutter search does, then
 prints, from one run with BLAS capped at one thread:
 - the time of the dense basis (scipy.linalg.eig, every left and right vector) and of the resolvent basis for
-  the largest mode count, and their ratio;
+  the largest mode count, with its multipliers from the blade-phasing blocks of T (as the mrom stage builds
+  it) and from the whole T, and their ratios;
 - per mode count: the method the resolvent basis used ("dense" if it fell back), the largest multiplier
   difference, the worst left-vector residual of each basis (the dense one, ``wake_eigenbasis`` for the
   largest count truncated, and the dense vectors biorthonormalised over the kept set only), and the largest
@@ -70,10 +71,16 @@ def main(argv=None):
         _, _, raw = _paired_triplets(z_d, vr, np.conj(vl) / np.sum(np.conj(vl) * vr, axis=0), 1e-10, False, "modulus")
         raw_left = raw
         t0 = time.perf_counter()
-        largest = resolvent_eigenbasis(wake, max(counts))
+        n_blades = int(config["rotor"]["n_blades"])
+        largest = resolvent_eigenbasis(wake, max(counts), n_blades=n_blades)
         t_fast = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        whole = resolvent_eigenbasis(wake, max(counts))
+        t_whole = time.perf_counter() - t0
         print(f"pitch {pitch:g} deg, n_wake {wake.n_wake}: dense {t_dense:.1f} s, resolvent {t_fast:.1f} s "
-              f"({largest.method}) for {max(counts)} modes: {t_dense / t_fast:.2f}x")
+              f"({largest.method}; multipliers from the {n_blades} blade-phasing blocks) for {max(counts)} modes: "
+              f"{t_dense / t_fast:.2f}x; from the whole T {t_whole:.1f} s ({whole.method}): {t_dense / t_whole:.2f}x, "
+              f"max|dz| blocks vs whole {np.abs(largest.multipliers - whole.multipliers).max():.1e}")
 
         def roots(basis, n):
             if basis is None:
@@ -84,7 +91,7 @@ def main(argv=None):
                 return math.nan
 
         for n in counts:
-            fast = resolvent_eigenbasis(wake, n)
+            fast = resolvent_eigenbasis(wake, n, n_blades=n_blades)
             r = fast.n_kept(n)
             ref = roots(dense, n)
             prefix = WakeEigenbasis(largest.multipliers[:r], largest.right[:, :r], largest.left[:, :r], "prefix")

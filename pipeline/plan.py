@@ -200,8 +200,9 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
                     for method in (rigid_basis_methods if use_mrom else []):
                         if method in response_only and pitch not in response_pitches:
                             continue
-                        # eigenbasis config unchanged from version 1 of the plan (its cache keys stay valid)
-                        basis_cfg = ({"n_modes": max(mrom_modes), "method": "auto"} if method is Method.mrom else
+                        # the eigenbasis's n_blades: its multipliers come from the blade-phasing blocks of T
+                        basis_cfg = ({"n_modes": max(mrom_modes), "method": "auto",
+                                      "n_blades": int(rotor["n_blades"])} if method is Method.mrom else
                                      {"n_modes": max(mrom_modes), "method": "balanced",
                                       "n_blades": int(rotor["n_blades"]), "phasing": cfg.aero.phasing})
                         # root_matched with mrom.root_matched_basis=balanced builds on the balanced basis: the

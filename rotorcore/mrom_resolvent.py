@@ -5,7 +5,8 @@
 (28 x 10 per blade, 5 deg, n_wake = 2,880) and a quarter of the ``flutter_boundary`` study's CPU, paid again at
 every step of an MROM flutter search.  :func:`resolvent_eigenbasis` gives the same modes in about 10 s:
 
-1. all multipliers by ``scipy.linalg.eigvals`` (no Schur vectors);
+1. all multipliers by ``scipy.linalg.eigvals`` (no Schur vectors), of the blade-phasing blocks of T for a
+   symmetric rotor (:func:`blade_symmetric_multipliers`, n_blades times smaller);
 2. the n_modes leading ones by :func:`rotorcore.mrom.mode_order` (the paper's largest |z|), grouped into
    clusters of nearly equal multipliers (closer than 1e-8, transitively).  The accumulated last row gives one
    multiplier per strip near its factor f, equal to 1e-11 - 1e-15 on the paper's rotor, where single vectors
@@ -93,6 +94,48 @@ class _Resolvent:
         return self.ru @ np.conj(vh[-m:]).T, self.rtv @ np.conj(w_left[:, -m:])
 
 
+def _blade_fourier_blocks(n_blades: int) -> list[np.ndarray]:
+    """Columns of the real orthogonal discrete Fourier basis over n_blades blades, grouped by wavenumber: the
+    collective vector (k = 0), each cos/sin pair (0 < k < n_blades / 2) and, for an even count, the alternating
+    vector (k = n_blades / 2).  For two blades: collective and differential."""
+    j = np.arange(n_blades)
+    blocks = [np.full((n_blades, 1), 1.0 / np.sqrt(n_blades))]
+    for k in range(1, (n_blades + 1) // 2):
+        blocks.append(np.sqrt(2.0 / n_blades) * np.column_stack([np.cos(2 * np.pi * k * j / n_blades),
+                                                                 np.sin(2 * np.pi * k * j / n_blades)]))
+    if n_blades % 2 == 0:
+        blocks.append(((-1.0) ** j / np.sqrt(n_blades))[:, None])
+    return blocks
+
+
+def blade_symmetric_multipliers(t: np.ndarray, n_blades: int, coupling_tol: float = 1e-9) -> np.ndarray | None:
+    """All eigenvalues of the wake transition T of a rotor of n_blades identical, evenly spaced blades from its
+    blade-phasing blocks, or None if T is not blade-symmetric to coupling_tol (relative to max |T|).
+
+    The wake vectors are blade-major (rotorcore.aero.discrete), and the blade-to-blade blocks T_ij of a symmetric
+    rotor depend on j - i (mod n_blades) only, so T commutes with the cyclic blade shift and the real Fourier
+    vectors over the blades (kron(F_k, I)) span invariant subspaces.  Their blocks are n_blades times smaller;
+    eigvals is O(n^3), about 2x faster in all on the paper's two-bladed wake (8.5 -> 4.1 s, n_wake 2,880; the
+    off-block coupling is 8e-12 there, the leading 60 multipliers agree with the full eigvals to 1.3e-12)."""
+    n = t.shape[0]
+    if n_blades < 2 or n % n_blades:
+        return None
+    m = n // n_blades
+    f = np.hstack(_blade_fourier_blocks(n_blades))                     # (N, N), orthogonal
+    blocks = t.reshape(n_blades, m, n_blades, m)
+    transformed = np.einsum("ia,ipjq,jb->apbq", f, blocks, f).reshape(n, n)
+    sizes = [b.shape[1] * m for b in _blade_fourier_blocks(n_blades)]
+    edges = np.cumsum([0] + sizes)
+    scale = max(np.abs(t).max(initial=0.0), 1e-300)
+    z = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        off = np.abs(np.concatenate([transformed[lo:hi, :lo], transformed[lo:hi, hi:]], axis=1))
+        if off.size and off.max() > coupling_tol * scale:
+            return None
+        z.append(la.eigvals(transformed[lo:hi, lo:hi]))
+    return np.concatenate(z)
+
+
 def _clusters(z: np.ndarray, seeds, tol: float) -> list[list[int]]:
     """Groups of indices of z around the seed indices: single-linkage clusters of the points z in the complex
     plane at distance tol * max(1, max |z|) (members chained by steps no longer than that share a group,
@@ -168,7 +211,7 @@ def _cluster_modes(wake: WakeOnlySystem, centre: complex, size: int, residual_to
     return best
 
 
-def _resolvent_modes(wake: WakeOnlySystem, n_modes: int, selection: str, imag_tol: float,
+def _resolvent_modes(wake: WakeOnlySystem, n_modes: int, selection: str, imag_tol: float, n_blades: int = 1,
                      cluster_tols: tuple[float, ...] = (1e-8, 1e-7, 1e-6), residual_tol: float = 1e-10,
                      max_iterations: int = 12):
     """Steps 1-4 of the module docstring: (z, right, left) of the computed modes ordered as the dense basis
@@ -180,7 +223,10 @@ def _resolvent_modes(wake: WakeOnlySystem, n_modes: int, selection: str, imag_to
     can tell apart: on the paper's rotor at 7 deg a pair 0.99900006 +- 2.1e-8 i sits 6e-8 from a cluster of 8
     within 7.5e-9 of 0.999, and computed apart their left vectors are biorthogonal to the other's right ones
     only to 2e-7 (left residual 5e-8 after the correction); joined at 1e-7 the 11 modes resolve to 5e-14."""
-    z_all = la.eigvals(wake.transition_matrix())
+    t = wake.transition_matrix()
+    z_all = blade_symmetric_multipliers(t, n_blades)
+    if z_all is None:
+        z_all = la.eigvals(t)
     scale = max(np.abs(z_all).max(initial=0.0), 1e-300)
     is_real = np.abs(z_all.imag) <= imag_tol * scale
     z_all = np.where(is_real, z_all.real + 0.0j, z_all)
@@ -246,18 +292,20 @@ def _modes_for_clusters(wake, z_all, wanted, selection, real_tol, imag_tol, clus
 
 
 def resolvent_eigenbasis(wake: WakeOnlySystem, n_modes: int, selection: str = "modulus",
-                         imag_tol: float = 1e-10) -> WakeEigenbasis:
+                         imag_tol: float = 1e-10, n_blades: int = 1) -> WakeEigenbasis:
     """The n_kept(n_modes) leading modes of ``wake``'s T (rule ``selection`` of ``mode_order``), left^T right = I,
     as ``wake_eigenbasis(wake, n_modes, method="dense")`` gives them (method "resolvent"); that dense basis
     itself (method "dense") if a mode does not resolve.  Needs n_wake <= DENSE_WAKE_LIMIT (the multipliers come
-    from a dense eigvals)."""
+    from a dense eigvals).  n_blades > 1: the multipliers from the blade-phasing blocks of T
+    (:func:`blade_symmetric_multipliers`) when the rotor is blade-symmetric, else from the whole T; the vectors
+    are computed on the whole T either way."""
     if wake.n_wake > DENSE_WAKE_LIMIT:
         raise ValueError(f"resolvent_eigenbasis needs a dense-size wake (n_wake <= {DENSE_WAKE_LIMIT}), got "
                          f"{wake.n_wake}: use wake_eigenbasis(method='shift-invert')")
     if n_modes < 1:
         raise ValueError(f"n_modes must be >= 1, got {n_modes}")
     try:
-        found = _resolvent_modes(wake, int(n_modes), selection, imag_tol)
+        found = _resolvent_modes(wake, int(n_modes), selection, imag_tol, int(n_blades))
     except np.linalg.LinAlgError:            # a singular gram or Ritz eigenvector matrix: not resolved either
         found = None
     if found is None:

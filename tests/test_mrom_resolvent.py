@@ -98,6 +98,52 @@ def test_a_round_off_pair_of_nearly_equal_real_multipliers_comes_back_as_two_rea
             assert np.linalg.svd(right, compute_uv=False)[-1] > 0.5 and residual < 1e-11
 
 
+@pytest.mark.parametrize("n_blades", [2, 3, 4])
+def test_blade_symmetric_multipliers_are_the_eigenvalues_of_t(n_blades):
+    """T of a rotor with identical, evenly spaced blades is block circulant over the blades (blade-major
+    vectors): its eigenvalues are those of the blade-phasing blocks (collective, cos/sin pairs, alternating).
+    An asymmetric T (one blade-to-blade block changed) is refused."""
+    from rotorcore.mrom_resolvent import blade_symmetric_multipliers
+
+    rng = np.random.default_rng(n_blades)
+    m = 7
+    shift = np.roll(np.eye(n_blades), 1, axis=0)
+    t = sum(np.kron(np.linalg.matrix_power(shift, k), rng.standard_normal((m, m)) / (1.0 + k))
+            for k in range(n_blades))
+    z_full = np.linalg.eigvals(t)
+    z = blade_symmetric_multipliers(t, n_blades)
+    assert z is not None and z.size == z_full.size
+    distance = np.abs(z_full[:, None] - z[None, :])
+    assert distance.min(axis=1).max() < 1e-10 and distance.min(axis=0).max() < 1e-10
+    t_asym = t.copy()
+    t_asym[:m, m:2 * m] += 1e-6
+    assert blade_symmetric_multipliers(t_asym, n_blades) is None
+    assert blade_symmetric_multipliers(t, 1) is None and blade_symmetric_multipliers(t[:-1, :-1], n_blades) is None
+
+
+def test_resolvent_basis_from_the_blade_phasing_blocks(real_rotor):
+    """The two-bladed real rotor: multipliers from its collective and differential blocks, the same basis as
+    from the whole T."""
+    from rotorcore.mrom_resolvent import blade_symmetric_multipliers
+
+    panel, wake, dense = real_rotor
+    z_full = np.linalg.eigvals(wake.transition_matrix())
+    z = blade_symmetric_multipliers(wake.transition_matrix(), 2)
+    assert z is not None and z.size == z_full.size
+    # the whole spectrum within 1e-9 (1.6e-10 measured: the inner multipliers of a delay line are
+    # ill-conditioned), the leading ones the bases use to round-off
+    assert np.abs(z_full[:, None] - z[None, :]).min(axis=1).max() < 1e-9
+    lead = z_full[np.argsort(-np.abs(z_full))[:40]]
+    assert np.abs(lead[:, None] - z[None, :]).min(axis=1).max() < 1e-12
+    for n_modes in (4, 20):
+        blocks = resolvent_eigenbasis(wake, n_modes, n_blades=2)
+        whole = resolvent_eigenbasis(wake, n_modes)
+        assert blocks.method == whole.method == "resolvent"
+        assert blocks.n_available == whole.n_available == dense.n_kept(n_modes)
+        assert np.abs(blocks.multipliers - whole.multipliers).max() < 1e-12
+        assert np.abs(blocks.multipliers - dense.multipliers[:blocks.n_available]).max() < 1e-12
+
+
 class _DenseWake:
     """A wake-only stand-in with a dense T (what ``_ritz`` uses of a WakeOnlySystem)."""
 

@@ -23,5 +23,5 @@ def stage_basis(wake, method: str, n_modes: int, n_blades: int, phasing: str | N
         if wake.n_wake <= DENSE_WAKE_LIMIT and 4 * int(n_modes) <= wake.n_wake:   # more: the dense one
             from rotorcore.mrom_resolvent import resolvent_eigenbasis
 
-            return resolvent_eigenbasis(wake, int(n_modes))
+            return resolvent_eigenbasis(wake, int(n_modes), n_blades=int(n_blades))
     return build_basis(wake, method, n_modes, n_blades, phasing)

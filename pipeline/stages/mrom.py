@@ -5,7 +5,8 @@ Two kinds, chosen by the config subset's ``method``:
   ``rotorcore.mrom_resolvent`` below rotorcore's dense limit (meta ``method`` "resolvent", or "dense" if it
   fell back to the full decomposition), shift-invert Arnoldi above (``_eigenbasis.stage_basis``).  Datasets
   ``multipliers`` (k,), ``right`` and ``left`` (n_wake, k) as ``*_real`` / ``*_imag`` (T X = X diag(z),
-  Y^T X = I; largest |z| first).
+  Y^T X = I; largest |z| first); config n_blades (multipliers from the blade-phasing blocks of a symmetric
+  rotor's T).
 - "balanced" (method ``balanced``): square-root balanced truncation restricted to the blade phasing
   (``rotorcore.mrom_balanced``; config adds n_blades and phasing).  Datasets ``right``, ``left`` (n_wake, k)
   real with left^T right = I, ``hankel`` (all Hankel singular values), ``transition`` (k, k).
