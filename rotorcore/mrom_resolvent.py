@@ -1,9 +1,10 @@
 """The leading wake eigenmodes of a dense-size wake-only system without its full eigendecomposition.
 
 ``rotorcore.mrom.wake_eigenbasis(method="dense")`` computes every left and right eigenvector of the
-(n_wake x n_wake) T with ``scipy.linalg.eig`` and keeps the leading n_modes: about 27 s at the paper's panelling
-(28 x 10 per blade, 5 deg, n_wake = 2,880) and a quarter of the ``flutter_boundary`` study's CPU, paid again at
-every step of an MROM flutter search.  :func:`resolvent_eigenbasis` gives the same modes in about 10 s:
+(n_wake x n_wake) T with ``scipy.linalg.eig`` and keeps the leading n_modes: about 21 s at the paper's panelling
+(28 x 10 per blade, 5 deg, n_wake = 2,880; 27 s when it was a quarter of the ``flutter_boundary`` study's CPU),
+paid again at every step of an MROM flutter search.  :func:`resolvent_eigenbasis` gives the same modes in
+about 3.5 s for the paper's two-bladed rotor (9 s from the whole T's multipliers):
 
 1. all multipliers by ``scipy.linalg.eigvals`` (no Schur vectors), of the blade-phasing blocks of T for a
    symmetric rotor (:func:`blade_symmetric_multipliers`, n_blades times smaller);
@@ -23,8 +24,8 @@ decomposition is used instead.  The kept vectors are accurate to round-off on bo
 dense basis's since it biorthonormalises its left vectors over the kept modes and splits round-off pairs into
 two modes (``rotorcore.mrom``; before, over all 2,880 modes, their left residuals were 0.07-1.4 at 11-25 deg,
 and at 8, 13, 14 and 19 deg one or two of the 20 kept right vectors were duplicates).  The structural roots of
-the coupled MROM-4 / -20 / -40 of the two bases agree within 1.2e-12 per rev at 8, 13 and 25 deg, and the
-basis is 2.2-3.4x faster (``benchmarks/bench_resolvent_basis.py``).
+the coupled MROM-4 / -20 / -40 of the two bases agree within 2e-12 per rev at 7-25 deg, and the basis is
+5.4-6.3x faster (``benchmarks/bench_resolvent_basis.py``, one run per pitch).
 """
 
 from __future__ import annotations
