@@ -163,15 +163,17 @@ def _ritz(wake: WakeOnlySystem, x: np.ndarray, y: np.ndarray, real_tol: float):
     gram = y.T @ x
     ritz = la.solve(gram, y.T @ wake.apply(x))
     z, s = la.eig(ritz)
-    residual = _ritz_residual(wake, x, y, gram, z, s)
-    if np.isrealobj(ritz):
+    right, left = _ritz_vectors(x, y, gram, s)
+    residual = _ritz_residual(wake, right, left, z)
+    round_off = (z.imag > 0.0) & (z.imag <= real_tol) if np.isrealobj(ritz) else np.zeros(z.size, dtype=bool)
+    if np.any(round_off):
         s = s.astype(complex)
-        for k in np.flatnonzero((z.imag > 0.0) & (z.imag <= real_tol)):
+        for k in np.flatnonzero(round_off):
             j = int(np.argmin(np.abs(z - np.conj(z[k])) + np.where(np.arange(z.size) == k, np.inf, 0.0)))
             v = s[:, k].copy()
             s[:, k], s[:, j] = v.real, v.imag
             z[k] = z[j] = z[k].real
-    right, left = _ritz_vectors(x, y, gram, s)
+        right, left = _ritz_vectors(x, y, gram, s)
     return z, right, left, residual
 
 
@@ -182,9 +184,8 @@ def _ritz_vectors(x, y, gram, s):
     return right / norms, (y @ la.solve(gram.T, la.inv(s).T)) * norms[None, :]
 
 
-def _ritz_residual(wake, x, y, gram, z, s) -> float:
-    """Largest relative residual ||T v - z v|| / ||v|| of the Ritz vectors of (z, s) on either side."""
-    right, left = _ritz_vectors(x, y, gram, s)
+def _ritz_residual(wake, right, left, z) -> float:
+    """Largest relative residual ||T v - z v|| / ||v|| of the (unit-norm right, left) Ritz vectors on either side."""
     r_right = np.linalg.norm(wake.apply(right) - right * z, axis=0)
     r_left = np.linalg.norm(wake.apply_transpose(left) - left * z, axis=0) / np.linalg.norm(left, axis=0)
     return float(max(r_right.max(), r_left.max()))

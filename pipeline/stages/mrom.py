@@ -10,7 +10,8 @@ Two kinds, chosen by the config subset's ``method``:
 - "balanced" (method ``balanced``): square-root balanced truncation restricted to the blade phasing
   (``rotorcore.mrom_balanced``; config adds n_blades and phasing).  Datasets ``right``, ``left`` (n_wake, k)
   real with left^T right = I, ``hankel`` (all Hankel singular values), ``transition`` (k, k).
-Config subset: n_modes (the largest of the sweep). Upstream: ``influence``.
+Config subset: method, n_modes (the largest of the sweep), n_blades (and phasing for "balanced").
+Upstream: ``influence``.
 """
 
 from __future__ import annotations

@@ -87,6 +87,7 @@ def test_every_panel_stage_runs_and_stores_its_arrays(run):
 
     wake = wake_only_system(system_from_arrays(influence.arrays))
     assert basis.meta["method"] == "resolvent"               # rotorcore.mrom_resolvent, not the full eig
+    assert basis.config["n_blades"] == 2                      # its multipliers from the blade-phasing blocks
     b = basis_from_arrays(basis.arrays, basis.meta["method"])
     tx = np.column_stack([wake.apply(b.right[:, k].real) + 1j * wake.apply(b.right[:, k].imag) for k in range(z.size)])
     assert np.abs(tx - b.right * z).max() < 1e-9 * np.abs(b.right).max()
