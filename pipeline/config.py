@@ -113,6 +113,7 @@ class WakeConfig:
     free_wake_rollup_deg: Optional[float] = None
     far_revolutions: Optional[float] = None
     prescribed_rollup: Optional[bool] = None
+    min_thrust_coefficient: Optional[float] = None
 
 
 @dataclass
@@ -404,6 +405,9 @@ def validate(cfg: DictConfig | Config) -> Config:
             fail("wake.last_row_decay", f"must lie in (0, 1] (1 drops the oldest row: a truncated wake), got {decay!r}")
         if margin is not None and not (_finite(margin) and 0.0 < margin < 0.1):
             fail("wake.last_row_margin", f"must lie in (0, 0.1) or be null (no adaptation), got {margin!r}")
+        floor = obj.wake.min_thrust_coefficient
+        if floor is not None and not (_finite(floor) and 0.0 <= floor < 0.1):
+            fail("wake.min_thrust_coefficient", f"must lie in [0, 0.1) or be null (no floor), got {floor!r}")
         rollup = obj.wake.free_wake_rollup_deg
         if rollup is not None and not (_finite(rollup) and 0.0 < rollup <= 180.0):
             fail("wake.free_wake_rollup_deg", f"must lie in (0, 180] deg or be null (no roll-up), got {rollup!r}")

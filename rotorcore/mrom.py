@@ -326,11 +326,12 @@ class LastRowStabilisation:
 
 
 #: what else makes a wake-only system unstable (measured on the Table-1 rotor, 28 x 10 panels: the prescribed
-#: wake at 0, 0.25 and 0.5 deg collective, |z| 1.011 / 1.002 / 0.9995 whatever the last-row decay; 0.75 deg is
-#: stabilised at decay 0.004)
+#: fixed-point wake at 0, 0.25 and 0.5 deg collective, |z| 1.011 / 1.002 / 0.9995 whatever the last-row decay;
+#: 0.75 deg is stabilised at decay 0.004).  ``bem.hover_prescribed_wake``'s min_wake_thrust floor (2.5e-4 in the
+#: pipeline, ``wake.min_thrust_coefficient``) keeps the wake off the rotor plane there
 _UNSTABLE_HINT = (" (an unconverged hover wake, or one lying close to the rotor plane at very low thrust, where "
                   "the returning wake passes through the next blade: on the Table-1 rotor below about 0.75 deg "
-                  "collective)")
+                  "collective without a floor on the wake's C_T, min_wake_thrust)")
 
 
 def stabilise_last_row(panel: DiscretePanelSystem, margin: float = 5e-4, max_decay: float = 0.05,

@@ -14,7 +14,7 @@ parts: [hover, aeroelastic]
 hover:
   pitch_deg: [8.0]
 sweep:
-  pitch_deg: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0]
+  pitch_deg: [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0]
   omega_v: null
   n_modes: [4, 20]
   methods: [direct, mrom, balanced]

@@ -37,7 +37,8 @@ PANEL_MODULES = ("pipeline.stages._panel", "rotorcore.aero.panel_aero", "rotorco
 # the wake fields that PanelSettings reads
 WAKE_FIELDS = ("kind", "revolutions", "near_wake_blend_deg", "last_row_decay", "last_row_margin",
                "free_wake_iterations", "free_wake_rollup_deg",
-               "far_revolutions", "core_radius_over_chord", "relaxation", "prescribed_rollup")
+               "far_revolutions", "core_radius_over_chord", "relaxation", "prescribed_rollup",
+               "min_thrust_coefficient")
 
 
 def wake_subset(wake: Mapping[str, Any], kind: str | None = None) -> dict[str, Any]:
@@ -74,6 +75,7 @@ def panel_settings(config: Mapping[str, Any]):
     kw["free_wake_rollup"] = None if rollup is None else math.radians(float(rollup))
     if wake.get("free_wake_iterations") is not None:
         kw["free_wake_iterations"] = int(wake["free_wake_iterations"])
+    kw["min_wake_thrust"] = float(wake.get("min_thrust_coefficient") or 0.0)
     for key, field, cast in (("far_revolutions", "far_revolutions", float),
                              ("core_radius_over_chord", "core_radius_over_chord", float),
                              ("relaxation", "free_wake_relaxation", float),

@@ -289,7 +289,8 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
                           n_revolutions: float = 2.0, thrust_guess: float | None = None, tolerance: float = 1e-3,
                           max_iterations: int = 40, last_row_factor: float = 1.0 - 1e-4, wake_constants=None,
                           rollup: bool = False, clearance: float | None = None, far_revolutions: float = 0.0,
-                          far_dpsi: float | None = None, rollup_age: float | None = None) -> HoverSolution:
+                          far_dpsi: float | None = None, rollup_age: float | None = None,
+                          min_wake_thrust: float = 0.0) -> HoverSolution:
     """Steady hover with the Landgrebe prescribed wake whose C_T equals the panel C_T on it (a fixed point).
 
     The wake is a function of its C_T, C_w; the panel solution on it gives C_T(C_w).  The fixed point
@@ -316,8 +317,19 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
     C_T are not searched (their fixed points are wakes left in the rotor plane, not hover).  ``converged`` is
     False if no fixed point was found (the evaluated wake closest to one is returned; at zero collective C_T = 0
     is the exact answer and counts as converged).
+    min_wake_thrust (default 0 = off): a floor on the C_T the wake geometry is built with.  If the fixed point
+    (or the zero-collective wake) has a smaller wake C_T, the wake is rebuilt at min_wake_thrust (same roll-up
+    station) and the panel solution on it is returned: ``wake_thrust_coefficient`` then exceeds the C_T on it,
+    and ``converged`` says whether the wake meets C_w = max(C_T, min_wake_thrust), i.e. whether the C_T on the
+    floored wake is at most the floor (to ``tolerance``).  Near zero thrust the fixed-point wake
+    lies in the rotor plane, where the next blade runs through the returning sheet and the wake-only system is
+    unstable (Table-1 rotor at 0 deg: max |z| 1.020 / 1.0019 / 1.0006 / 0.9997 at a wake C_T of 1e-6 / 1e-4 /
+    1.5e-4 / 2e-4; at 2.5e-4 only the accumulated last-row multipliers remain near 1, which
+    ``rotorcore.mrom.stabilise_last_row`` handles); the floor gives it the descent of a lightly loaded rotor.
     Angles in rad, C_T = T / (rho pi R^2 (Omega R)^2).
     """
+    if not (np.isfinite(min_wake_thrust) and 0.0 <= min_wake_thrust < PRESCRIBED_MAX_THRUST):
+        raise ValueError(f"min_wake_thrust must lie in [0, {PRESCRIBED_MAX_THRUST:g}), got {min_wake_thrust!r}")
     from .wake import LandgrebeConstants, keep_clear_of_blades, landgrebe_hover_wake
     cst = LandgrebeConstants() if wake_constants is None else wake_constants
     history: list[float] = []
@@ -383,7 +395,7 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
     guess = uniform_momentum_thrust(pitch, solidity) if thrust_guess is None else float(thrust_guess)
     floor = max(PRESCRIBED_MIN_THRUST, PRESCRIBED_PLAUSIBLE_FRACTION * uniform_momentum_thrust(pitch, solidity))
     if guess <= PRESCRIBED_MIN_THRUST:
-        state, _, _ = evaluate(PRESCRIBED_MIN_THRUST, None)
+        state, _, _ = evaluate(max(PRESCRIBED_MIN_THRUST, min_wake_thrust), None)
         converged = abs(state[5]) < 1e-8
         return HoverSolution(*state[:7], tuple(history), converged=converged, rollup_station=None,
                              wake_thrust_coefficient=state[7])
@@ -409,6 +421,9 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
                 state, station = trial, candidate
         if station is None:
             state = plain
+    if state[7] < min_wake_thrust:                         # near zero thrust: the floored wake geometry
+        state, _, _ = evaluate(min_wake_thrust, station)
+        converged = state[5] <= min_wake_thrust * (1.0 + tolerance)   # C_w = max(C_T, floor) holds
     if history[-1] != state[5]:
         history.append(state[5])                           # the returned wake's C_T is the last entry
     return HoverSolution(*state[:7], tuple(history), converged=converged, rollup_station=station,
@@ -421,7 +436,8 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
                     initial: HoverSolution | None = None, last_row_factor: float = 1.0 - 1e-4,
                     clearance: float = 0.15, max_jump: float = 0.25, max_halvings: int = 3,
                     far_revolutions: float = 0.0, converged_sweeps: int = 3,
-                    start: str = "far", rollup_age: float | None = np.deg2rad(15.0)) -> HoverSolution:
+                    start: str = "far", rollup_age: float | None = np.deg2rad(15.0),
+                    min_wake_thrust: float = 0.0) -> HoverSolution:
     """Steady hover with a free wake relaxed in the rotating frame (THEORY §4.3), started (unless ``initial``
     is given) from the roll-up Landgrebe wake with the same clearance.  start = "far" (default): that wake
     iterated on C_T with its far_revolutions of steady far wake; start = "extended": iterated without far wake,
@@ -430,6 +446,8 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
     "extended" keeps drifting; at 2-4 deg the far-closed prescribed iteration drifts to a spurious
     low-thrust wake (first-passage descent k1 ~ C_T) and "extended" gives the higher, momentum-like C_T
     (2 deg: 0.00075 against 0.00048).  The far wake of ``initial``, if it has one, is kept.
+    min_wake_thrust is passed to the start wake (``hover_prescribed_wake``) only: near zero thrust the induced
+    velocity vanishes and the relaxation carries the wake back towards the rotor plane.
     Each iteration: solve the steady panel system on the current wake, evaluate the induced velocity at all
     markers, re-integrate the trailed lines (``wake.convect_markers``) with under-relaxation.  core_radius
     defaults to 0.05 chord; markers older than free_fraction of the wake keep the last free velocity.
@@ -457,7 +475,8 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
     if start is None:
         start = hover_prescribed_wake(surface, solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions,
                                       last_row_factor=last_row_factor, rollup=True, clearance=clearance,
-                                      far_revolutions=far_revolutions if mode == "far" else 0.0)
+                                      far_revolutions=far_revolutions if mode == "far" else 0.0,
+                                      min_wake_thrust=min_wake_thrust)
         if far_revolutions > 0.0 and mode == "extended":
             tip = int(np.argmax(start.solution.mu_kutta[:surface.n_span])) + 1
             w = landgrebe_hover_wake(surface.te_points, thrust_coefficient=start.thrust_coefficient,

@@ -70,6 +70,11 @@ class PanelSettings:
         it the Table-1 rotor's free wake never settles (C_T 0.0023-0.0037 between sweeps at 8 deg)
     prescribed_rollup : Betz roll-up of the outboard trailed lines onto the tip vortex in the prescribed wake
         (with 0.15 c blade clearance); plain Landgrebe puts C-T C_T about 50 % high even with the far wake
+    min_wake_thrust : floor on the C_T the prescribed wake's geometry is built with (``bem.hover_prescribed_wake``;
+        the free wake's start wake).  0 (default here) = off.  Without it the wake of a rotor near zero thrust
+        lies in the rotor plane, the next blade runs through the returning sheet, and the wake-only system is
+        unstable (Table-1 rotor at 0 / 0.5 deg: max |z| 1.020 / 1.003); the pipeline's default 2.5e-4, just below
+        the Table-1 rotor's 2.7e-4 at 1 deg, lets the 3-D chain run from 0 deg and leaves 1 deg and up unchanged
     """
 
     n_chord: int = 28
@@ -88,6 +93,7 @@ class PanelSettings:
     free_wake_relaxation: float = 0.3
     free_wake_rollup: float | None = math.radians(15.0)
     prescribed_rollup: bool = True
+    min_wake_thrust: float = 0.0
 
     def __post_init__(self):
         if self.wake_model not in ("free", "prescribed"):
@@ -112,6 +118,8 @@ class PanelSettings:
         if self.free_wake_rollup is not None and not 0.0 < self.free_wake_rollup <= math.pi:
             raise ValueError("PanelSettings.free_wake_rollup must lie in (0, 180 deg] or be None, "
                              f"got {self.free_wake_rollup!r}")
+        if not (math.isfinite(self.min_wake_thrust) and 0.0 <= self.min_wake_thrust < 0.1):
+            raise ValueError(f"PanelSettings.min_wake_thrust must lie in [0, 0.1), got {self.min_wake_thrust!r}")
         if not 0.0 < self.free_wake_relaxation <= 1.0:
             raise ValueError(f"PanelSettings.free_wake_relaxation must lie in (0, 1], got {self.free_wake_relaxation!r}")
 
@@ -142,13 +150,15 @@ def hover_wake(params: RotorParameters, settings: PanelSettings, pitch: float) -
         return bem.hover_prescribed_wake(surf, solidity=params.solidity, dpsi=settings.dpsi,
                                          n_revolutions=settings.n_revolutions,
                                          last_row_factor=settings.last_row_factor,
-                                         far_revolutions=settings.far_revolutions, **rollup)
+                                         far_revolutions=settings.far_revolutions,
+                                         min_wake_thrust=settings.min_wake_thrust, **rollup)
     return bem.hover_free_wake(surf, solidity=params.solidity, dpsi=settings.dpsi,
                                n_revolutions=settings.n_revolutions, last_row_factor=settings.last_row_factor,
                                max_iterations=settings.free_wake_iterations,
                                far_revolutions=settings.far_revolutions,
                                core_radius=settings.core_radius_over_chord * params.chord_over_R,
-                               relaxation=settings.free_wake_relaxation, rollup_age=settings.free_wake_rollup)
+                               relaxation=settings.free_wake_relaxation, rollup_age=settings.free_wake_rollup,
+                               min_wake_thrust=settings.min_wake_thrust)
 
 
 @dataclass(frozen=True)

@@ -58,6 +58,26 @@ def test_out_of_range_values_name_the_key(compose, override, fragment):
     assert str(info.value).startswith(fragment)
 
 
+@pytest.mark.parametrize("value", ["-1e-4", "0.1", "nan"])
+def test_wake_thrust_floor_out_of_range_names_the_key(compose, value):
+    with pytest.raises(ConfigError) as info:
+        compose("+study=smoke", "aero=panel3d", f"wake.min_thrust_coefficient={value}")
+    assert str(info.value).startswith("wake.min_thrust_coefficient")
+
+
+def test_wake_thrust_floor_reaches_the_panel_settings(compose):
+    """The default floor (conf/wake/*.yaml) and null (off) map to PanelSettings.min_wake_thrust."""
+    from pipeline.stages._panel import WAKE_FIELDS, panel_settings
+
+    for overrides, expected in (((), 2.5e-4), (("wake.min_thrust_coefficient=null",), 0.0),
+                                (("wake=free",), 2.5e-4)):
+        cfg = compose("+study=smoke", "aero=panel3d", *overrides)
+        aero = {"n_chordwise": cfg.aero.n_chordwise, "n_spanwise": cfg.aero.n_spanwise,
+                "root_cutout": cfg.aero.root_cutout, "airfoil": cfg.aero.airfoil}
+        wake = {name: getattr(cfg.wake, name) for name in WAKE_FIELDS}      # as pipeline.plan builds it
+        assert panel_settings({"aero": aero, "wake": wake, "dpsi_deg": 5.0}).min_wake_thrust == expected, overrides
+
+
 def _run_cli(tmp_path, *args):
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     return subprocess.run([sys.executable, "-m", "pipeline", *args, f"paths.root={tmp_path / 'out'}",
@@ -89,11 +109,11 @@ def test_malformed_override_exits_nonzero_in_one_line_and_writes_nothing(tmp_pat
 
 
 @pytest.mark.parametrize("study, counts", [
-    # 3-D: 4 omega_v x 20 pitches (1-15 deg by 1, 17-25 by 2), panel + strip comparison; one geometry and
+    # 3-D: 4 omega_v x 21 pitches (0-15 deg by 1, 17-25 by 2), panel + strip comparison; one geometry and
     # eigenbasis per pitch (omega_v is not in them); eigen: direct, MROM-4, MROM-20 + strip; flutter:
     # 4 omega_v x 3 families x (3 panel methods + strip)
-    ("flutter_boundary", {"geometry": 20, "influence": 20, "mrom": 20, "equilibrium": 160, "linearize": 160,
-                          "eigen": 320, "flutter": 48}),
+    ("flutter_boundary", {"geometry": 21, "influence": 21, "mrom": 21, "equilibrium": 168, "linearize": 168,
+                          "eigen": 336, "flutter": 48}),
     ("caradonna_tung", {"geometry": 2, "hover": 2, "equilibrium": 0}),
     # 5 values of R x 20 pitches, panel + strip; one geometry per pitch (R is not in it); 5 x 3 x 2 searches
     ("flutter_sensitivity", {"geometry": 20, "influence": 20, "mrom": 0, "equilibrium": 200, "linearize": 200,

@@ -599,3 +599,27 @@ def test_flutter_search_chain_builds_the_band_basis_the_stage_stores(run):
     np.testing.assert_allclose(basis.hankel, stored.hankel, rtol=1e-8)
     for n in (2, 16):
         assert basis.radius(n) == pytest.approx(stored.radius(n), abs=1e-10)
+
+
+def test_the_panel_chain_runs_at_zero_collective_with_the_wake_thrust_floor(tmp_path):
+    """At 0 deg the prescribed wake's own C_T is zero: the wake lies in the rotor plane, the next blade runs
+    through it and the wake-only system is unstable, so the influence stage stops, naming itself and the pitch.
+    With the default floor wake.min_thrust_coefficient (2.5e-4) the wake geometry is that C_T's, and the
+    chain runs to the roots: at zero thrust the blade is unloaded and every wake model gives the same lag root
+    (its sign at 8 x 4 panels is not physical; at 28 x 10 it is -0.00090 per rev, README)."""
+    from pipeline.app import compose_config
+    from pipeline.sweep import TaskFailed
+
+    zero = (*COARSE, "sweep.pitch_deg=[0]", "sweep.response_pitch_deg=[]", "cluster=sync")
+    out = tmp_path / "outputs"
+    with pytest.raises(TaskFailed, match=r"influence.*pitch_deg=0"):
+        run_study(compose_config([f"paths.root={out / 'off'}", *zero, "wake.min_thrust_coefficient=null"]))
+    run_study(compose_config([f"paths.root={out / 'on'}", *zero]))
+    from pipeline.analysis import load_results
+
+    eig = load_results("smoke", root=out / "on")["eigenvalues"]
+    lag = eig[(eig["aero_model"] == "panel3d") & (eig["mode"] == "lag") & (eig["order"] == 1)]
+    assert set(lag["method"]) == {"direct", "mrom"} and np.isfinite(lag["real_per_rev"]).all()
+    np.testing.assert_allclose(lag["real_per_rev"], lag["real_per_rev"].iloc[0], rtol=1e-6)
+    eq = load_results("smoke", root=out / "on")["equilibrium"]
+    assert abs(float(eq[eq["aero_model"] == "panel3d"]["thrust_coefficient"].iloc[0])) < 1e-10

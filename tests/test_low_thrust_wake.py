@@ -1,0 +1,83 @@
+"""The prescribed wake's floor on its geometry's C_T (``min_wake_thrust``), which lets the 3-D chain run near
+zero collective.
+
+Without it the fixed-point wake of a rotor near zero thrust lies in the rotor plane, the next blade runs through
+the returning sheet, and the wake-only system has multipliers outside the unit circle that no last-row decay
+removes (``rotorcore.mrom.stabilise_last_row`` refuses it).  Coarse Table-1 rotor (12 x 6 panels, 10 deg step):
+max |z| 1.041 at 0 deg and 1.019 at 0.5 deg without the floor; with 2.5e-4 only the accumulated last-row
+multipliers (real, near 1) remain above 0.999, and the decay search brings them inside.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from rotorcore.aero import bem
+from rotorcore.aero.panel_aero import PanelSettings, dynamic_system, hover_wake, rigid_surface
+from rotorcore.aero.wake import keep_clear_of_blades, landgrebe_hover_wake
+from rotorcore.mrom import wake_only_system
+from rotorcore.params import RotorParameters
+
+PARAMS = RotorParameters()                     # Table 1: two blades, c / R = pi / 40, sigma = 0.05
+FLOOR = 2.5e-4                                 # the pipeline's default (conf/wake/*.yaml)
+
+
+def coarse(floor: float) -> PanelSettings:
+    return PanelSettings(n_chord=12, n_span=6, dpsi=math.radians(10.0), min_wake_thrust=floor)
+
+
+def max_multiplier(system) -> float:
+    return float(np.max(np.abs(np.linalg.eigvals(wake_only_system(system).transition_dense))))
+
+
+@pytest.mark.parametrize("pitch_deg", [0.0, 0.5])
+def test_floor_makes_the_near_zero_thrust_wake_stable(pitch_deg):
+    plain = hover_wake(PARAMS, coarse(0.0), math.radians(pitch_deg))
+    assert max_multiplier(plain.model.system) > 1.01          # the in-plane wake: unstable ...
+    with pytest.raises(ValueError, match="rotor plane"):       # ... for another reason than the last row
+        dynamic_system(plain.model.system, coarse(0.0))
+
+    settings = coarse(FLOOR)
+    floored = hover_wake(PARAMS, settings, math.radians(pitch_deg))
+    assert floored.wake_thrust_coefficient == FLOOR
+    assert floored.converged
+    stable = dynamic_system(floored.model.system, settings)
+    assert max_multiplier(stable) <= 1.0 - settings.last_row_margin + 1e-9
+
+
+def test_floored_wake_is_the_landgrebe_wake_at_the_floor():
+    """At 0.5 deg the fixed point's wake C_T is below the floor: the returned solution is the panel solution on
+    the wake rebuilt at the floor (same roll-up station), checked by an independent rebuild."""
+    settings = coarse(FLOOR)
+    pitch = math.radians(0.5)
+    h = hover_wake(PARAMS, settings, pitch)
+    fixed = hover_wake(PARAMS, coarse(0.0), pitch)
+    assert fixed.wake_thrust_coefficient < FLOOR
+    surf = rigid_surface(PARAMS, settings, pitch)
+    w = landgrebe_hover_wake(surf.te_points, thrust_coefficient=FLOOR, solidity=PARAMS.solidity,
+                             dpsi=settings.dpsi, n_revolutions=settings.n_revolutions,
+                             first_tip_station=h.rollup_station, far_revolutions=settings.far_revolutions)
+    again = bem._steady_hover_on(surf, keep_clear_of_blades(w, surf, 0.15 * surf.chord), settings.last_row_factor)
+    assert again[5] == pytest.approx(h.thrust_coefficient, rel=1e-10)
+    assert h.thrust_coefficient > 0.0
+
+
+def test_floor_leaves_a_loaded_rotor_alone():
+    """At 3 deg the fixed point's wake C_T is above the floor: the same solution with and without it."""
+    pitch = math.radians(3.0)
+    plain = hover_wake(PARAMS, coarse(0.0), pitch)
+    floored = hover_wake(PARAMS, coarse(FLOOR), pitch)
+    assert plain.wake_thrust_coefficient > FLOOR
+    assert floored.wake_thrust_coefficient == plain.wake_thrust_coefficient
+    assert floored.thrust_coefficient == plain.thrust_coefficient
+    np.testing.assert_array_equal(floored.model.wake.markers, plain.model.wake.markers)
+
+
+@pytest.mark.parametrize("bad", [-1e-4, 0.1, float("nan")])
+def test_floor_out_of_range_is_refused(bad):
+    with pytest.raises(ValueError, match="min_wake_thrust"):
+        PanelSettings(min_wake_thrust=bad)
+    surf = rigid_surface(PARAMS, coarse(0.0), 0.0)
+    with pytest.raises(ValueError, match="min_wake_thrust"):
+        bem.hover_prescribed_wake(surf, solidity=PARAMS.solidity, min_wake_thrust=bad)
