@@ -71,7 +71,8 @@ def report_key(plan: Plan, study_name: str, summary: dict[str, Any] | None = Non
 
 def _hover_wake_columns(task, store: ArtifactStore, seen: dict) -> dict[str, Any]:
     """Rigid-blade hover wake behind a panel equilibrium (its geometry artifact): C_T, whether the wake
-    iteration converged and the roll-up station (empty without one); nothing for the strip model.
+    iteration converged, the roll-up station (empty without one) and the C_T the wake geometry was built with;
+    nothing for the strip model.
     ``seen`` keeps the columns per geometry key (blade configurations share one wake per pitch)."""
     if "geometry" not in task.upstream:
         return {}
@@ -86,9 +87,13 @@ def _hover_wake_columns(task, store: ArtifactStore, seen: dict) -> dict[str, Any
 
 def _read_hover_wake(geometry) -> dict[str, Any]:
     station, thrust = geometry.meta.get("rollup_station"), geometry.arrays.get("thrust_coefficient")
+    wake_ct = geometry.meta.get("wake_thrust_coefficient")
     return {"hover_thrust_coefficient": math.nan if thrust is None else float(thrust),
             "wake_converged": bool(geometry.meta.get("wake_converged", True)),
-            "rollup_station": math.nan if station is None else int(station)}
+            "rollup_station": math.nan if station is None else int(station),
+            # the C_T the wake geometry was built with: above hover_thrust_coefficient where the floor
+            # wake.min_thrust_coefficient acts (near zero collective)
+            "wake_thrust_coefficient": math.nan if wake_ct is None else float(wake_ct)}
 
 
 def _frame(rows: list[dict[str, Any]], columns: list[str]) -> pd.DataFrame:

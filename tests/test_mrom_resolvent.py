@@ -192,13 +192,19 @@ def test_a_wider_cluster_tolerance_is_tried_before_the_dense_fallback(real_rotor
     the same multipliers are clustered at 1e-7, then 1e-6, before the dense decomposition is used."""
     import rotorcore.mrom_resolvent as fast
 
+    import inspect
+
     panel, wake, dense = real_rotor
     tried = []
     real = fast._modes_for_clusters
+    signature = inspect.signature(real)
 
-    def fails_at_the_first(*args):
-        tried.append(args[6])
-        return None if args[6] < 1e-7 else real(*args)
+    def cluster_tol(*args, **kwargs):
+        return signature.bind(*args, **kwargs).arguments["cluster_tol"]
+
+    def fails_at_the_first(*args, **kwargs):
+        tried.append(cluster_tol(*args, **kwargs))
+        return None if tried[-1] < 1e-7 else real(*args, **kwargs)
 
     monkeypatch.setattr(fast, "_modes_for_clusters", fails_at_the_first)
     basis = fast.resolvent_eigenbasis(wake, 20)
@@ -206,5 +212,5 @@ def test_a_wider_cluster_tolerance_is_tried_before_the_dense_fallback(real_rotor
     r = dense.n_kept(20)
     assert np.abs(basis.multipliers - dense.multipliers[:r]).max() < 1e-12
     tried.clear()
-    monkeypatch.setattr(fast, "_modes_for_clusters", lambda *args: tried.append(args[6]))
+    monkeypatch.setattr(fast, "_modes_for_clusters", lambda *a, **k: tried.append(cluster_tol(*a, **k)))
     assert fast.resolvent_eigenbasis(wake, 20).method == "dense" and tried == [1e-8, 1e-7, 1e-6]

@@ -43,7 +43,13 @@ class GeometryStage:
         return StageOutput(arrays=arrays, meta={"wake_model": settings.wake_model,
                                                 "n_wake_iterations": len(hw.thrust_history),
                                                 "wake_converged": bool(hw.converged),
-                                                "rollup_station": hw.rollup_station})
+                                                "rollup_station": hw.rollup_station,
+                                                "wake_thrust_coefficient": _finite_or_none(hw.wake_thrust_coefficient)})
+
+
+def _finite_or_none(value: float):
+    """JSON-safe meta value: None for nan."""
+    return float(value) if math.isfinite(value) else None
 
 
 STAGE = GeometryStage()

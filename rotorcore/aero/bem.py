@@ -446,8 +446,9 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
     "extended" keeps drifting; at 2-4 deg the far-closed prescribed iteration drifts to a spurious
     low-thrust wake (first-passage descent k1 ~ C_T) and "extended" gives the higher, momentum-like C_T
     (2 deg: 0.00075 against 0.00048).  The far wake of ``initial``, if it has one, is kept.
-    min_wake_thrust is passed to the start wake (``hover_prescribed_wake``) only: near zero thrust the induced
-    velocity vanishes and the relaxation carries the wake back towards the rotor plane.
+    min_wake_thrust is passed to the start wake (``hover_prescribed_wake``) only; the relaxed wake is not
+    floored (near zero thrust its induced velocity vanishes, so the relaxation would move it back towards the
+    rotor plane; not measured: the aeroelastic chain uses the prescribed wake).
     Each iteration: solve the steady panel system on the current wake, evaluate the induced velocity at all
     markers, re-integrate the trailed lines (``wake.convect_markers``) with under-relaxation.  core_radius
     defaults to 0.05 chord; markers older than free_fraction of the wake keep the last free velocity.

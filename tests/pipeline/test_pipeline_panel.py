@@ -128,6 +128,8 @@ def test_tables_hold_the_rotorcore_chain(run):
     geometry = _artifact(run, "geometry")
     assert row["hover_thrust_coefficient"] == pytest.approx(float(geometry.arrays["thrust_coefficient"]), rel=1e-12)
     assert bool(row["wake_converged"]) == geometry.meta["wake_converged"]
+    # 6 deg: the wake is the fixed point (its C_T = the C_T on it, to the iteration's tolerance), no floor
+    assert row["wake_thrust_coefficient"] == pytest.approx(row["hover_thrust_coefficient"], rel=2e-3)
     # signs at positive collective: flap up, lag back
     assert row["tip_flap"] > 0 and row["tip_lag"] < 0
     roots = panel_roots(lin := linearize_panel(blade, aero, peq), blade, direct_wake_space(lin))
@@ -622,4 +624,6 @@ def test_the_panel_chain_runs_at_zero_collective_with_the_wake_thrust_floor(tmp_
     assert set(lag["method"]) == {"direct", "mrom"} and np.isfinite(lag["real_per_rev"]).all()
     np.testing.assert_allclose(lag["real_per_rev"], lag["real_per_rev"].iloc[0], rtol=1e-6)
     eq = load_results("smoke", root=out / "on")["equilibrium"]
-    assert abs(float(eq[eq["aero_model"] == "panel3d"]["thrust_coefficient"].iloc[0])) < 1e-10
+    panel = eq[eq["aero_model"] == "panel3d"].iloc[0]
+    assert abs(float(panel["thrust_coefficient"])) < 1e-10
+    assert panel["wake_thrust_coefficient"] == 2.5e-4 and bool(panel["wake_converged"])
