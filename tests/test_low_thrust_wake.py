@@ -81,3 +81,25 @@ def test_floor_out_of_range_is_refused(bad):
     surf = rigid_surface(PARAMS, coarse(0.0), 0.0)
     with pytest.raises(ValueError, match="min_wake_thrust"):
         bem.hover_prescribed_wake(surf, solidity=PARAMS.solidity, min_wake_thrust=bad)
+
+
+def test_unloaded_blade_chordwise_force_vanishes_with_chordwise_refinement():
+    """At 0 deg potential flow puts no chordwise force on the symmetric blade; the pressure integration of the
+    panel solution does, forward (c_c < 0), and it must vanish under chordwise refinement.  This force is why
+    the 3-D lag damping is 14 % below 2-D at 0-1 deg with the default 28 chordwise panels (c_c about -0.0017
+    there, -0.00025 at 56; README).  Coarse spanwise grid (6 strips, 10 deg step), strips 1-5 (the tip strip
+    carries a real tip-flow force): |c_c| = 0.014 / 0.0029 / 0.0003 at 12 / 24 / 48 panels."""
+    from rotorcore.aero import loads
+
+    mid = []
+    for n_chord in (12, 24, 48):
+        settings = PanelSettings(n_chord=n_chord, n_span=6, dpsi=math.radians(10.0), min_wake_thrust=FLOOR)
+        h = hover_wake(PARAMS, settings, 0.0)
+        m = h.model
+        radius = 0.5 * (m.surface.stations[1:] + m.surface.stations[:-1])
+        sec = loads.section_loads(m.surface, m.panels.centroids, m.panels.areas, m.panels.normals, h.pressure,
+                                  radius)
+        np.testing.assert_allclose(sec.normal_force, 0.0, atol=1e-8)         # no lift at zero pitch (round-off)
+        mid.append(np.abs(sec.chord_force[0, :-1]).max())
+    assert mid[0] / mid[1] > 4.0 and mid[1] / mid[2] > 4.0, mid
+    assert mid[2] < 1e-3, mid
