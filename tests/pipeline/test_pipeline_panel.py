@@ -627,3 +627,30 @@ def test_the_panel_chain_runs_at_zero_collective_with_the_wake_thrust_floor(tmp_
     panel = eq[eq["aero_model"] == "panel3d"].iloc[0]
     assert abs(float(panel["thrust_coefficient"])) < 1e-10
     assert panel["wake_thrust_coefficient"] == 2.5e-4 and bool(panel["wake_converged"])
+
+
+def test_zero_collective_3d_lag_root_converges_to_the_profile_drag_root_of_strip_theory(tmp_path):
+    """Reference: at 0 deg the symmetric blade carries no lift, so its aerodynamic lag damping is the profile
+    drag's alone, which the 2-D strip model computes (same c_d0 term).  The 3-D panel model must approach that
+    root under chordwise refinement: its pressure integration adds a spurious forward chordwise force that
+    vanishes with the panel size (test_low_thrust_wake.py), measured 3-D - 2-D real part +0.00142 / +0.00029 /
+    +0.000035 per rev at 12 / 24 / 48 chordwise panels (stiff in-plane blade, 6 strips, 10 deg step).  The
+    3-D frequency is the Crank-Nicolson image of the 2-D one, (2 / dpsi) atan(omega dpsi / 2) (THEORY §5.3)."""
+    from pipeline.analysis import load_results
+    from pipeline.app import compose_config
+
+    errors = []
+    for n_chord in (24, 48):
+        out = tmp_path / f"c{n_chord}"
+        run_study(compose_config([f"paths.root={out}", "cluster=sync", "+study=lag_damping_stiff_inplane",
+                                  "sweep.pitch_deg=[0]", f"aero.n_chordwise={n_chord}", "aero.n_spanwise=6",
+                                  "solver.dpsi_deg=10"]))
+        eig = load_results("lag_damping_stiff_inplane", root=out)["eigenvalues"]
+        lag = eig[(eig["mode"] == "lag") & (eig["order"] == 1)].set_index("aero_model")
+        panel, strip = lag.loc["panel3d"], lag.loc["strip2d"]
+        errors.append(panel["real_per_rev"] - strip["real_per_rev"])
+        dpsi = math.radians(10.0)
+        assert panel["imag_per_rev"] == pytest.approx(2.0 / dpsi * math.atan(strip["imag_per_rev"] * dpsi / 2.0),
+                                                      rel=1e-3)
+    assert abs(errors[1]) < 0.05 * abs(strip["real_per_rev"]), errors
+    assert abs(errors[0]) > 4.0 * abs(errors[1]), errors
