@@ -109,7 +109,11 @@ def _shown_path(path: str) -> str:
 def _job(cfg: DictConfig) -> None:
     from .run import run_study
 
-    config = validate(cfg)
+    try:
+        config = validate(cfg)
+    except Exception as exc:    # reached only when a command-line flag skipped the precheck (e.g. -cd DIR)
+        print(f"error: {one_line(exc)}", file=sys.stderr)
+        raise SystemExit(EXIT_BAD_CONFIG) from None
     try:
         manifest = run_study(config)
     except Exception as exc:

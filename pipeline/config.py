@@ -10,9 +10,11 @@ while the config is composed; ``validate`` then checks ranges (positive frequenc
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from enum import Enum
+from pathlib import Path
 from typing import Any, Optional
 
 from omegaconf import MISSING, DictConfig, OmegaConf
@@ -220,8 +222,10 @@ class HoverConfig:
 class SharpeConfig:
     """Correlation with Sharpe's measured lag damping: nothing of it ships with the repository.
 
-    blade_properties : RotorConfig-like mapping of the Sharpe blade (omega_v, omega_w, omega_phi, lock_number,
-    chord_over_R, ...); measured_damping_csv : CSV with columns pitch_deg, lag_damping (per rev).
+    blade_properties : RotorConfig fields of the Sharpe blade (omega_v, omega_w, omega_phi, lock_number,
+    chord_over_R, ...), laid over the ``rotor`` group; measured_damping_csv : CSV with columns pitch_deg [deg]
+    and lag_damping [-Re(s)/Omega per rev, + = stable], relative to the working folder. Its pitches are added
+    to sweep.pitch_deg (``pipeline.sharpe``).
     """
 
     blade_properties: dict[str, Any] = field(default_factory=dict)
@@ -316,7 +320,75 @@ def validate(cfg: DictConfig | Config) -> Config:
     ``rotor.omega_v: must be > 0, got -1.0``.
     """
     obj: Config = OmegaConf.to_object(cfg) if isinstance(cfg, DictConfig) else cfg
+    from_sharpe = _apply_sharpe(obj)
+    try:
+        return _validate(obj)
+    except ConfigError as exc:      # a rotor field that came from sharpe.blade_properties is named there
+        text = str(exc)
+        name = text.removeprefix("rotor.").split(" ", 1)[0].split(":", 1)[0]
+        if text.startswith("rotor.") and name in from_sharpe:
+            raise ConfigError("sharpe.blade_properties." + text.removeprefix("rotor.")) from None
+        raise
 
+
+def _apply_sharpe(obj: Config) -> set[str]:
+    """For a study with the ``sharpe`` part: lay ``sharpe.blade_properties`` over ``rotor``, read and check the
+    measured-damping CSV (its path made absolute) and add its pitches to ``sweep.pitch_deg``; return the rotor
+    fields that came from the blade properties. Missing data are left to ``check_sharpe`` (plan time), so the
+    study still composes for ``--cfg job``."""
+
+    def fail(key: str, why: str) -> None:
+        raise ConfigError(f"{key}: {why}") from None
+
+    if StudyPart.sharpe not in obj.parts:
+        return set()
+    props = dict(obj.sharpe.blade_properties or {})
+    fields = RotorConfig.__dataclass_fields__
+    for name, value in props.items():
+        key = f"sharpe.blade_properties.{name}"
+        if name not in fields:
+            fail(key, f"not a rotor field (choose from {', '.join(fields)})")
+        kind = fields[name].type
+        if kind in (bool, "bool"):
+            if not isinstance(value, bool):
+                fail(key, f"must be true or false, got {value!r}")
+        elif kind in (int, "int"):
+            if isinstance(value, bool) or not (isinstance(value, int) or
+                                               (isinstance(value, float) and value.is_integer())):
+                fail(key, f"must be an integer, got {value!r}")
+            props[name] = int(value)
+        elif isinstance(value, bool) or not isinstance(value, (int, float)):
+            fail(key, f"must be a number, got {value!r}")
+        else:
+            props[name] = float(value)
+    if props:
+        obj.rotor = dataclasses.replace(obj.rotor, **props)
+        obj.sharpe.blade_properties = props
+    if props and obj.sweep.configurations:
+        fail("sweep.configurations", "must be empty for the Sharpe correlation (it runs the one blade of "
+             "sharpe.blade_properties)")
+    if props and obj.sweep.omega_v is not None:
+        fail("sweep.omega_v", "must be null for the Sharpe correlation (omega_v is the blade's, "
+             "sharpe.blade_properties.omega_v)")
+    if obj.sharpe.measured_damping_csv:
+        from .sharpe import MeasuredDataError, read_measured_damping
+
+        path = Path(obj.sharpe.measured_damping_csv).expanduser().resolve()
+        try:
+            measured = read_measured_damping(path)
+        except MeasuredDataError as exc:
+            fail("sharpe.measured_damping_csv", str(exc))
+        pitches = measured["pitch_deg"].tolist()
+        outside = [p for p in pitches if abs(p) > PITCH_LIMIT_DEG]
+        if outside:
+            fail("sharpe.measured_damping_csv", f"{path}: pitch_deg {outside[0]!r} lies outside "
+                 f"|pitch| <= {PITCH_LIMIT_DEG:g} deg")
+        obj.sharpe.measured_damping_csv = str(path)
+        obj.sweep.pitch_deg = sorted({float(p) for p in list(obj.sweep.pitch_deg) + pitches})
+    return set(props)
+
+
+def _validate(obj: Config) -> Config:
     def fail(key: str, why: str) -> None:
         raise ConfigError(f"{key}: {why}") from None
 
@@ -473,7 +545,8 @@ def check_sharpe(obj: Config) -> None:
     """The Sharpe correlation needs blade properties and measured damping that no file here provides.
 
     Called when the plan is built (so the study still composes and prints with --cfg job); raises ConfigError
-    naming exactly what to supply."""
+    naming exactly what to supply when either is missing. (Given, they were checked and applied by
+    ``validate``: see ``_apply_sharpe``.)"""
 
     def fail(key: str, why: str) -> None:
         raise ConfigError(f"{key}: {why}") from None
@@ -487,8 +560,6 @@ def check_sharpe(obj: Config) -> None:
              "omega_phi, lock_number, chord_over_R, cd0, n_blades, ...) and sharpe.measured_damping_csv "
              "(a CSV with columns pitch_deg, lag_damping [per rev]); missing: "
              + ", ".join(f"sharpe.{k}" for k in missing))
-    fail("sharpe", "the Sharpe correlation study is not implemented in this version (blade properties "
-         "and measured damping are given, but no comparison stage exists yet)")
 
 
 def configuration_variants(cfg: Config) -> list[tuple[str, dict[str, Any], str]]:

@@ -82,7 +82,7 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
     parts = {getattr(p, "value", p) for p in cfg.parts}
     aero_model = AeroModel(cfg.aero.model)
     panel = aero_model is AeroModel.panel3d
-    aeroelastic = "aeroelastic" in parts
+    aeroelastic = "aeroelastic" in parts or "sharpe" in parts    # (the Sharpe correlation is a lag-damping sweep)
     hover = "hover" in parts
     panel_aero = to_plain({"model": AeroModel.panel3d.value, "n_chordwise": cfg.aero.n_chordwise,
                            "n_spanwise": cfg.aero.n_spanwise, "root_cutout": cfg.aero.root_cutout,

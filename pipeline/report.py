@@ -56,7 +56,7 @@ _POINT = ["aero_model", "configuration", "omega_v", "omega_w", "omega_phi"]
 #: the modules that write the tables, figures and report.md (their code, not comments, enters the report key)
 #: (and the rotorcore modules they compute with at report time: the response fit, the 2-D Cp floor)
 REPORT_MODULES = ("pipeline.report", "pipeline.figures", "pipeline.hover_report", "pipeline.mrom_report",
-                  "rotorcore.modal_fit", "rotorcore.aero.section2d")
+                  "pipeline.sharpe", "rotorcore.modal_fit", "rotorcore.aero.section2d")
 
 
 def report_key(plan: Plan, study_name: str, summary: dict[str, Any] | None = None) -> str:
@@ -346,7 +346,16 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
         mrom_files = mrom_report.write_mrom_figures(mrom_tables, study_dir)
         written += mrom_files
         figure_files = figure_files + mrom_files
+    sharpe_lines = []
+    sharpe_cfg = summary.get("config", {}).get("sharpe")
+    if sharpe_cfg is not None:
+        sharpe_files, sharpe_lines = _write_sharpe(tables, study_dir, sharpe_cfg)
+        written += sharpe_files
+        figure_files = figure_files + [f for f in sharpe_files if f.suffix == ".png"]
     text = _markdown(study_name, tables, figure_files, summary)
+    if sharpe_lines:
+        head, sep, tail = text.partition("## Figures")
+        text = head + "\n".join(sharpe_lines) + "\n" + sep + tail
     unstable = _unstable_wakes(plan, store) + _unconverged_wakes(plan, store)
     if unstable:
         head, sep, tail = text.partition("## Figures")
@@ -364,6 +373,30 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
     stamp = {"key": key, "files": {p.name: _sha256(p) for p in written}}
     atomic_write_bytes(study_dir / STAMP, (json.dumps(stamp, indent=1, sort_keys=True) + "\n").encode())
     return written
+
+
+def _write_sharpe(tables: dict[str, pd.DataFrame], study_dir: Path,
+                  sharpe_cfg: dict[str, Any]) -> tuple[list[Path], list[str]]:
+    """``sharpe_correlation.csv`` and ``.png`` and the report section: the measured lag damping (read again
+    from the CSV, which must still be the file the study was configured with) against the computed roots."""
+    import matplotlib.pyplot as plt
+
+    from . import sharpe
+    from .figures import _METADATA
+
+    path = sharpe_cfg["measured_damping_csv"]
+    if sharpe.file_digest(path) != sharpe_cfg["measured_sha256"]:
+        raise RuntimeError(f"sharpe.measured_damping_csv: {path} changed while the study ran; run it again")
+    measured = sharpe.read_measured_damping(path)
+    correlation = sharpe.correlation_table(tables["eigenvalues"], measured)
+    summary = sharpe.summary_table(correlation)
+    csv_path = study_dir / "sharpe_correlation.csv"
+    atomic_write_bytes(csv_path, correlation.to_csv(index=False, lineterminator="\n").encode())
+    fig = sharpe.figure(tables["eigenvalues"], measured, sharpe_cfg.get("blade_properties") or {}, Path(path).name)
+    png = study_dir / "sharpe_correlation.png"
+    fig.savefig(png, dpi=110, metadata=_METADATA)
+    plt.close(fig)
+    return [csv_path, png], sharpe.markdown(correlation, summary, path)
 
 
 def _unstable_wakes(plan: Plan, store: ArtifactStore) -> list[str]:

@@ -96,6 +96,12 @@ def report_summary(cfg: Config) -> dict[str, Any]:
         from .hover_report import reference_digests
 
         plain["reference_data"] = reference_digests(plain["hover"])
+    if "sharpe" in parts:       # the measurements enter the report key through their digest
+        from .sharpe import file_digest
+
+        csv = cfg.sharpe.measured_damping_csv
+        plain["sharpe"] = {"blade_properties": to_plain(dict(cfg.sharpe.blade_properties)),
+                           "measured_damping_csv": csv, "measured_sha256": file_digest(csv) if csv else None}
     plain["aero"] = {k: v for k, v in plain["aero"].items() if v is not None}
     return plain
 
