@@ -11,6 +11,7 @@ re-run a study after a change in ``rotorcore/`` and get the stale results back f
 from __future__ import annotations
 
 import ast
+import functools
 import hashlib
 import importlib.util
 from collections.abc import Iterable
@@ -30,7 +31,15 @@ def _spec_origin(name: str) -> Path | None:
 
 
 def _imports(path: Path, module: str, is_package: bool, followed: tuple[str, ...]) -> set[str]:
-    tree = ast.parse(path.read_bytes(), filename=str(path))
+    return set(_imports_memo(path.read_bytes(), str(path), module, is_package, followed))
+
+
+# The memos are keyed by the file's bytes (not its name or mtime), so an edited file is parsed again, however
+# soon after: every stage's closure shares most of rotorcore, and a plan fingerprints a dozen stages.
+@functools.lru_cache(maxsize=1024)
+def _imports_memo(source: bytes, filename: str, module: str, is_package: bool,
+                  followed: tuple[str, ...]) -> frozenset[str]:
+    tree = ast.parse(source, filename=filename)
     package = module if is_package else module.rpartition(".")[0]
     found: set[str] = set()
     for node in ast.walk(tree):
@@ -45,7 +54,7 @@ def _imports(path: Path, module: str, is_package: bool, followed: tuple[str, ...
                 target = node.module or ""
             found.add(target)
             found.update(f"{target}.{alias.name}" for alias in node.names)  # kept if it is a module
-    return {name for name in found if name.split(".")[0] in followed}
+    return frozenset(name for name in found if name.split(".")[0] in followed)
 
 
 def module_closure(modules: Iterable[str], followed: tuple[str, ...] = FOLLOWED_PACKAGES) -> dict[str, Path]:
@@ -77,7 +86,12 @@ def _code_text(path: Path) -> bytes:
     docstring removed.  Editing a comment or a docstring keeps the fingerprint (and every cached result);
     changing a statement, a constant or a default changes it.  (The dump format belongs to the Python
     version, so a different interpreter recomputes once.)"""
-    tree = ast.parse(path.read_bytes(), filename=str(path))
+    return _code_text_memo(path.read_bytes(), str(path))
+
+
+@functools.lru_cache(maxsize=1024)
+def _code_text_memo(source: bytes, filename: str) -> bytes:
+    tree = ast.parse(source, filename=filename)
     for node in ast.walk(tree):
         if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
             body = node.body
