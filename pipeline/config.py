@@ -224,12 +224,13 @@ class SharpeConfig:
 
     blade_properties : RotorConfig fields of the Sharpe blade (omega_v, omega_w, omega_phi, lock_number,
     chord_over_R, ...), laid over the ``rotor`` group; measured_damping_csv : CSV with columns pitch_deg [deg]
-    and lag_damping [-Re(s)/Omega per rev, + = stable], relative to the working folder. Its pitches are added
-    to sweep.pitch_deg (``pipeline.sharpe``).
+    and lag_damping [-Re(s)/Omega per rev, + = stable] (or decay_rate_per_s [1/s] with rotor_speed_rpm),
+    relative to the working folder. Its pitches are added to sweep.pitch_deg (``pipeline.sharpe``).
     """
 
     blade_properties: dict[str, Any] = field(default_factory=dict)
     measured_damping_csv: Optional[str] = None
+    rotor_speed_rpm: Optional[float] = None     # only for a CSV that gives decay_rate_per_s [1/s]
 
 
 @dataclass
@@ -375,9 +376,9 @@ def _apply_sharpe(obj: Config) -> set[str]:
 
         path = Path(obj.sharpe.measured_damping_csv).expanduser().resolve()
         try:
-            measured = read_measured_damping(path)
+            measured = read_measured_damping(path, obj.sharpe.rotor_speed_rpm)
         except MeasuredDataError as exc:
-            fail("sharpe.measured_damping_csv", str(exc))
+            fail(exc.key, str(exc))
         pitches = measured["pitch_deg"].tolist()
         outside = [p for p in pitches if abs(p) > PITCH_LIMIT_DEG]
         if outside:

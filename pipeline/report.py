@@ -387,8 +387,9 @@ def _write_sharpe(tables: dict[str, pd.DataFrame], study_dir: Path,
     path = sharpe_cfg["measured_damping_csv"]
     if sharpe.file_digest(path) != sharpe_cfg["measured_sha256"]:
         raise RuntimeError(f"sharpe.measured_damping_csv: {path} changed while the study ran; run it again")
-    measured = sharpe.read_measured_damping(path)
-    correlation = sharpe.correlation_table(tables["eigenvalues"], measured)
+    rpm = sharpe_cfg.get("rotor_speed_rpm")
+    measured = sharpe.read_measured_damping(path, rpm)
+    correlation = sharpe.correlation_table(tables["eigenvalues"], measured, rpm)
     summary = sharpe.summary_table(correlation)
     csv_path = study_dir / "sharpe_correlation.csv"
     atomic_write_bytes(csv_path, correlation.to_csv(index=False, lineterminator="\n").encode())

@@ -101,7 +101,8 @@ def report_summary(cfg: Config) -> dict[str, Any]:
 
         csv = cfg.sharpe.measured_damping_csv
         plain["sharpe"] = {"blade_properties": to_plain(dict(cfg.sharpe.blade_properties)),
-                           "measured_damping_csv": csv, "measured_sha256": file_digest(csv) if csv else None}
+                           "measured_damping_csv": csv, "measured_sha256": file_digest(csv) if csv else None,
+                           "rotor_speed_rpm": cfg.sharpe.rotor_speed_rpm}
     plain["aero"] = {k: v for k, v in plain["aero"].items() if v is not None}
     return plain
 

@@ -6,9 +6,10 @@ repository, and none are invented: the user supplies both,
 
 - ``sharpe.blade_properties``: a mapping of rotor fields (the names of ``conf/rotor/hingeless.yaml``, i.e. of
   ``rotorcore.params.RotorParameters``), laid over the ``rotor`` group;
-- ``sharpe.measured_damping_csv``: a CSV with columns ``pitch_deg`` (collective, deg) and ``lag_damping``
-  (-Re(s)/Omega of the first lag mode, per rev, positive = stable; a measured decay rate sigma in 1/s is
-  sigma / Omega). Further columns are ignored; several points at one pitch are kept.
+- ``sharpe.measured_damping_csv``: a CSV with columns ``pitch_deg`` (collective, deg) and either ``lag_damping``
+  (-Re(s)/Omega of the first lag mode, per rev, positive = stable) or ``decay_rate_per_s`` (the measured decay
+  rate sigma of the lag mode in 1/s, as test reports give it; then ``sharpe.rotor_speed_rpm`` is needed and
+  lag_damping = sigma / Omega). Further columns are ignored; several points at one pitch are kept.
 
 Config validation reads and checks the CSV (a missing file, a missing column, a non-numeric or non-finite
 value, or an empty table names ``sharpe.measured_damping_csv`` and stops with exit status 2) and adds its pitches
@@ -33,14 +34,22 @@ CORRELATION_COLUMNS = ["pitch_deg", "measured_lag_damping", "aero_model", "metho
 
 
 class MeasuredDataError(ValueError):
-    """The measured-damping CSV cannot be used; the message says why (the caller names the config key)."""
+    """The measured-damping CSV cannot be used; the message says why, ``key`` which config key to fix."""
+
+    def __init__(self, message: str, key: str = "sharpe.measured_damping_csv"):
+        super().__init__(message)
+        self.key = key
 
 
-def read_measured_damping(path: str | Path) -> pd.DataFrame:
-    """The measured points (columns pitch_deg, lag_damping, in file order) of the CSV at ``path``.
+DECAY_RATE = "decay_rate_per_s"
 
-    Raises MeasuredDataError for a missing or unreadable file, a missing column, a non-numeric or non-finite
-    value, or no rows.
+
+def read_measured_damping(path: str | Path, rotor_speed_rpm: float | None = None) -> pd.DataFrame:
+    """The measured points of the CSV at ``path``, in file order: columns pitch_deg and lag_damping [per rev],
+    plus decay_rate_per_s [1/s] when the file gives that (converted with Omega = 2 pi rotor_speed_rpm / 60).
+
+    Raises MeasuredDataError for a missing or unreadable file, a missing or ambiguous damping column, a
+    non-numeric or non-finite value, no rows, or a decay rate without a positive rotor speed.
     """
     path = Path(path)
     if not path.is_file():
@@ -50,15 +59,25 @@ def read_measured_damping(path: str | Path) -> pd.DataFrame:
     except (OSError, UnicodeDecodeError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
         raise MeasuredDataError(f"{path} is not a readable CSV ({' '.join(str(exc).split())})") from None
     frame.columns = [str(c).strip() for c in frame.columns]
-    missing = [c for c in MEASURED_COLUMNS if c not in frame.columns]
+    damping = [c for c in ("lag_damping", DECAY_RATE) if c in frame.columns]
+    expected = ("expected pitch_deg [deg] and one of lag_damping [-Re(s)/Omega, per rev, + = stable] or "
+                f"{DECAY_RATE} [1/s, + = stable]")
+    missing = [c for c in ("pitch_deg",) if c not in frame.columns] + ([] if damping else ["lag_damping"])
     if missing:
         raise MeasuredDataError(f"{path} lacks the column(s) {', '.join(missing)} (has: "
-                                f"{', '.join(frame.columns) or 'none'}); expected pitch_deg [deg] and "
-                                "lag_damping [per rev, + = stable]")
+                                f"{', '.join(frame.columns) or 'none'}); {expected}")
+    if len(damping) > 1:
+        raise MeasuredDataError(f"{path} has both lag_damping and {DECAY_RATE}: keep one ({expected})")
     if not len(frame):
         raise MeasuredDataError(f"{path} has no data rows")
+    column_names = ("pitch_deg", damping[0])
+    if damping[0] == DECAY_RATE and not (rotor_speed_rpm is not None and math.isfinite(rotor_speed_rpm)
+                                         and rotor_speed_rpm > 0):
+        raise MeasuredDataError(f"{path} gives {DECAY_RATE} [1/s]: its conversion to per rev needs the rotor "
+                                f"speed, must be a finite number > 0 rpm, got {rotor_speed_rpm!r}",
+                                key="sharpe.rotor_speed_rpm")
     out = pd.DataFrame(index=frame.index)
-    for column in MEASURED_COLUMNS:
+    for column in column_names:
         values = pd.to_numeric(frame[column], errors="coerce")
         bad = ~np.isfinite(values.to_numpy(dtype=float))
         if bad.any():
@@ -66,6 +85,8 @@ def read_measured_damping(path: str | Path) -> pd.DataFrame:
             raise MeasuredDataError(f"{path}: {column} in data row {row + 1} is {frame[column].iloc[row]!r}, "
                                     "not a finite number")
         out[column] = values.astype(float)
+    if damping[0] == DECAY_RATE:
+        out["lag_damping"] = out[DECAY_RATE] / (2.0 * math.pi * rotor_speed_rpm / 60.0)
     return out.reset_index(drop=True)
 
 
@@ -74,12 +95,14 @@ def file_digest(path: str | Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def correlation_table(eigenvalues: pd.DataFrame, measured: pd.DataFrame) -> pd.DataFrame:
+def correlation_table(eigenvalues: pd.DataFrame, measured: pd.DataFrame,
+                      rotor_speed_rpm: float | None = None) -> pd.DataFrame:
     """Every measured point against the first lag root of each wake model at the same pitch.
 
     lag_damping = -Re(s) per rev of the first lag root (order 1, Im s >= 0); difference = model - measured;
     relative_difference = difference / |measured| (nan where the measurement is 0). A model without a root at
-    a measured pitch (its equilibrium failed) gives nan there.
+    a measured pitch (its equilibrium failed) gives nan there. Where the measurement came as a decay rate
+    (``measured`` has decay_rate_per_s), both values are also given in 1/s (rotor_speed_rpm needed).
     """
     rows: list[dict[str, Any]] = []
     eig = eigenvalues
@@ -89,16 +112,23 @@ def correlation_table(eigenvalues: pd.DataFrame, measured: pd.DataFrame) -> pd.D
         lag = eig.iloc[0:0]
     models = (lag[["aero_model", "method", "n_modes"]].drop_duplicates().itertuples(index=False, name=None)
               if len(lag) else [])
+    decay = DECAY_RATE in measured.columns   # the measured value as given too, and the model's in that unit
+    omega = 2.0 * math.pi * float(rotor_speed_rpm) / 60.0 if decay else math.nan
     for aero_model, method, n_modes in models:
         curve = lag[(lag["aero_model"] == aero_model) & (lag["method"] == method) & (lag["n_modes"] == n_modes)]
-        for pitch, value in zip(measured["pitch_deg"], measured["lag_damping"]):
+        for i in range(len(measured)):
+            pitch, value = float(measured["pitch_deg"].iloc[i]), float(measured["lag_damping"].iloc[i])
             at = curve[np.isclose(curve["pitch_deg"].to_numpy(dtype=float), pitch, rtol=0.0, atol=1e-9)]
             model = float(-at["real_per_rev"].iloc[0]) if len(at) else math.nan
             diff = model - value
-            rows.append({"pitch_deg": float(pitch), "measured_lag_damping": float(value), "aero_model": aero_model,
-                         "method": method, "n_modes": int(n_modes), "lag_damping": model, "difference": diff,
-                         "relative_difference": diff / abs(value) if value != 0 else math.nan})
-    return pd.DataFrame(rows, columns=CORRELATION_COLUMNS)
+            row = {"pitch_deg": pitch, "measured_lag_damping": value, "aero_model": aero_model, "method": method,
+                   "n_modes": int(n_modes), "lag_damping": model, "difference": diff,
+                   "relative_difference": diff / abs(value) if value != 0 else math.nan}
+            if decay:
+                row.update({f"measured_{DECAY_RATE}": float(measured[DECAY_RATE].iloc[i]), DECAY_RATE: model * omega})
+            rows.append(row)
+    columns = CORRELATION_COLUMNS + ([f"measured_{DECAY_RATE}", DECAY_RATE] if decay else [])
+    return pd.DataFrame(rows, columns=columns)
 
 
 def summary_table(correlation: pd.DataFrame) -> pd.DataFrame:
@@ -157,5 +187,5 @@ def markdown(correlation: pd.DataFrame, summary: pd.DataFrame, source: str) -> l
              "difference = model - measured).", ""]
     if len(summary):
         lines += [_md_table(summary, list(summary.columns)), ""]
-    lines += [_md_table(correlation, CORRELATION_COLUMNS), ""]
+    lines += [_md_table(correlation, list(correlation.columns)), ""]
     return lines

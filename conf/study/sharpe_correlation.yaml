@@ -6,7 +6,8 @@
 #       +sharpe.blade_properties.omega_w=1.15 +sharpe.blade_properties.lock_number=5.0 \
 #       sharpe.measured_damping_csv=path/to/sharpe_damping.csv
 # (blade_properties: any fields of conf/rotor/hingeless.yaml, laid over it; the CSV: columns pitch_deg [deg]
-# and lag_damping [-Re(s)/Omega per rev, + = stable], path relative to the working folder). The measured
+# and lag_damping [-Re(s)/Omega per rev, + = stable] -- or decay_rate_per_s [1/s] with sharpe.rotor_speed_rpm --,
+# path relative to the working folder). The measured
 # pitches are added to sweep.pitch_deg; the report adds sharpe_correlation.csv and sharpe_correlation.png.
 # Without the data the run stops at once (exit status 2) with a message naming what is missing.
 defaults:

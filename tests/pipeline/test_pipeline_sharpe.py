@@ -134,3 +134,18 @@ def test_the_study_compares_the_panel_model_and_strip_theory(compose, tmp_path, 
     table = pd.read_csv(outputs / "studies" / "sharpe_correlation" / "sharpe_correlation.csv")
     assert sorted(table["aero_model"]) == ["panel3d", "strip2d"]
     assert np.isfinite(table["lag_damping"]).all() and (table["pitch_deg"] == 6.0).all()
+
+
+def test_a_measured_decay_rate_in_1_per_s_is_converted_with_the_rotor_speed(compose, tmp_path, outputs):
+    csv = _csv(tmp_path, "pitch_deg,decay_rate_per_s\n4.5,0.9\n")
+    with pytest.raises(ConfigError, match=r"^sharpe\.rotor_speed_rpm: .*decay_rate_per_s.*got None"):
+        compose(*STRIP, f"sharpe.measured_damping_csv={csv}")
+    both = _csv(tmp_path, "pitch_deg,lag_damping,decay_rate_per_s\n4.5,0.01,0.9\n", "both.csv")
+    with pytest.raises(ConfigError, match=r"^sharpe\.measured_damping_csv: .*both lag_damping and decay_rate"):
+        compose(*STRIP, f"sharpe.measured_damping_csv={both}", "sharpe.rotor_speed_rpm=1000")
+    run_study(compose(*STRIP, f"sharpe.measured_damping_csv={csv}", "sharpe.rotor_speed_rpm=1000"))
+    row = pd.read_csv(outputs / "studies" / "sharpe_correlation" / "sharpe_correlation.csv").iloc[0]
+    omega = 2 * math.pi * 1000 / 60                                   # rad/s
+    assert row["measured_lag_damping"] == pytest.approx(0.9 / omega, rel=1e-12)
+    assert row["measured_decay_rate_per_s"] == 0.9
+    assert row["decay_rate_per_s"] == pytest.approx(row["lag_damping"] * omega, rel=1e-12)
