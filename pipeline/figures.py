@@ -113,11 +113,20 @@ def tip_deflections(tables):
     eq = eq[eq["converged"].astype(bool)]
     if not len(eq):
         return None
+    sharers: dict[str, list[str]] = {}
+    if "shared_equilibrium" in eq.columns:     # one curve per equilibrium, naming the variants that share it
+        shared = eq["shared_equilibrium"].fillna("").astype(str) != ""
+        for first, group in eq[shared].groupby(eq.loc[shared, "shared_equilibrium"].astype(str), sort=False):
+            sharers[first] = list(dict.fromkeys(group["configuration"].astype(str)))
+        eq = eq[~shared]
     fig, axes = plt.subplots(1, 3, figsize=(13, 4), constrained_layout=True)
     specs = [("tip_flap", "tip flap w/R [-] (up +)"), ("tip_lag", "tip lag v/R [-] (lead +)"),
              ("tip_torsion_deg", "tip torsion φ [deg] (nose-up +)")]
     for ax, (column, ylabel) in zip(axes, specs):
         for label, group in _curves(eq):
+            others = sharers.get(str(group["configuration"].iloc[0]))
+            if others:
+                label += f"; also {', '.join(others)}"
             ax.plot(group["pitch_deg"], group[column], marker="o", ms=3, label=label)
         ax.set_xlabel(PITCH_LABEL)
         ax.set_ylabel(ylabel)

@@ -39,6 +39,8 @@ class Task:
     upstream : role -> (stage name, key) of the artifacts this task reads.
     labels : sweep coordinates of the (first) point that needs this task, used by the report.
     code : fingerprint of the source code that computes the stage (part of the key).
+    shared_with : the labels of the other sweep points that need this very task (e.g. blade-velocity
+        variants of one blade share its equilibrium), in plan order; filled by ``Plan.add``.
     """
 
     stage: str
@@ -47,6 +49,7 @@ class Task:
     upstream: dict[str, tuple[str, str]]
     labels: dict[str, Any] = field(default_factory=dict)
     code: str = ""
+    shared_with: list[dict[str, Any]] = field(default_factory=list, compare=False)
 
 
 @dataclass
@@ -57,7 +60,10 @@ class Plan:
     skipped: dict[str, str] = field(default_factory=dict)  # stage -> why it is not part of this study
 
     def add(self, task: Task) -> Task:
-        return self.tasks.setdefault(task.key, task)
+        existing = self.tasks.setdefault(task.key, task)
+        if existing is not task and task.labels != existing.labels and task.labels not in existing.shared_with:
+            existing.shared_with.append(dict(task.labels))
+        return existing
 
     def by_stage(self, stage: str) -> list[Task]:
         return [t for t in self.tasks.values() if t.stage == stage]

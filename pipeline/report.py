@@ -115,13 +115,24 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
         if task.stage == "equilibrium":
             ok = is_available(art)
             value = (lambda n: float(art.arrays[n])) if ok else (lambda n: math.nan)
-            eq_rows.append({**point, "pitch_deg": labels["pitch_deg"], "tip_lag": value("tip_lag"),
-                            "tip_flap": value("tip_flap"),
-                            "tip_torsion_deg": math.degrees(value("tip_torsion")),
-                            "thrust_coefficient": value("thrust_coefficient"), "converged": ok,
-                            "inflow_ratio": value("inflow_ratio"),
-                            "iterations": int(art.arrays["iterations"]) if ok else -1,
-                            "residual_norm": value("residual_norm"), **_hover_wake_columns(task, store, wakes)})
+            # one row per sweep point that rests on this equilibrium (blade-velocity variants of one blade
+            # share it): the first point's, then the others' (shared_equilibrium names the first)
+            owners, seen_points = [], set()
+            for at in [labels, *task.shared_with]:
+                here = tuple(at.get(name) for name in _POINT) + (at.get("pitch_deg"),)
+                if here not in seen_points:
+                    seen_points.add(here)
+                    owners.append(at)
+            for at in owners:
+                eq_rows.append({**{name: at.get(name) for name in _POINT}, "pitch_deg": at["pitch_deg"],
+                                "tip_lag": value("tip_lag"), "tip_flap": value("tip_flap"),
+                                "tip_torsion_deg": math.degrees(value("tip_torsion")),
+                                "thrust_coefficient": value("thrust_coefficient"), "converged": ok,
+                                "inflow_ratio": value("inflow_ratio"),
+                                "iterations": int(art.arrays["iterations"]) if ok else -1,
+                                "residual_norm": value("residual_norm"),
+                                "shared_equilibrium": "" if at is labels else str(labels.get("configuration")),
+                                **_hover_wake_columns(task, store, wakes)})
         elif task.stage == "eigen" and is_available(art):
             s = np.atleast_1d(art.arrays["s"]).astype(complex)
             modes = art.meta.get("mode", ["other"] * s.size)

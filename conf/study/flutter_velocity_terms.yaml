@@ -8,8 +8,9 @@
 #   source     E3 q' only (the paper's Eq. 13)
 #   bernoulli  F_A4 q' only (the paper's Eqs. 10 and 14)
 #   none       neither (the paper's Eqs. 10, 13 and 14 as printed)
-# The steady equilibrium is the same for all four (one per pitch). Profile drag is a strip term and keeps its
-# velocity derivatives in every variant; the 2-D strip roots are listed under the first configuration.
+# The steady equilibrium is the same for all four (one per pitch; equilibrium.csv lists it under each, its
+# shared_equilibrium column naming the first). Profile drag is a strip term and keeps its velocity derivatives
+# in every variant; the 2-D strip roots are listed under the first configuration.
 defaults:
   - override /aero: panel3d
 study_name: flutter_velocity_terms

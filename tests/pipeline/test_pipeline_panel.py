@@ -238,6 +238,28 @@ def test_blade_velocity_ablation_reuses_the_equilibrium_and_reaches_the_flutter_
     run_study(run["compose"]())                     # the module's outputs back to the default run (cached)
 
 
+def test_configurations_sharing_an_equilibrium_each_get_its_rows(run):
+    """Blade-velocity variants of one blade rest on one equilibrium task per pitch; equilibrium.csv lists it
+    under every configuration (identical values; shared_equilibrium names the first), and the tip-deflection
+    figure draws it once."""
+    from pipeline.plan import build_plan
+    from pipeline.stages import default_registry
+
+    variants = "sweep.configurations=[{label:full,blade_velocity:all},{label:printed,blade_velocity:none}]"
+    cfg = run["compose"](variants, "sweep.response_pitch_deg=[]", "sweep.methods=[direct]", "sweep.n_modes=[0]")
+    plan = build_plan(cfg, default_registry())
+    assert len(plan.by_stage("equilibrium")) == 1 and len(plan.by_stage("eigen")) == 2
+    run_study(cfg)
+    eq = pd.read_csv(run["outputs"] / "studies" / "smoke" / "equilibrium.csv", keep_default_na=False)
+    assert eq["configuration"].tolist() == ["full", "printed"]
+    assert eq["shared_equilibrium"].tolist() == ["", "full"]
+    for column in ("tip_lag", "tip_flap", "tip_torsion_deg", "thrust_coefficient"):
+        assert eq[column].iloc[0] == eq[column].iloc[1]
+    eig = pd.read_csv(run["outputs"] / "studies" / "smoke" / "eigenvalues.csv")
+    assert set(eig["configuration"]) == {"full", "printed"}
+    run_study(run["compose"]())                     # the module's outputs back to the default run (cached)
+
+
 def test_changing_omega_v_reuses_geometry_influence_and_basis(run):
     manifest = run_study(run["compose"]("rotor.omega_v=0.8"))
     _assert_reuse(manifest, cached=("geometry", "influence", "mrom"),
