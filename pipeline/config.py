@@ -371,6 +371,9 @@ def _apply_sharpe(obj: Config) -> set[str]:
     if props and obj.sweep.omega_v is not None:
         fail("sweep.omega_v", "must be null for the Sharpe correlation (omega_v is the blade's, "
              "sharpe.blade_properties.omega_v)")
+    rpm = obj.sharpe.rotor_speed_rpm
+    if rpm is not None and not (_finite(rpm) and rpm > 0):
+        fail("sharpe.rotor_speed_rpm", f"must be a finite number > 0 rpm or null, got {rpm!r}")
     if obj.sharpe.measured_damping_csv:
         from .sharpe import MeasuredDataError, read_measured_damping
 

@@ -64,6 +64,7 @@ def test_missing_measured_damping_file_is_refused(compose, tmp_path):
     ("+sharpe.blade_properties.omega_w=0.9", "sharpe.blade_properties.omega_w = 0.9"),  # RotorParameters' check
     ("+sharpe.blade_properties.cd0=-0.01", "sharpe.blade_properties.cd0: must be"),       # the schema's range
     ("sweep.omega_v=[1.2]", "sweep.omega_v: must be null"),
+    ("sharpe.rotor_speed_rpm=-1000", "sharpe.rotor_speed_rpm: must be a finite number > 0"),
 ])
 def test_bad_blade_properties_are_refused_naming_the_key(compose, tmp_path, override, key):
     csv = _csv(tmp_path, "pitch_deg,lag_damping\n2,0.01\n")
