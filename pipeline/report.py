@@ -130,9 +130,8 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
                                 "thrust_coefficient": value("thrust_coefficient"), "converged": ok,
                                 "inflow_ratio": value("inflow_ratio"),
                                 "iterations": int(art.arrays["iterations"]) if ok else -1,
-                                "residual_norm": value("residual_norm"),
-                                "shared_equilibrium": "" if at is labels else str(labels.get("configuration")),
-                                **_hover_wake_columns(task, store, wakes)})
+                                "residual_norm": value("residual_norm"), **_hover_wake_columns(task, store, wakes),
+                                "shared_equilibrium": "" if at is labels else str(labels.get("configuration"))})
         elif task.stage == "eigen" and is_available(art):
             s = np.atleast_1d(art.arrays["s"]).astype(complex)
             modes = art.meta.get("mode", ["other"] * s.size)
