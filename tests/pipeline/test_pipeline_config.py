@@ -108,6 +108,17 @@ def test_malformed_override_exits_nonzero_in_one_line_and_writes_nothing(tmp_pat
     assert not list(tmp_path.iterdir())  # not even a Hydra log folder
 
 
+def test_a_config_error_behind_a_command_line_flag_still_exits_2_in_one_line(tmp_path):
+    """A flag (here -cd, the config folder) sends the run straight to Hydra, past the precheck: the job's own
+    validation must still end in one error line and exit status 2, not a traceback."""
+    result = _run_cli(tmp_path, "-cd", str(REPO / "conf"), "+study=smoke", "rotor.omega_v=-0.7")
+    assert result.returncode == 2, result.stderr
+    errors = [line for line in result.stderr.strip().splitlines() if line.startswith("error: ")]
+    assert errors == [line for line in result.stderr.strip().splitlines() if line.strip()]
+    assert len(errors) == 1 and "rotor.omega_v" in errors[0] and "Traceback" not in result.stderr
+    assert not (tmp_path / "out" / "studies").exists() and not (tmp_path / "out" / "cache").exists()
+
+
 @pytest.mark.parametrize("study, counts", [
     # 3-D: 4 omega_v x 21 pitches (0-15 deg by 1, 17-25 by 2), panel + strip comparison; one geometry and
     # eigenbasis per pitch (omega_v is not in them); eigen: direct, MROM-4, MROM-20 + strip; flutter:
