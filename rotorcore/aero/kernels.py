@@ -58,7 +58,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import _kernels_jit
+
 FOUR_PI = 4.0 * np.pi
+#: source/doublet influence by the compiled pair loop (``_kernels_jit``, numba) where numba imports; False
+#: selects the vectorised numpy blocks below (the reference: the two agree to round-off)
+USE_COMPILED = _kernels_jit.AVAILABLE
 #: width of the shell beyond the far-field radius over which the exact and point-singularity influences are
 #: blended (fraction of that radius)
 FAR_FIELD_BLEND = 0.2
@@ -274,9 +279,11 @@ def _influence(panels, points, self_panel, far_field_factor, block_size, with_so
     if not far_field_factor > 0.0:
         raise ValueError(f"far_field_factor must be positive, got {far_field_factor}")
 
+    far_radius = far_field_factor * panels.diameters if np.isfinite(far_field_factor) else None
+    if USE_COMPILED:
+        return _kernels_jit.influence(panels, points, self_panel, far_radius, FAR_FIELD_BLEND, with_source)
     source = np.empty((n_points, n_panels)) if with_source else None
     doublet = np.empty((n_points, n_panels))
-    far_radius = far_field_factor * panels.diameters if np.isfinite(far_field_factor) else None
     # exact inside far_radius, point singularity beyond (1 + FAR_FIELD_BLEND) far_radius, a C1 blend between:
     # the influence coefficients are then continuous functions of the geometry (no jumps when a deflected
     # blade moves a pair across the threshold; Newton / fixed-point iterations and difference quotients on
