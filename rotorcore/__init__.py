@@ -1,4 +1,4 @@
-"""rotorcore: physics of a hingeless rotor blade in hover (pure numpy/scipy, no I/O).
+"""rotorcore: physics of a hingeless rotor blade in hover (pure numpy/scipy, numba for one kernel; no I/O).
 
 Conventions (stated once, used everywhere)
 -----------------------------------------
