@@ -349,7 +349,8 @@ def source_doublet_influence(
         (r_k + r_k+1 - d_k)).
     far_field_factor : pairs farther than this many panel diameters from the centroid use point singularities
         -A / (4 pi r) and A n.(P - c) / (4 pi r^3); ``np.inf`` disables the approximation.
-    block_size : points per block (default: about 2.5e5 / N), bounding the memory to O(block_size * N).
+    block_size : points per block (default: about 2.5e5 / N), bounding the numpy path's work arrays to
+        O(block_size * N); the compiled loop (``USE_COMPILED``) has none and ignores it.
     Returns (S, C), each (M, N), dimensionless for C and in length units for S.
     """
     source, doublet = _influence(panels, points, self_panel, far_field_factor, block_size, with_source=True)
