@@ -91,6 +91,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--points", type=int, default=5000, help="field points for the large wake sum")
     parser.add_argument("--wake-rows", type=int, default=2880, help="rows per strip of the large wake")
+    parser.add_argument("--numpy", action="store_true", help="time the numpy kernel instead of the compiled loop")
     args = parser.parse_args(argv)
 
     # Default discretisation: 2 blades x 28 x 10 body panels, 2 x 10 strips x 144 wake rows (5 deg, 2 revs).
@@ -98,6 +99,12 @@ def main(argv=None):
     body = panel_set(body_corners)
     wake = panel_set(wake_corners)
     n_body, n_wake = body.n_panels, wake.n_panels
+    import rotorcore.aero.kernels as kernels_module
+    if args.numpy:
+        kernels_module.USE_COMPILED = False
+    if kernels_module.USE_COMPILED:     # compile the numba loop (once per process) outside the timings
+        source_doublet_influence(body, body.centroids[:2], self_panel=np.arange(2))
+    print(f"kernel: {'compiled (numba)' if kernels_module.USE_COMPILED else 'numpy'}")
     (s_bb, c_bb), t_bb = timed(source_doublet_influence, body, body.centroids, self_panel=np.arange(n_body))
     c_wb, t_wb = timed(doublet_potential, wake, body.centroids)
     _, t_bb_exact = timed(
@@ -105,7 +112,6 @@ def main(argv=None):
     )
     total = t_bb + t_wb
     # the C1 far-field blend (kernels.FAR_FIELD_BLEND) against the abrupt switch it replaced, same run
-    import rotorcore.aero.kernels as kernels_module
     blend = kernels_module.FAR_FIELD_BLEND
     kernels_module.FAR_FIELD_BLEND = 0.0
     try:
