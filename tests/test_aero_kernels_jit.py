@@ -67,3 +67,23 @@ def test_compiled_source_and_doublet_equal_the_numpy_kernel(use, far_field_facto
     np.testing.assert_allclose(c, c_ref, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(d, d_ref, rtol=1e-12, atol=1e-15)
     np.testing.assert_array_equal(np.diag(c[: panels.n_panels]), -0.5)
+
+
+@pytest.mark.parametrize("z", [0.98 + 0.05j, 1.02 - 0.3j, 0.97, 1.5])
+@pytest.mark.parametrize("shape", [(60,), (60, 1), (60, 7)])
+@pytest.mark.parametrize("last_row_factor", [0.0, 1.0 - 1e-3])
+def test_compiled_wake_row_recursion_equals_the_numpy_row_sweep(monkeypatch, z, shape, last_row_factor):
+    from rotorcore.aero import discrete
+
+    layout = discrete.WakeLayout(n_strips=4, n_rows=15, last_row_factor=last_row_factor)
+    b = np.random.default_rng(3).normal(size=shape)
+    monkeypatch.setattr(discrete, "USE_COMPILED", False)
+    ref = layout.shift_resolve(z, b)
+    monkeypatch.setattr(discrete, "USE_COMPILED", True)
+    out = layout.shift_resolve(z, b)
+    assert out.shape == ref.shape and out.dtype == ref.dtype
+    np.testing.assert_allclose(out, ref, rtol=1e-13, atol=1e-15 * np.abs(ref).max())
+    # and it is the resolvent: (z I - S_h) x = b
+    flat = b.reshape(60, -1)
+    residual = z * out.reshape(60, -1) - layout.shift_matrix() @ out.reshape(60, -1) - flat
+    assert np.abs(residual).max() < 1e-12 * np.abs(flat).max()

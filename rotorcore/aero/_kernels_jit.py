@@ -1,5 +1,6 @@
-"""Compiled (numba) loop of the source/doublet influence kernel: the same arithmetic as ``kernels._influence``
-and ``kernels._near_field``, pair by pair, without the block temporaries.
+"""Compiled (numba) loops of two hot paths: the source/doublet influence kernel (the same arithmetic as
+``kernels._influence`` and ``kernels._near_field``, pair by pair, without the block temporaries) and the
+wake-row recursion of ``discrete.WakeLayout.shift_resolve`` (the resolvent solves of the root tracking).
 
 Used by ``kernels._influence`` when numba imports (``AVAILABLE``); the numpy path stays as the reference and
 the fallback (``tests/test_aero_kernels_jit.py`` holds the two to round-off). Compiled in memory on first
@@ -131,9 +132,35 @@ def _influence_loop(points, centroids, normals, tangents_l, tangents_m, local_co
                 source[i, j] = s_near
 
 
+def _row_recursion(rows, z, last_row_factor, out):
+    """out[s, r, c] = (rows[s, r, c] + out[s, r - 1, c]) / pivot_r, pivot z (z - last_row_factor on the last
+    row): the per-strip wake-row recursion of ``discrete.WakeLayout.shift_resolve``; rows (n_strips, n_rows,
+    k) of out's dtype."""
+    n_strips, n_rows, n_cols = rows.shape
+    last = z - last_row_factor
+    for s in range(n_strips):
+        for c in range(n_cols):
+            out[s, 0, c] = rows[s, 0, c] / (last if n_rows == 1 else z)
+        for r in range(1, n_rows):
+            pivot = last if r == n_rows - 1 else z
+            for c in range(n_cols):          # contiguous in c
+                out[s, r, c] = (rows[s, r, c] + out[s, r - 1, c]) / pivot
+
+
 if AVAILABLE:
     _solid_angle = numba.njit(cache=False, nogil=True)(_solid_angle)
     _influence_loop = numba.njit(cache=False, nogil=True)(_influence_loop)
+    _row_recursion = numba.njit(cache=False, nogil=True)(_row_recursion)
+
+
+def row_recursion(rows: np.ndarray, z, last_row_factor: float) -> np.ndarray:
+    """(n_strips, n_rows, k) solution of the row recursion (see ``_row_recursion``), dtype of rows and z."""
+    dtype = np.result_type(rows, z, float)
+    rows = np.ascontiguousarray(rows, dtype=dtype)
+    out = np.empty(rows.shape, dtype=dtype)
+    scalar = complex(z) if np.issubdtype(dtype, np.complexfloating) else float(z)
+    _row_recursion(rows, scalar, float(last_row_factor), out)
+    return out
 
 
 def influence(panels, points, self_panel, far_radius, blend, with_source):

@@ -20,6 +20,12 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from . import _kernels_jit
+
+#: the wake-row recursion of WakeLayout.shift_resolve by the compiled loop where numba imports (False: the
+#: numpy row sweep, the reference)
+USE_COMPILED = True
+
 
 @dataclass(frozen=True)
 class WakeLayout:
@@ -69,6 +75,9 @@ class WakeLayout:
         """
         b = np.asarray(b)
         rows = b.reshape((self.n_strips, self.n_rows) + b.shape[1:])
+        if _kernels_jit.AVAILABLE and USE_COMPILED:    # the same recursion, compiled (4-10x at 144 rows)
+            flat = rows.reshape(self.n_strips, self.n_rows, -1)
+            return _kernels_jit.row_recursion(flat, z, self.last_row_factor).reshape(b.shape)
         x = np.empty(rows.shape, dtype=np.result_type(rows, z, float))
         previous = 0.0
         for r in range(self.n_rows):
