@@ -9,10 +9,13 @@ step, 2-revolution dynamic wake (the `flutter_boundary` defaults), at one collec
 1. ``source_doublet_influence`` of the two blades on their own collocation points (the body block of Eq. 1);
 2. the rigid-rotor hover wake (the ``geometry`` stage: the thrust-iterated prescribed wake, a dozen panel
    solutions);
-3. the 3-D equilibrium on the deflected blade (the ``equilibrium`` stage: outer load/geometry loop).
+3. the 3-D equilibrium on the deflected blade (the ``equilibrium`` stage: outer load/geometry loop);
+4. the direct wake's structural roots on the linear model of that equilibrium (the ``eigen`` stage: root
+   tracking by Newton on Woodbury resolvents, whose wake-row recursion is ``discrete.USE_COMPILED``).
 
-Each piece runs with ``kernels.USE_COMPILED`` False (numpy) and True (numba; compiled once before timing),
-and the results are compared: matrices entry by entry, C_T and the tip deflections.
+Pieces 1-3 run with ``kernels.USE_COMPILED`` False (numpy) and True (numba), piece 4 with
+``discrete.USE_COMPILED``; everything is compiled once before timing, and the results are compared: matrices
+entry by entry, C_T, the tip deflections and the roots.
 """
 
 from __future__ import annotations
@@ -33,7 +36,8 @@ import numpy as np  # noqa: E402
 
 from rotorcore.aero import kernels  # noqa: E402
 from rotorcore.aero.panel_aero import PanelAerodynamics, PanelSettings, hover_wake  # noqa: E402
-from rotorcore.aeroelastic3d import solve_panel_equilibrium  # noqa: E402
+from rotorcore.aero import discrete  # noqa: E402
+from rotorcore.aeroelastic3d import direct_wake_space, linearize_panel, panel_roots, solve_panel_equilibrium  # noqa: E402
 from rotorcore.params import RotorParameters  # noqa: E402
 from rotorcore.structure.beam import BladeModel  # noqa: E402
 
@@ -82,6 +86,20 @@ def main() -> None:
             body, body.centroids, self_panel=np.arange(body.n_panels)), max(args.repeat, 3))
     (t_np, (s_np, c_np)), (t_jit, (s_jit, c_jit)) = pieces[False], pieces[True]
 
+    # the direct roots of the linear model about the (compiled-kernel) equilibrium
+    kernels.USE_COMPILED = True
+    hover = results[True]["hover"]
+    aero = PanelAerodynamics(params, settings, pitch, hover.model.wake)
+    lin = linearize_panel(blade, aero, results[True]["eq"])
+    space = direct_wake_space(lin)
+    discrete.USE_COMPILED = True
+    panel_roots(lin, blade, space)                      # compiles the row recursion
+    roots = {}
+    for compiled in (False, True):
+        discrete.USE_COMPILED = compiled
+        roots[compiled] = _timed(lambda: panel_roots(lin, blade, space), args.repeat)
+    discrete.USE_COMPILED = True
+
     print(f"Table-1 rotor, omega_v 1.2 / omega_w 1.15 / omega_phi 2.5, {settings.n_chord} x {settings.n_span} "
           f"panels, dpsi {math.degrees(settings.dpsi):g} deg, {args.pitch:g} deg collective; best of "
           f"{args.repeat} (BLAS 1 thread)")
@@ -91,7 +109,11 @@ def main() -> None:
     for name, key in (("hover wake (geometry stage)", "wake_s"), ("3-D equilibrium (equilibrium stage)", "equilibrium_s")):
         a, b = results[False][key], results[True][key]
         print(f"{name:44s} {a:10.3f} {b:10.3f} {a / b:8.1f}x")
+    (r_np, roots_np), (r_jit, roots_jit) = roots[False], roots[True]
+    print(f"{'direct structural roots (eigen stage)':44s} {r_np:10.3f} {r_jit:10.3f} {r_np / r_jit:8.1f}x")
     print("agreement (numba against numpy):")
+    worst = max(abs(a.s - b.s) for a, b in zip(roots_np, roots_jit))
+    print(f"  direct roots: {len(roots_np)} roots, max |ds| {worst:.1e} per rev")
     print(f"  body block: max |dS| {np.abs(s_jit - s_np).max():.2e}, max |dC| {np.abs(c_jit - c_np).max():.2e}")
     h0, h1 = results[False]["hover"], results[True]["hover"]
     print(f"  hover wake C_T: {h0.thrust_coefficient:.12e} vs {h1.thrust_coefficient:.12e}")
