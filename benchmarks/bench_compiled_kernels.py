@@ -24,7 +24,6 @@ import argparse
 import math
 import os
 import sys
-import time
 from pathlib import Path
 
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
@@ -41,14 +40,7 @@ from rotorcore.aeroelastic3d import direct_wake_space, linearize_panel, panel_ro
 from rotorcore.params import RotorParameters  # noqa: E402
 from rotorcore.structure.beam import BladeModel  # noqa: E402
 
-
-def _timed(fn, repeat):
-    best, out = math.inf, None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t)
-    return best, out
+from bench_hot_paths import best_of as _timed  # noqa: E402  (best of n runs: (seconds, result))
 
 
 def main() -> None:
