@@ -562,7 +562,8 @@ def check_sharpe(obj: Config) -> None:
         fail("sharpe." + missing[0], "the Sharpe correlation needs data that this repository does not ship: "
              "set sharpe.blade_properties (a mapping of rotor fields of the Sharpe blade: omega_v, omega_w, "
              "omega_phi, lock_number, chord_over_R, cd0, n_blades, ...) and sharpe.measured_damping_csv "
-             "(a CSV with columns pitch_deg, lag_damping [per rev]); missing: "
+             "(a CSV with columns pitch_deg and lag_damping [per rev], or decay_rate_per_s [1/s] with "
+             "sharpe.rotor_speed_rpm); missing: "
              + ", ".join(f"sharpe.{k}" for k in missing))
 
 
