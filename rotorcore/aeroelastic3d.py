@@ -24,8 +24,8 @@ import scipy.sparse as sp
 
 from .aero.panel_aero import PanelAerodynamics, SteadyPanelLoads, dynamic_system
 from .aero.strip import ProfileDrag
-from .coupled import (PanelLoadLinearization, StructuralRoot, assemble_coupled, dense_resolvent,
-                      shifted_wake_resolvent, track_structural_roots)
+from .coupled import (PanelLoadLinearization, StructuralRoot, assemble_coupled, coupling_family,
+                      dense_resolvent, shifted_wake_resolvent, track_structural_roots)
 from .equilibrium import Equilibrium, LoadIteration, solve_equilibrium, solve_loads_equilibrium
 from .linear import LinearSystem, linearize
 from .aero.strip import StripTheory
@@ -257,13 +257,20 @@ def _resolvent(lin, space):
     return dense_resolvent(space.A)
 
 
-def panel_roots(lin: PanelLinearModel, blade, space: WakeStateSpace, coupling_steps: int = 10) -> list[StructuralRoot]:
+def panel_roots(lin: PanelLinearModel, blade, space: WakeStateSpace, coupling_steps: int = 10,
+                roots=None) -> list[StructuralRoot]:
     """Structural roots of the coupled system, labelled by continuation from the structure alone
-    (coupling 0 -> 1, ``coupled.track_structural_roots``); s per rev."""
+    (coupling 0 -> 1, ``coupled.track_structural_roots``); s per rev.
+    roots : (mode, order) pairs to compute, e.g. [("lag", 1)] (default: every structural root).  Each root
+    is followed on its own, so a subset gives the same values as the full set."""
     resolvent = _resolvent(lin, space)
-    return track_structural_roots(
-        lambda a: assemble_coupled(lin.structure, lin.loads, space, lin.dpsi, coupling=a),
-        lambda _sys: resolvent, lin.structure_roots, lin.dpsi, n_steps=coupling_steps)
+    sr = lin.structure_roots
+    select = None
+    if roots is not None:
+        wanted = {(str(m), int(o)) for m, o in roots}
+        select = [i for i in range(len(sr.s)) if (str(sr.mode[i]), int(sr.order[i])) in wanted]
+    return track_structural_roots(coupling_family(lin.structure, lin.loads, space, lin.dpsi),
+                                  lambda _sys: resolvent, sr, lin.dpsi, n_steps=coupling_steps, select=select)
 
 
 def panel_time_response(lin: PanelLinearModel, blade, space: WakeStateSpace, eq: Equilibrium, n_steps: int,

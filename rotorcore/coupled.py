@@ -22,6 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
+from .mrom import real_times
+
 
 @dataclass(frozen=True)
 class PanelLoadLinearization:
@@ -182,6 +184,16 @@ def assemble_coupled(structure, aero: PanelLoadLinearization | None, wake_space,
     ``rotorcore.mrom.WakeStateSpace`` (direct or modal).  ``coupling`` scales every panel-load term (0 gives
     the structure alone, with the wake driven but not feeding back; used for root identification).
     """
+    return coupling_family(structure, aero, wake_space, dpsi)(coupling)
+
+
+def coupling_family(structure, aero: PanelLoadLinearization | None, wake_space, dpsi: float):
+    """``coupling -> assemble_coupled(structure, aero, wake_space, dpsi, coupling)``, with the parts that do
+    not depend on the coupling computed once: the source-strength maps A11^-1 dw_b/dq, A11^-1 dw_b/dq' and
+    the load maps G+- P_s of the wake state (for the direct wake 2 n_dof adjoint wake-to-body products, the
+    costly part of a build).  The panel-load terms are linear in the coupling, so the family's system at
+    coupling a holds a times the coupling-1 products (equal to a build at a up to round-off; at a = 1 and 0
+    exactly)."""
     if not (dpsi > 0 and np.isfinite(dpsi)):
         raise ValueError(f"dpsi must be a positive time step, got {dpsi!r}")
     n = structure.M.shape[0]
@@ -193,31 +205,36 @@ def assemble_coupled(structure, aero: PanelLoadLinearization | None, wake_space,
         f_phi = f_phid = np.zeros((n, zero_nb.shape[0]))
         u_q = u_y = zero_nb
     else:
-        f_q, f_y = coupling * aero.force_q, coupling * aero.force_y
-        f_phi, f_phid = coupling * aero.force_phi, coupling * aero.force_phi_rate
+        f_q, f_y = aero.force_q, aero.force_y
+        f_phi, f_phid = aero.force_phi, aero.force_phi_rate
         u_q = aero.a11_solve(aero.rhs_q)
         u_y = aero.a11_solve(aero.rhs_y)
     kx = wake_space.kutta_index
     b = np.asarray(wake_space.B)
-    eye, zero = np.eye(n), np.zeros((n, n))
-    k_eff, c_eff = K - f_q, C - f_y
-    struct_left = np.block([[eye, -0.5 * h * eye], [0.5 * h * k_eff, M + 0.5 * h * c_eff]])
-    struct_right = np.block([[eye, 0.5 * h * eye], [-0.5 * h * k_eff, M - 0.5 * h * c_eff]])
+    eye = np.eye(n)
     d_body = np.asarray(wake_space.D_body)
-    g_plus = 0.5 * h * f_phi + f_phid
-    g_minus = 0.5 * h * f_phi - f_phid
+    g_plus1 = 0.5 * h * f_phi + f_phid
+    g_minus1 = 0.5 * h * f_phi - f_phid
     ps = wake_space.C_body
     if isinstance(ps, np.ndarray):
-        g_plus_ps, g_minus_ps = g_plus @ ps, g_minus @ ps
+        g_plus_ps1, g_minus_ps1 = g_plus1 @ ps, g_minus1 @ ps
     else:                                   # LinearOperator: (G P_s)^T = P_s^T G^T, n_dof adjoint products
-        g_plus_ps = np.asarray(ps.T @ g_plus.T).T
-        g_minus_ps = np.asarray(ps.T @ g_minus.T).T
-    return CoupledSystem(
-        dpsi=h, n_wake_state=b.shape[0], n_dof=n, wake_A=wake_space.A,
-        wake_in_q=b @ u_q[kx], wake_in_y=b @ u_y[kx], body_x=wake_space.C_body,
-        body_q=u_q + d_body @ u_q[kx], body_y=u_y + d_body @ u_y[kx],
-        struct_left=struct_left, struct_right=struct_right,
-        g_plus=g_plus, g_minus=g_minus, g_plus_ps=g_plus_ps, g_minus_ps=g_minus_ps)
+        g_ps = np.asarray(ps.T @ np.vstack([g_plus1, g_minus1]).T).T
+        g_plus_ps1, g_minus_ps1 = g_ps[:n], g_ps[n:]
+    fixed = dict(dpsi=h, n_wake_state=b.shape[0], n_dof=n, wake_A=wake_space.A,
+                 wake_in_q=b @ u_q[kx], wake_in_y=b @ u_y[kx], body_x=wake_space.C_body,
+                 body_q=u_q + d_body @ u_q[kx], body_y=u_y + d_body @ u_y[kx])
+
+    def at(coupling: float = 1.0) -> CoupledSystem:
+        a = float(coupling)
+        k_eff, c_eff = K - a * f_q, C - a * f_y
+        struct_left = np.block([[eye, -0.5 * h * eye], [0.5 * h * k_eff, M + 0.5 * h * c_eff]])
+        struct_right = np.block([[eye, 0.5 * h * eye], [-0.5 * h * k_eff, M - 0.5 * h * c_eff]])
+        return CoupledSystem(**fixed, struct_left=struct_left, struct_right=struct_right,
+                             g_plus=a * g_plus1, g_minus=a * g_minus1,
+                             g_plus_ps=a * g_plus_ps1, g_minus_ps=a * g_minus_ps1)
+
+    return at
 
 
 def continuous_roots(z: np.ndarray, dpsi: float) -> np.ndarray:
@@ -247,9 +264,13 @@ def shifted_wake_resolvent(wake):
     per-strip row recursion of ``WakeLayout.shift_resolve`` with the rank-n_kutta Kutta feedback added back by
     the Woodbury identity (``WakeOnlySystem.resolvent_solver``).  Cost O(n_wake (k + n_kutta)) per call."""
 
+    last = {}                   # the solver of the last z: Newton asks for two right-hand sides per z
+
     def solve(z, rhs):
+        if last.get("z") != z:
+            last["z"], last["solve"] = z, wake.resolvent_solver(z)
         rhs2 = rhs.reshape(rhs.shape[0], -1)
-        return wake.resolvent_solver(z)(rhs2).reshape(rhs.shape)
+        return last["solve"](rhs2).reshape(rhs.shape)
 
     return solve
 
@@ -267,6 +288,10 @@ class StructuralRoot:
 
 
 def _schur_parts(system: CoupledSystem):
+    """(L_s, R_s, W) of ``schur_complement``, computed once per system (Newton evaluates S(z) many times)."""
+    cached = system.__dict__.get("_schur_parts")
+    if cached is not None:
+        return cached
     n = system.n_dof
     left_s = system.struct_left.copy()
     right_s = system.struct_right.copy()
@@ -275,7 +300,10 @@ def _schur_parts(system: CoupledSystem):
     right_s[n:, :n] += system.g_minus @ system.body_q
     right_s[n:, n:] += system.g_minus @ system.body_y
     w_in = np.hstack([system.wake_in_q, system.wake_in_y])               # (nx, 2n)
-    return left_s, right_s, w_in
+    g_ps = np.vstack([system.g_plus_ps, system.g_minus_ps])              # (2n, nx): [G+ P_s; G- P_s]
+    parts = (left_s, right_s, w_in, g_ps)
+    system.__dict__["_schur_parts"] = parts     # frozen dataclass: a memo, not a field
+    return parts
 
 
 def schur_complement(system: CoupledSystem, resolvent, z: complex, derivative: bool = False):
@@ -283,18 +311,20 @@ def schur_complement(system: CoupledSystem, resolvent, z: complex, derivative: b
 
         S(z) = z L_s - R_s - (z G+ + G-) P_s (z I - A)^{-1} W
     (and dS/dz if ``derivative``).  P_s is the wake-to-body map, W the structural input into the wake."""
-    left_s, right_s, w_in = _schur_parts(system)
+    left_s, right_s, w_in, g_ps = _schur_parts(system)
     n = system.n_dof
     r1 = resolvent(z, w_in)
+    g_r1 = real_times(g_ps, r1)                                          # [G+ P_s r1; G- P_s r1]
     coup = np.zeros((2 * n, w_in.shape[1]), dtype=complex)
-    coup[n:] = (z * system.g_plus_ps + system.g_minus_ps) @ r1
+    coup[n:] = z * g_r1[:n] + g_r1[n:]
     s = z * left_s - right_s - coup
     if not derivative:
         return s
-    r2 = resolvent(z, r1)
+    g_r2 = real_times(g_ps, resolvent(z, r1))
     dcoup = np.zeros_like(coup)
-    dcoup[n:] = system.g_plus_ps @ r1 - (z * system.g_plus_ps + system.g_minus_ps) @ r2
+    dcoup[n:] = g_r1[:n] - (z * g_r2[:n] + g_r2[n:])
     return s, left_s - dcoup
+
 
 
 def refine_root(system: CoupledSystem, resolvent, z0: complex, tol: float = 1e-12, max_iter: int = 40):
@@ -313,15 +343,18 @@ def refine_root(system: CoupledSystem, resolvent, z0: complex, tol: float = 1e-1
 
 
 def track_structural_roots(build, resolvent_of, structure_roots, dpsi: float, n_steps: int = 10,
-                           tol: float = 1e-12):
+                           tol: float = 1e-12, select=None, path_tol: float = 1e-8):
     """Structural roots of the coupled system, identified by continuation in the aerodynamic coupling.
 
     build(alpha) -> CoupledSystem with every panel-load term scaled by alpha; resolvent_of(system) -> the
     wake resolvent.  structure_roots : ``stability.Roots`` of the structure alone (M, C, K incl. profile
     drag) at the same equilibrium; at alpha = 0 their Crank-Nicolson images are exact multipliers of the
-    coupled pencil (block-triangular), and each is followed to alpha = 1 with ``refine_root``; a step that
-    does not converge, or jumps too far, is halved.  Returns a list of StructuralRoot, in the order of
-    ``structure_roots``.
+    coupled pencil (block-triangular), and each is followed to alpha = 1 with ``refine_root``: n_steps equal
+    steps, each started from the last root (a secant predictor sent the first torsion root of the Table-1
+    blade at 2 deg into a neighbouring root's basin), refined to ``path_tol`` on the way and to ``tol`` at
+    alpha = 1; a step that does not converge, or jumps too far from the last root, is halved.
+    select : indices into ``structure_roots`` to follow (default all; each root is followed on its own, so a
+    subset gives the same roots).  Returns a list of StructuralRoot, in the order of ``structure_roots``.
     """
     h = dpsi
     out = []
@@ -333,16 +366,19 @@ def track_structural_roots(build, resolvent_of, structure_roots, dpsi: float, n_
             cache[a] = (sys_, resolvent_of(sys_))
         return cache[a]
 
-    for s0, mode, order in zip(structure_roots.s, structure_roots.mode, structure_roots.order):
+    picked = range(len(structure_roots.s)) if select is None else sorted({int(i) for i in select})
+    for i in picked:
+        s0, mode, order = structure_roots.s[i], structure_roots.mode[i], structure_roots.order[i]
         z = (1 + s0 * h / 2) / (1 - s0 * h / 2)
         alpha, step, total_it = 0.0, 1.0 / n_steps, 0
         sys_, res = system_at(0.0)
-        z, vec, it = refine_root(sys_, res, z, tol)
+        z, vec, it = refine_root(sys_, res, z, path_tol)
         while alpha < 1.0 - 1e-12:
             a_next = min(1.0, round(alpha + step, 12))
             sys_, res = system_at(a_next)
+            last = a_next >= 1.0 - 1e-12
             try:
-                z_new, vec_new, it = refine_root(sys_, res, z, tol)
+                z_new, vec_new, it = refine_root(sys_, res, z, tol if last else path_tol)
                 ok = abs(z_new - z) < max(0.05, 0.5 * abs(1 - abs(z)) + 0.02)
             except RuntimeError:
                 ok = False

@@ -64,6 +64,17 @@ import scipy.sparse.linalg as spla
 
 from rotorcore.aero.discrete import DiscretePanelSystem, WakeLayout
 
+
+def real_times(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a @ b for a real a (n, k) and a real or complex b (k,) or (k, m).  A complex b is multiplied as its (k, 2m) real view
+    (real and imaginary parts interleaved), one real product, instead of promoting a to complex: about half
+    the time of ``a @ b`` for the wake-sized products of the root tracking."""
+    if np.iscomplexobj(a) or not np.iscomplexobj(b):
+        return a @ b
+    b = np.ascontiguousarray(b, dtype=complex)
+    flat = b.reshape(b.shape[0], -1).view(np.float64)
+    return np.ascontiguousarray(a @ flat).view(np.complex128).reshape(a.shape[:-1] + b.shape[1:])
+
 #: wakes up to this many unknowns get a dense T (and dense eigen-decomposition by default)
 DENSE_WAKE_LIMIT = 3000
 
@@ -222,7 +233,7 @@ class WakeOnlySystem:
 
         def solve(rhs):
             r_b = lay.shift_resolve(z, rhs)
-            return r_b - r_p @ la.lu_solve(capacitance, self.kutta_feedback @ r_b)
+            return r_b - r_p @ la.lu_solve(capacitance, real_times(self.kutta_feedback, r_b))
 
         return solve
 
@@ -722,9 +733,10 @@ class DirectWake(_WakeModel):
             c_body = -w.wake_to_body()
         else:
             a = w.operator()
+            adjoint = (lambda v: -w.panel.A12.T @ la.lu_solve(w.a11_lu, v, trans=1))   # (n_b,) or (n_b, k)
             c_body = spla.LinearOperator((n_b, n_w), matvec=lambda v: -w.body_from_wake(v),
-                                         rmatvec=lambda v: -w.panel.A12.T @ la.lu_solve(w.a11_lu, v, trans=1),
-                                         dtype=float)
+                                         matmat=lambda v: -w.body_from_wake(v), rmatvec=adjoint,
+                                         rmatmat=adjoint, dtype=float)
         return WakeStateSpace(A=a, B=w.kutta_injection.toarray(), C_wake=sp.identity(n_w, format="csr"),
                               D_wake=np.zeros((n_w, n_k)), C_body=c_body, D_body=np.zeros((n_b, n_k)),
                               kutta_index=w.kutta_index)

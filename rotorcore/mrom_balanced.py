@@ -23,9 +23,9 @@ basis of the wake vectors with that phasing, and V_r, W_r are lifted back with E
 ``aeroelastic3d.modal_wake_space`` take either; with the static correction Phi_w = H u + V_r c the steady
 state stays exact for any r (the same algebra as for eigenvectors: only W_r^T V_r = I is used).
 
-Cost: two dense Stein solves by Smith's squared iteration, O(n^3) per doubling, about 15 doublings for the
-hover wake (|z|max ~ 0.999); with the blade-phasing restriction n = n_wake / N_b (1,440 at the paper's
-panelling: ~10 s on one core).  The long 0.25-deg wakes would need a low-rank (ADI / Krylov) gramian: not
+Cost: two dense Stein solves by Smith's squared iteration (sharing the squared powers of T), O(n^3) per
+doubling, about 15 doublings for the hover wake (|z|max ~ 0.999); with the blade-phasing restriction
+n = n_wake / N_b (1,440 at the paper's panelling: ~10 s on one core).  The long 0.25-deg wakes would need a low-rank (ADI / Krylov) gramian: not
 written, so this is for the default discretisation.
 """
 
@@ -78,17 +78,36 @@ def _stein(a: np.ndarray, q: np.ndarray, tol: float = 1e-13, max_doublings: int 
     """X = a X a^T + q for a Schur-stable a, by Smith's squared iteration X <- X + a_k X a_k^T, a_k <- a_k^2
     (X after k steps sums the first 2^k terms of the series q + a q a^T + ...); 3 products per doubling.
     Raises ValueError if it does not converge (a not stable)."""
-    x = np.array(q, dtype=float, copy=True)
+    return _stein_pair(a, q, None, tol, max_doublings)[0]
+
+
+def _stein_pair(a: np.ndarray, q_reach: np.ndarray | None, q_obs: np.ndarray | None, tol: float = 1e-13,
+                max_doublings: int = 60) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """(P, Q) with P = a P a^T + q_reach and Q = a^T Q a + q_obs (None: that one is not wanted), both by
+    Smith's squared iteration with the powers a_k = a^(2^k) shared: 5 products per doubling for the pair
+    instead of 6.  Each stops when its increment falls below tol of its size.  Raises ValueError if either
+    does not converge (a not stable)."""
+    xs = {name: np.array(x, dtype=float, copy=True) for name, x in (("p", q_reach), ("q", q_obs))
+          if x is not None}
+    pending = list(xs)
     ak = np.array(a, dtype=float, copy=True)
     for _ in range(max_doublings):
-        with np.errstate(over="ignore", invalid="ignore"):
-            inc = ak @ x @ ak.T
-        x += inc
-        size = np.abs(x).max()
-        if not np.isfinite(size):
+        for name in list(pending):
+            x = xs[name]
+            with np.errstate(over="ignore", invalid="ignore"):
+                inc = ak @ x @ ak.T if name == "p" else ak.T @ x @ ak
+            x += inc
+            size = np.abs(x).max()
+            if not np.isfinite(size):
+                pending = ["diverged"]
+                break
+            if np.abs(inc).max() <= tol * size:
+                xs[name] = 0.5 * (x + x.T)
+                pending.remove(name)
+        if not pending:
+            return xs.get("p"), xs.get("q")
+        if pending == ["diverged"]:
             break
-        if np.abs(inc).max() <= tol * size:
-            return 0.5 * (x + x.T)
         with np.errstate(over="ignore", invalid="ignore"):
             ak = ak @ ak
     raise ValueError("the Stein equation of the wake gramian did not converge (is the wake-only system stable, "
@@ -118,12 +137,8 @@ def square_root_projection(lp: np.ndarray, lq: np.ndarray, n_modes: int | None, 
     return right, left, s
 
 
-def phasing_subspace(n_blades: int, n_per_blade: int, phasing: str | None) -> np.ndarray | None:
-    """Orthonormal basis E (N_b n, n) of the wake (or Kutta) vectors with a blade phasing: "collective" (the
-    same strengths on every blade), "differential" (two blades, opposite strengths) or None (no restriction).
-    Vectors are blade-major (blade 0's n values first), the layout of rotorcore.aero.discrete."""
-    if phasing is None:
-        return None
+def _phasing_weights(n_blades: int, phasing: str) -> np.ndarray:
+    """The blade weights of a phasing (unit norm): E = kron(weights[:, None], I)."""
     if phasing == "collective":
         signs = np.ones(n_blades)
     elif phasing == "differential":
@@ -132,7 +147,34 @@ def phasing_subspace(n_blades: int, n_per_blade: int, phasing: str | None) -> np
         signs = np.array([1.0, -1.0])
     else:
         raise ValueError(f"phasing must be 'collective', 'differential' or None, got {phasing!r}")
-    return np.kron(signs[:, None] / np.sqrt(n_blades), np.eye(n_per_blade))
+    return signs / np.sqrt(n_blades)
+
+
+def phasing_subspace(n_blades: int, n_per_blade: int, phasing: str | None) -> np.ndarray | None:
+    """Orthonormal basis E (N_b n, n) of the wake (or Kutta) vectors with a blade phasing: "collective" (the
+    same strengths on every blade), "differential" (two blades, opposite strengths) or None (no restriction).
+    Vectors are blade-major (blade 0's n values first), the layout of rotorcore.aero.discrete."""
+    if phasing is None:
+        return None
+    return np.kron(_phasing_weights(n_blades, phasing)[:, None], np.eye(n_per_blade))
+
+
+def phasing_restrict(matrix: np.ndarray, n_blades: int, phasing: str | None, rows: bool = True,
+                     columns: bool = True) -> np.ndarray:
+    """E^T M E (rows and columns), E^T M (rows) or M E (columns) with E = ``phasing_subspace`` of the matching
+    size, as weighted sums of the blade blocks of M instead of dense products with E (which is mostly
+    zeros): for the wake transition of the paper's panelling 0.03 s instead of 0.8 s.  phasing None: M."""
+    m = np.asarray(matrix, dtype=float)
+    if phasing is None:
+        return m
+    w = _phasing_weights(n_blades, phasing)
+    if columns:
+        n = m.shape[1] // n_blades
+        m = sum(wk * m[:, k * n:(k + 1) * n] for k, wk in enumerate(w))
+    if rows:
+        n = m.shape[0] // n_blades
+        m = sum(wk * m[k * n:(k + 1) * n] for k, wk in enumerate(w))
+    return m
 
 
 def balanced_basis(wake: WakeOnlySystem, n_modes: int | None = None, *, n_blades: int = 1,
@@ -157,11 +199,9 @@ def balanced_basis(wake: WakeOnlySystem, n_modes: int | None = None, *, n_blades
     if wake.n_wake % n_blades or wake.n_kutta % n_blades:
         raise ValueError(f"n_wake = {wake.n_wake} and n_kutta = {wake.n_kutta} must divide by n_blades = {n_blades}")
     e = phasing_subspace(n_blades, wake.n_wake // n_blades, phasing)
-    if e is not None:
-        e_k = phasing_subspace(n_blades, wake.n_kutta // n_blades, phasing)
-        t_s, b_s, c_s = e.T @ t @ e, e.T @ b @ e_k, c @ e
-    else:
-        t_s, b_s, c_s = t, b, c
+    t_s = phasing_restrict(t, n_blades, phasing)
+    b_s = phasing_restrict(b, n_blades, phasing)             # wake rows and Kutta columns
+    c_s = phasing_restrict(c, n_blades, phasing, rows=False)
     # gramians exist only for a Schur-stable T; if the accumulated last row of a wake puts a few multipliers
     # just outside the unit circle (Table-1 rotor, default decay: |z| = 1.0033 at 1 deg, 1.0002 at 4 deg),
     # balance the scaled system T / gamma with gamma = max|z| / (1 - stability_margin) instead (alpha-shifted
@@ -170,8 +210,7 @@ def balanced_basis(wake: WakeOnlySystem, n_modes: int | None = None, *, n_blades
     radius = float(np.abs(la.eigvals(t_s)).max()) if t_s.shape[0] <= 4000 else 0.0
     gamma = radius / (1.0 - stability_margin) if radius >= 1.0 else 1.0
     try:
-        p = _stein(t_s / gamma, b_s @ b_s.T)
-        q = _stein(t_s.T / gamma, c_s.T @ c_s)
+        p, q = _stein_pair(t_s / gamma, b_s @ b_s.T, c_s.T @ c_s)
     except ValueError:
         raise ValueError(f"no balanced wake basis: the gramians of the wake-only system did not converge "
                          f"(max |z| = {radius:.6f}, scaled by {gamma:.6f})") from None

@@ -52,7 +52,7 @@ import scipy.linalg as la
 
 from .mrom import WakeOnlySystem
 from .aeroelastic3d import _kutta_input_maps
-from .mrom_balanced import BalancedBasis, phasing_subspace, square_root_projection
+from .mrom_balanced import BalancedBasis, phasing_restrict, phasing_subspace, square_root_projection
 
 #: largest (phasing-restricted) wake for the dense per-node LU
 DENSE_BAND_LIMIT = 8000
@@ -143,7 +143,9 @@ def band_limited_basis(wake: WakeOnlySystem, inputs: np.ndarray, outputs: np.nda
                          "(a shorter or coarser wake, or method mrom, which uses Arnoldi)")
     t = wake.transition_matrix()
     b = wake.kutta_injection @ inputs
-    t_s, b_s, c_s = (e.T @ t @ e, e.T @ b, outputs @ e) if e is not None else (t, b, outputs)
+    t_s = phasing_restrict(t, n_blades, phasing)
+    b_s = phasing_restrict(b, n_blades, phasing, columns=False)
+    c_s = phasing_restrict(outputs, n_blades, phasing, rows=False)
     right, left, s = square_root_projection(*band_gramian_factors(t_s, b_s, c_s, theta_max, nodes), n_modes, e)
     return BandBalancedBasis(right=right, left=left, hankel=s, transition=left.T @ wake.apply(right),
                              band_per_rev=float("nan"), nodes=int(nodes))

@@ -41,7 +41,7 @@ import numpy as np
 import scipy.linalg as la
 
 from .mrom import WakeOnlySystem
-from .mrom_balanced import _stein, phasing_subspace
+from .mrom_balanced import _stein, phasing_restrict, phasing_subspace
 
 #: largest (phasing-restricted) wake for the dense gramian: 8,000 unknowns is ~0.5 GB per dense matrix
 DENSE_GRAMIAN_LIMIT = 8000
@@ -76,7 +76,7 @@ def observability_gramian(wake: WakeOnlySystem, n_blades: int = 1, phasing: str 
         raise ValueError(f"the observability gramian is dense: {size} wake unknowns exceed {DENSE_GRAMIAN_LIMIT} "
                          "(a shorter or coarser wake, or method mrom, which uses Arnoldi)")
     e = phasing_subspace(n_blades, wake.n_wake // n_blades, phasing)
-    t_s, c_s = (e.T @ t @ e, c @ e) if e is not None else (t, c)
+    t_s, c_s = phasing_restrict(t, n_blades, phasing), phasing_restrict(c, n_blades, phasing, rows=False)
     radius = float(np.abs(la.eigvals(t_s)).max())
     gamma = radius / (1.0 - stability_margin) if radius >= 1.0 else 1.0
     try:

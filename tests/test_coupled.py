@@ -163,3 +163,47 @@ def test_schur_complement_roots_are_pencil_eigenvalues(setup):
     zm = sys_m.multipliers()[0]
     for r in tracked_m:
         assert np.min(np.abs(zm - r.z)) < 1e-9
+
+
+def test_coupling_family_is_linear_in_the_coupling(setup):
+    """The family's system at coupling a has the pencil of a build whose panel sensitivities are all scaled
+    by a (its products are computed once, at coupling 1), for the operator (direct) and dense wake blocks;
+    at a = 1 it is the plain build."""
+    from dataclasses import replace
+
+    from rotorcore.coupled import coupling_family
+    blade, structure, wake, aero = setup
+    h = math.radians(5)
+    for dense in (False, True):
+        space = DirectWake(wake).state_space(dense=dense)
+        family = coupling_family(structure, aero, space, h)
+        for a in (0.0, 0.3, 1.0):
+            scaled = replace(aero, force_q=a * aero.force_q, force_y=a * aero.force_y,
+                             force_phi=a * aero.force_phi, force_phi_rate=a * aero.force_phi_rate)
+            ref = assemble_coupled(structure, scaled, DirectWake(wake).state_space(dense=True), h)
+            got = family(a)
+            for name in ("g_plus_ps", "g_minus_ps", "struct_left", "struct_right", "body_q", "wake_in_y"):
+                np.testing.assert_allclose(getattr(got, name), getattr(ref, name), rtol=1e-12, atol=1e-14,
+                                           err_msg=f"{name} at coupling {a} (dense={dense})")
+        np.testing.assert_array_equal(family(1.0).g_plus_ps, assemble_coupled(structure, aero, space, h).g_plus_ps)
+
+
+def test_root_subset_and_resolvent_memo(setup):
+    """Following a subset of the structural roots gives the same roots as the full set; the direct resolvent
+    (which keeps the solver of the last z) is right whatever the order of the z it is asked for."""
+    from rotorcore.coupled import coupling_family, shifted_wake_resolvent, track_structural_roots
+    from rotorcore.stability import eigenanalysis
+    blade, structure, wake, aero = setup
+    h = math.radians(5)
+    roots0 = eigenanalysis(structure, blade)
+    space = DirectWake(wake).state_space()
+    res = shifted_wake_resolvent(wake)
+    rhs = np.random.default_rng(3).standard_normal((wake.n_wake, 3))
+    for z in (0.9 + 0.1j, 0.5 - 0.2j, 0.9 + 0.1j, 0.9 + 0.1j, 1.1):
+        np.testing.assert_array_equal(res(z, rhs), wake.resolvent_solver(z)(rhs))
+    family = coupling_family(structure, aero, space, h)
+    full = track_structural_roots(family, lambda _s: res, roots0, h)
+    subset = track_structural_roots(family, lambda _s: res, roots0, h, select=[3, 1])
+    assert [(r.mode, r.order) for r in subset] == [(full[1].mode, full[1].order), (full[3].mode, full[3].order)]
+    for got, ref in zip(subset, (full[1], full[3])):
+        assert abs(got.z - ref.z) < 1e-12

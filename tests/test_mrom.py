@@ -687,3 +687,18 @@ def test_stabilise_last_row_reaches_the_margin_with_the_smallest_decay(real_roto
         stabilise_last_row(panel, margin=0.0)
     with pytest.raises(ValueError, match="exceed"):
         stabilise_last_row(_with_factor(panel, 1.0 - 1e-4), margin=5e-4, max_decay=2e-4)
+
+
+def test_real_times_equals_matmul():
+    """real_times (a real matrix times a complex one through its real view) is a @ b, for vectors,
+    matrices, non-contiguous and real right-hand sides."""
+    from rotorcore.mrom import real_times
+    rng = np.random.default_rng(4)
+    a = rng.standard_normal((5, 7))
+    vec = rng.standard_normal(7) + 1j * rng.standard_normal(7)
+    mat = rng.standard_normal((7, 3)) + 1j * rng.standard_normal((7, 3))
+    strided = (rng.standard_normal((3, 7)) + 1j * rng.standard_normal((3, 7))).T
+    for b in (vec, mat, strided, mat.real.copy()):
+        got = real_times(a, b)
+        assert got.shape == (a @ b).shape and got.dtype == (a @ b).dtype
+        np.testing.assert_allclose(got, a @ b, rtol=1e-14, atol=1e-14)

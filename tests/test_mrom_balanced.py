@@ -6,7 +6,7 @@ import pytest
 import scipy.linalg as la
 
 from rotorcore.mrom import DirectWake, ModalWake, wake_eigenbasis, wake_only_system
-from rotorcore.mrom_balanced import _stein, balanced_basis, phasing_subspace
+from rotorcore.mrom_balanced import _stein, _stein_pair, balanced_basis, phasing_subspace
 
 
 @pytest.fixture(scope="module")
@@ -35,6 +35,22 @@ def test_stein_solution_matches_scipy():
     np.testing.assert_allclose(_stein(a, q), la.solve_discrete_lyapunov(a, q), rtol=1e-9, atol=1e-11)
     with pytest.raises(ValueError, match="did not converge"):
         _stein(1.01 * a / 0.97, q)
+
+
+def test_stein_pair_shares_the_powers():
+    """Both gramians at once (the squared powers of a shared): P = a P a^T + q_r, Q = a^T Q a + q_o against
+    scipy, each alone when the other is None, and a divergence is reported."""
+    rng = np.random.default_rng(2)
+    a = rng.standard_normal((30, 30))
+    a *= 0.99 / np.abs(la.eigvals(a)).max()
+    b, c = rng.standard_normal((30, 2)), rng.standard_normal((4, 30))
+    p, q = _stein_pair(a, b @ b.T, c.T @ c)
+    np.testing.assert_allclose(p, la.solve_discrete_lyapunov(a, b @ b.T), rtol=1e-9, atol=1e-11)
+    np.testing.assert_allclose(q, la.solve_discrete_lyapunov(a.T, c.T @ c), rtol=1e-9, atol=1e-11)
+    assert _stein_pair(a, None, c.T @ c)[0] is None
+    np.testing.assert_array_equal(_stein_pair(a, None, c.T @ c)[1], q)
+    with pytest.raises(ValueError, match="did not converge"):
+        _stein_pair(1.02 * a, b @ b.T, c.T @ c)
 
 
 def test_phasing_subspace_is_orthonormal_and_blade_major():
@@ -133,3 +149,21 @@ def test_unstable_wake_is_balanced_after_scaling(rotor):
         assert np.abs(full.frequency_response(z, u) - ref).max() < 1e-6 * np.abs(ref).max()
     stable = balanced_basis(rotor[1], n_blades=2, phasing="collective")
     assert stable.scale == 1.0 and stable.spectral_radius < 1.0
+
+
+@pytest.mark.parametrize("phasing, n_blades", [("collective", 3), ("differential", 2), (None, 2)])
+def test_phasing_restrict_equals_products_with_the_subspace(phasing, n_blades):
+    """The block sums of phasing_restrict are E^T M E, E^T M and M E with E = phasing_subspace."""
+    from rotorcore.mrom_balanced import phasing_restrict
+    rng = np.random.default_rng(5)
+    m = rng.standard_normal((4 * n_blades, 6 * n_blades))
+    e_r = phasing_subspace(n_blades, 4, phasing)
+    e_c = phasing_subspace(n_blades, 6, phasing)
+    if phasing is None:
+        assert phasing_restrict(m, n_blades, phasing) is not None
+        np.testing.assert_array_equal(phasing_restrict(m, n_blades, phasing), m)
+        return
+    np.testing.assert_allclose(phasing_restrict(m, n_blades, phasing), e_r.T @ m @ e_c, rtol=1e-14, atol=1e-15)
+    np.testing.assert_allclose(phasing_restrict(m, n_blades, phasing, columns=False), e_r.T @ m, rtol=1e-14,
+                               atol=1e-15)
+    np.testing.assert_allclose(phasing_restrict(m, n_blades, phasing, rows=False), m @ e_c, rtol=1e-14, atol=1e-15)

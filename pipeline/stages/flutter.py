@@ -102,7 +102,8 @@ class FlutterStage:
                                    f"[{low:g}, {high:g}] deg: {exc}") from exc
             space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis,
                                int(config.get("rotor", {}).get("n_blades", 1)))
-            roots_arrays, meta = roots_output(panel_roots(lin, blade, space))
+            # only the family's first root is needed (it is followed on its own, as in the full set)
+            roots_arrays, meta = roots_output(panel_roots(lin, blade, space, roots=[(family, 1)]))
             value = first_root_real(roots_arrays["s"], meta["mode"], roots_arrays["order"], family)
             if not math.isfinite(value):
                 raise RuntimeError(f"flutter search: no {family} root at {pitch_deg:.4g} deg")
