@@ -288,7 +288,8 @@ class StructuralRoot:
 
 
 def _schur_parts(system: CoupledSystem):
-    """(L_s, R_s, W) of ``schur_complement``, computed once per system (Newton evaluates S(z) many times)."""
+    """(L_s, R_s, W, [G+ P_s; G- P_s]) of ``schur_complement``, computed once per system (Newton evaluates
+    S(z) many times)."""
     cached = system.__dict__.get("_schur_parts")
     if cached is not None:
         return cached
@@ -324,7 +325,6 @@ def schur_complement(system: CoupledSystem, resolvent, z: complex, derivative: b
     dcoup = np.zeros_like(coup)
     dcoup[n:] = g_r1[:n] - (z * g_r2[:n] + g_r2[n:])
     return s, left_s - dcoup
-
 
 
 def refine_root(system: CoupledSystem, resolvent, z0: complex, tol: float = 1e-12, max_iter: int = 40):

@@ -66,14 +66,15 @@ from rotorcore.aero.discrete import DiscretePanelSystem, WakeLayout
 
 
 def real_times(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a @ b for a real a (n, k) and a real or complex b (k,) or (k, m).  A complex b is multiplied as its (k, 2m) real view
-    (real and imaginary parts interleaved), one real product, instead of promoting a to complex: about half
-    the time of ``a @ b`` for the wake-sized products of the root tracking."""
+    """a @ b for a real a (n, k) and a real or complex b (k,) or (k, m).  A complex b is multiplied as its
+    (k, 2m) real view (real and imaginary parts interleaved), one real product, instead of promoting a to
+    complex: about half the time of ``a @ b`` for the wake-sized products of the root tracking."""
     if np.iscomplexobj(a) or not np.iscomplexobj(b):
         return a @ b
     b = np.ascontiguousarray(b, dtype=complex)
     flat = b.reshape(b.shape[0], -1).view(np.float64)
     return np.ascontiguousarray(a @ flat).view(np.complex128).reshape(a.shape[:-1] + b.shape[1:])
+
 
 #: wakes up to this many unknowns get a dense T (and dense eigen-decomposition by default)
 DENSE_WAKE_LIMIT = 3000

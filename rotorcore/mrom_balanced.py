@@ -25,8 +25,9 @@ state stays exact for any r (the same algebra as for eigenvectors: only W_r^T V_
 
 Cost: two dense Stein solves by Smith's squared iteration (sharing the squared powers of T), O(n^3) per
 doubling, about 15 doublings for the hover wake (|z|max ~ 0.999); with the blade-phasing restriction
-n = n_wake / N_b (1,440 at the paper's panelling: ~10 s on one core).  The long 0.25-deg wakes would need a low-rank (ADI / Krylov) gramian: not
-written, so this is for the default discretisation.
+n = n_wake / N_b (1,440 at the paper's panelling: ~11 s on one core, 8 s of it the two gramians; the
+spectral radius, an eigvals of T, is most of the rest).  The long 0.25-deg wakes would need a low-rank
+(ADI / Krylov) gramian: not written, so this is for the default discretisation.
 """
 
 from __future__ import annotations
