@@ -262,13 +262,19 @@ def panel_roots(lin: PanelLinearModel, blade, space: WakeStateSpace, coupling_st
     """Structural roots of the coupled system, labelled by continuation from the structure alone
     (coupling 0 -> 1, ``coupled.track_structural_roots``); s per rev.
     roots : (mode, order) pairs to compute, e.g. [("lag", 1)] (default: every structural root).  Each root
-    is followed on its own, so a subset gives the same values as the full set."""
+    is followed on its own, so a subset gives the same values as the full set.  Raises ValueError for a pair
+    the blade does not have."""
     resolvent = _resolvent(lin, space)
     sr = lin.structure_roots
     select = None
     if roots is not None:
+        have = [(str(m), int(o)) for m, o in zip(sr.mode, sr.order)]
         wanted = {(str(m), int(o)) for m, o in roots}
-        select = [i for i in range(len(sr.s)) if (str(sr.mode[i]), int(sr.order[i])) in wanted]
+        missing = sorted(wanted - set(have))
+        if missing:
+            raise ValueError(f"no structural root {', '.join(f'{m} {o}' for m, o in missing)}; this blade has "
+                             f"{', '.join(f'{m} {o}' for m, o in have)}")
+        select = [i for i, pair in enumerate(have) if pair in wanted]
     return track_structural_roots(coupling_family(lin.structure, lin.loads, space, lin.dpsi),
                                   lambda _sys: resolvent, sr, lin.dpsi, n_steps=coupling_steps, select=select)
 

@@ -133,6 +133,13 @@ def test_mrom_with_every_mode_reproduces_direct_roots_and_response(case):
     rd = panel_time_response(lin, blade, direct_wake_space(lin), peq.equilibrium, 72)
     rf = panel_time_response(lin, blade, modal_wake_space(lin, basis, basis.n_available), peq.equilibrium, 72)
     assert np.max(np.abs(rd.tip_flap - rf.tip_flap)) < 1e-6 * np.max(np.abs(rd.tip_flap))
+    # the flutter search's subset: the same roots as the full set, in the blade's order; an unknown pair refused
+    subset = panel_roots(lin, blade, direct_wake_space(lin), coupling_steps=5, roots=[("torsion", 1), ("lag", 1)])
+    ref = [r for r in direct if (r.mode, r.order) in {("torsion", 1), ("lag", 1)}]
+    assert [(r.mode, r.order) for r in subset] == [(r.mode, r.order) for r in ref] and len(ref) == 2
+    assert max(abs(a.s - b.s) for a, b in zip(subset, ref)) < 1e-12
+    with pytest.raises(ValueError, match="no structural root lagg 1"):
+        panel_roots(lin, blade, direct_wake_space(lin), roots=[("lagg", 1)])
 
 
 def test_time_response_agrees_with_the_tracked_roots(case):
