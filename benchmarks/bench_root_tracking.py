@@ -43,6 +43,8 @@ import numpy as np  # noqa: E402
 
 
 def _best(fn, repeat):
+    # not bench_hot_paths.best_of: importing that module puts this checkout first on sys.path, and the
+    # baseline run would then measure this code
     best, out = math.inf, None
     for _ in range(repeat):
         t0 = time.perf_counter()
@@ -53,6 +55,9 @@ def _best(fn, repeat):
 
 def measure(pitch_deg: float, repeat: int) -> dict:
     """Times [s] and results of the four pieces with the rotorcore on sys.path."""
+    import rotorcore
+    if Path(rotorcore.__file__).resolve().parents[1] != _CODE.resolve():
+        raise SystemExit(f"measuring {rotorcore.__file__}, not the code under {_CODE}")
     from rotorcore.aero.panel_aero import PanelAerodynamics, PanelSettings, hover_wake
     from rotorcore.aeroelastic3d import direct_wake_space, linearize_panel, panel_roots, solve_panel_equilibrium
     from rotorcore.mrom import wake_only_system

@@ -338,7 +338,13 @@ def test_panel_flutter_search_brackets_on_the_grid_then_brent(monkeypatch):
 
     monkeypatch.setattr(flutter, "equilibrium_chain", fake_chain)
     monkeypatch.setattr(flutter, "wake_space", lambda lin, *a: lin)
-    monkeypatch.setattr(a3d, "panel_roots", lambda lin, blade, space: [Root(complex(0.01 * (space - 7.3), 0.7))])
+    asked = []
+
+    def fake_roots(lin, blade, space, roots=None):
+        asked.append(roots)
+        return [Root(complex(0.01 * (space - 7.3), 0.7))]
+
+    monkeypatch.setattr(a3d, "panel_roots", fake_roots)
 
     def eigen(pitch):
         return Artifact("eigen", "k", arrays={"s": np.array([0.01 * (pitch - 7.3) + 0.7j, -0.3 + 1.1j]),
@@ -351,6 +357,7 @@ def test_panel_flutter_search_brackets_on_the_grid_then_brent(monkeypatch):
     assert out.meta["found"] and math.degrees(float(out.arrays["critical_pitch"])) == pytest.approx(7.3, abs=1e-3)
     assert np.all(np.degrees(out.arrays["evaluated_pitch"]) >= 5.0) and np.all(
         np.degrees(out.arrays["evaluated_pitch"]) <= 10.0)  # Brent stays inside the grid bracket
+    assert asked and all(r == [("lag", 1)] for r in asked)   # between grid points only the family's root
     out = flutter.STAGE.compute({**config, "mode": "flap"}, {f"eigen@{p:g}": eigen(p) for p in grid})
     assert not out.meta["found"] and math.isnan(float(out.arrays["critical_pitch"]))
 
