@@ -114,6 +114,11 @@ def _job(cfg: DictConfig) -> None:
     except Exception as exc:    # reached only when a command-line flag skipped the precheck (e.g. -cd DIR)
         print(f"error: {one_line(exc)}", file=sys.stderr)
         raise SystemExit(EXIT_BAD_CONFIG) from None
+    if config.dry_run:
+        from .run import format_plan_status, plan_status
+
+        print(format_plan_status(plan_status(config)))
+        return
     try:
         manifest = run_study(config)
     except Exception as exc:

@@ -280,6 +280,9 @@ class Config:
     mrom_convergence: MromConvergenceConfig = field(default_factory=MromConvergenceConfig)
     cluster: ClusterConfig = field(default_factory=ClusterConfig)
     paths: PathsConfig = field(default_factory=PathsConfig)
+    # dry_run=true: list per stage how many tasks the cache holds and how many would be computed, then stop
+    # (nothing computed, no table or figure written)
+    dry_run: bool = False
 
 
 def register_schema() -> None:

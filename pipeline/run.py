@@ -53,7 +53,7 @@ def run_study(cfg: Config, registry: Mapping[str, Stage] | None = None, executor
 
     out = study_dir(cfg)
     clean_stale_temporaries(out)
-    summary = {"n_tasks": len(records), "config": report_summary(cfg)}
+    summary = _study_summary(plan, cfg)
     key = report_key(plan, cfg.study_name, summary)
     if report_is_current(out, key):
         report_record = {"stage": "report", "key": key, "status": "cached", "cpu_s": 0.0, "wall_s": 0.0,
@@ -78,6 +78,46 @@ def run_study(cfg: Config, registry: Mapping[str, Stage] | None = None, executor
     log.info("study %s: %d computed, %d cached -> %s", cfg.study_name, manifest["n_computed"],
              manifest["n_cached"], out)
     return manifest
+
+
+def _study_summary(plan, cfg: Config) -> dict[str, Any]:
+    """What the report key and ``report.md`` carry besides the task keys (run_plan gives one record per task)."""
+    return {"n_tasks": len(plan.tasks), "config": report_summary(cfg)}
+
+
+def plan_status(cfg: Config, registry: Mapping[str, Stage] | None = None) -> dict[str, Any]:
+    """What a run of ``cfg`` would do, without doing it: per stage (plan order) the number of tasks, how many
+    the cache holds intact (``cached``) and how many would be computed (``to_compute``: missing, or corrupt,
+    counted again in ``corrupt``), and whether the study's report is current.  Reads the cache; writes
+    nothing."""
+    registry = dict(registry or default_registry())
+    plan = build_plan(cfg, registry)
+    store = ArtifactStore(cache_dir(cfg))
+    rows: dict[str, dict[str, Any]] = {}
+    for task in plan.ordered():
+        status, _ = store.probe(task.stage, task.key)
+        row = rows.setdefault(task.stage, {"stage": task.stage, "tasks": 0, "cached": 0, "to_compute": 0,
+                                           "corrupt": 0})
+        row["tasks"] += 1
+        row["cached" if status == "ok" else "to_compute"] += 1
+        row["corrupt"] += status == "corrupt"
+    key = report_key(plan, cfg.study_name, _study_summary(plan, cfg))
+    return {"study": cfg.study_name, "stages": list(rows.values()), "n_tasks": len(plan.tasks),
+            "n_cached": sum(r["cached"] for r in rows.values()),
+            "n_to_compute": sum(r["to_compute"] for r in rows.values()),
+            "report_current": report_is_current(study_dir(cfg), key), "skipped_stages": plan.skipped}
+
+
+def format_plan_status(status: dict[str, Any]) -> str:
+    """``plan_status`` as the text ``python -m pipeline ... dry_run=true`` prints."""
+    lines = [f"study {status['study']} (dry run: nothing computed or written): {status['n_tasks']} tasks, "
+             f"{status['n_cached']} cached, {status['n_to_compute']} to compute; report "
+             f"{'current' if status['report_current'] else 'to write'}",
+             f"  {'stage':14s} {'tasks':>6s} {'cached':>7s} {'to compute':>11s}"]
+    for row in status["stages"]:
+        corrupt = f"  ({row['corrupt']} corrupt)" if row["corrupt"] else ""
+        lines.append(f"  {row['stage']:14s} {row['tasks']:6d} {row['cached']:7d} {row['to_compute']:11d}{corrupt}")
+    return "\n".join(lines)
 
 
 def report_summary(cfg: Config) -> dict[str, Any]:

@@ -230,3 +230,39 @@ def test_key_results_list_configurations_that_share_another_ones_equilibrium():
     assert key.loc["none", "tip_flap"] == key.loc["all", "tip_flap"] == pytest.approx(0.02)
     assert key.loc["none", "min_lag_damping"] == pytest.approx(-0.04)
     assert key.loc["all", "min_lag_damping"] == pytest.approx(0.01)
+
+
+def test_dry_run_lists_what_would_be_computed_and_writes_nothing(tmp_path):
+    """dry_run=true on an empty cache: every task to compute, nothing written but Hydra's log folder; after
+    the run: everything cached and the report current; after editing one rotor parameter: the stages that
+    depend on it to compute again."""
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "pipeline", "+study=smoke", "cluster=sync", "sweep.pitch_deg=[0,6]",
+           "sweep.response_pitch_deg=[]", "sweep.flutter_modes=[]", f"paths.root={out}"]
+
+    def dry(*extra):
+        done = subprocess.run([*cmd, *extra, "dry_run=true"], cwd=tmp_path, env=env, capture_output=True,
+                              text=True, timeout=300)
+        assert done.returncode == 0, done.stderr
+        rows = {}
+        for line in done.stdout.splitlines()[2:]:
+            stage, tasks, cached, to_compute = line.split()[:4]
+            rows[stage] = (int(tasks), int(cached), int(to_compute))
+        return done.stdout.splitlines()[0], rows
+
+    head, rows = dry()
+    assert "nothing computed or written" in head and "report to write" in head
+    assert rows and all(cached == 0 and to_compute == tasks for tasks, cached, to_compute in rows.values())
+    assert not (out / "studies").exists() and not (out / "cache").exists()
+    first = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
+    assert first.returncode == 0, first.stderr
+    last = first.stdout.strip().splitlines()[-1]                 # "study smoke: N computed, 0 cached; ..."
+    n_computed = int(last.split(": ", 1)[1].split(" computed")[0])
+    assert n_computed == sum(tasks for tasks, _, _ in rows.values()) + 1      # + the report
+    head, rows = dry()
+    assert "report current" in head
+    assert all(cached == tasks and to_compute == 0 for tasks, cached, to_compute in rows.values())
+    head, edited = dry("rotor.omega_phi=4.0")
+    assert "report to write" in head
+    assert edited["equilibrium"][2] == edited["equilibrium"][0] > 0 and edited["eigen"][2] > 0
