@@ -158,13 +158,16 @@ def build_plan(cfg: Config, registry: Mapping[str, Stage]) -> Plan:
             raise StageUnavailable(f"stage '{name}' is not available: its rotorcore module cannot be imported")
 
     code = {name: code_fingerprint(getattr(registry[name], "code_modules", ())) for name in needed}
+    model_code = {(name, model): code_fingerprint(modules) for name in needed
+                  for model, modules in getattr(registry[name], "code_modules_by_model", {}).items()}
 
     def task(stage: str, config: dict[str, Any], upstream: dict[str, tuple[str, str]],
              labels: dict[str, Any]) -> Task:
+        fingerprint = model_code.get((stage, labels.get("aero_model")), code[stage])
         key = stage_key(stage, registry[stage].version, config, {r: k for r, (_, k) in upstream.items()},
-                        code=code[stage])
+                        code=fingerprint)
         return plan.add(Task(stage=stage, key=key, config=config, upstream=upstream, labels=labels,
-                             code=code[stage]))
+                             code=fingerprint))
 
     def geometry_task(rotor_geometry: dict[str, Any], wake_cfg: dict[str, Any], pitch: float,
                       labels: dict[str, Any]) -> Task:

@@ -18,6 +18,13 @@ MODEL_MODULES = ("pipeline.stages._models", "pipeline.codec", "rotorcore.params"
                  "rotorcore.aero.strip")
 
 
+def strip_modules(stage_module: str, *rotorcore_modules: str) -> dict[str, tuple[str, ...]]:
+    """``code_modules_by_model`` of a stage that serves both models: its 2-D strip tasks depend on the stage
+    module, the blade / strip-theory models and the listed rotorcore modules only (and what they import),
+    not on the panel code (checked by tracing a 2-D run, tests/pipeline/test_pipeline_fingerprint.py)."""
+    return {"strip2d": (stage_module, *MODEL_MODULES, *rotorcore_modules)}
+
+
 def rotor_parameters(rotor: Mapping[str, Any]):
     from rotorcore.params import RotorParameters
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from .. import codec
 from . import StageOutput, importable, is_available, unavailable_output
-from ._models import MODEL_MODULES, blade_and_aero
+from ._models import MODEL_MODULES, blade_and_aero, strip_modules
 from ._chain import CHAIN_MODULES
 from ._wakes import (BASIS_MODULES, basis_from_arrays, root_matched, root_matched_arrays, roots_output,
                      stored_linear_model, wake_space)
@@ -29,6 +29,7 @@ class EigenStage:
     version = 2
     code_modules = ("pipeline.stages.eigen", "rotorcore.stability", "rotorcore.linear", *MODEL_MODULES,
                     *CHAIN_MODULES, *BASIS_MODULES)
+    code_modules_by_model = strip_modules("pipeline.stages.eigen", "rotorcore.stability", "rotorcore.linear")
     units = {"s": "per rev (s/Omega)", "z": "per time step", "order": "-", "damping_ratio": "-",
              "iterations": "-"}
 

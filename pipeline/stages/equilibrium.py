@@ -17,7 +17,7 @@ import numpy as np
 
 from .. import codec
 from . import StageOutput, importable, unavailable_output
-from ._models import MODEL_MODULES, blade_and_aero, deg
+from ._models import MODEL_MODULES, blade_and_aero, deg, strip_modules
 from ._chain import CHAIN_MODULES, blade_model, panel_aero
 from ._panel import wake_from_arrays
 
@@ -26,6 +26,7 @@ class EquilibriumStage:
     name = "equilibrium"
     version = 2
     code_modules = ("pipeline.stages.equilibrium", "rotorcore.equilibrium", *MODEL_MODULES, *CHAIN_MODULES)
+    code_modules_by_model = strip_modules("pipeline.stages.equilibrium", "rotorcore.equilibrium")
     units = {"pitch": "rad", "q": "generalised coordinates (tip-normalised modes, /R and rad)",
              "tip_lag": "R, lead +", "tip_flap": "R, up +", "tip_torsion": "rad, nose-up +",
              "thrust_coefficient": "-", "inflow_ratio": "-", "iterations": "-", "residual_norm": "-"}

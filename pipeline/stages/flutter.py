@@ -22,7 +22,7 @@ import numpy as np
 
 from . import StageOutput, importable
 from . import is_available
-from ._models import MODEL_MODULES, blade_and_aero, deg
+from ._models import MODEL_MODULES, blade_and_aero, deg, strip_modules
 from ._chain import CHAIN_MODULES
 from ._wakes import BASIS_MODULES, equilibrium_chain, roots_output, wake_space
 
@@ -42,6 +42,7 @@ class FlutterStage:
     version = 2
     code_modules = ("pipeline.stages.flutter", "rotorcore.stability", *MODEL_MODULES, *CHAIN_MODULES,
                     *BASIS_MODULES)
+    code_modules_by_model = strip_modules("pipeline.stages.flutter", "rotorcore.stability")
     units = {"critical_pitch": "rad", "grid_pitch": "rad", "grid_real": "per rev", "evaluated_pitch": "rad",
              "evaluated_real": "per rev"}
 

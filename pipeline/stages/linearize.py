@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from .. import codec
 from . import StageOutput, importable, is_available, unavailable_output
-from ._models import MODEL_MODULES, blade_and_aero, deg
+from ._models import MODEL_MODULES, blade_and_aero, deg, strip_modules
 from ._chain import CHAIN_MODULES, blade_model, linear_arrays, panel_aero
 from ._panel import wake_from_arrays
 
@@ -18,6 +18,7 @@ class LinearizeStage:
     version = 3
     code_modules = ("pipeline.stages.linearize", "rotorcore.linear", "rotorcore.equilibrium", *MODEL_MODULES,
                     *CHAIN_MODULES)
+    code_modules_by_model = strip_modules("pipeline.stages.linearize", "rotorcore.linear", "rotorcore.equilibrium")
     units = {"M": "-", "C": "per rev", "K": "per rev^2", "dpsi": "rad"}
 
     def available(self) -> bool:

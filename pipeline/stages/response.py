@@ -13,7 +13,7 @@ import time
 
 from .. import codec
 from . import StageOutput, importable, is_available, unavailable_output
-from ._models import MODEL_MODULES, blade_and_aero, deg
+from ._models import MODEL_MODULES, blade_and_aero, deg, strip_modules
 from ._chain import CHAIN_MODULES
 from ._wakes import (BASIS_MODULES, ROOT_MATCHED_ARRAYS, basis_from_arrays, stored_linear_model,
                      stored_root_matched_space, wake_space)
@@ -24,6 +24,8 @@ class ResponseStage:
     version = 2
     code_modules = ("pipeline.stages.response", "rotorcore.response", "rotorcore.linear", "rotorcore.equilibrium",
                     *MODEL_MODULES, *CHAIN_MODULES, *BASIS_MODULES)
+    code_modules_by_model = strip_modules("pipeline.stages.response", "rotorcore.response", "rotorcore.linear",
+                                          "rotorcore.equilibrium")
     units = {"psi": "rad", "tip_lag": "R, lead +", "tip_flap": "R, up +", "tip_torsion": "rad, nose-up +"}
 
     def available(self) -> bool:

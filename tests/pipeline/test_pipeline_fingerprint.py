@@ -77,3 +77,61 @@ def test_report_key_covers_the_rotorcore_code_the_report_computes_with():
     from pipeline.report import REPORT_MODULES
 
     assert {"rotorcore.modal_fit", "rotorcore.aero.section2d"} <= set(module_closure(REPORT_MODULES))
+
+
+def test_strip_tasks_are_fingerprinted_on_every_module_they_run(compose):
+    """The 2-D strip tasks of the stages that serve both models carry a narrower fingerprint
+    (``code_modules_by_model``): run the smoke study (2-D, every stage kind) with each stage's compute traced,
+    and check that every rotorcore module and pipeline stage helper whose code ran is in that closure, and that
+    the panel code is not (editing it must leave 2-D results cached)."""
+    from pathlib import Path
+
+    import pipeline
+    import rotorcore
+    from pipeline.run import run_study
+    from pipeline.stages import default_registry
+
+    roots = {"rotorcore": Path(rotorcore.__file__).parent, "pipeline": Path(pipeline.__file__).parent}
+    ran: dict[str, set[str]] = {}
+
+    def module_of(filename: str) -> str | None:
+        path = Path(filename)
+        for package, root in roots.items():
+            if path.is_relative_to(root) and path.suffix == ".py":
+                parts = [package, *path.relative_to(root).with_suffix("").parts]
+                return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+        return None
+
+    class Traced:
+        def __init__(self, stage):
+            self._stage = stage
+
+        def __getattr__(self, name):
+            return getattr(self._stage, name)
+
+        def compute(self, config, upstream):
+            seen = ran.setdefault(self._stage.name, set())
+
+            def profile(frame, event, arg):
+                if event == "call":
+                    name = module_of(frame.f_code.co_filename)
+                    if name:
+                        seen.add(name)
+
+            sys.setprofile(profile)
+            try:
+                return self._stage.compute(config, upstream)
+            finally:
+                sys.setprofile(None)
+
+    registry = {name: Traced(stage) for name, stage in default_registry().items()}
+    run_study(compose("+study=smoke"), registry=registry)
+    assert {"equilibrium", "linearize", "eigen", "response", "flutter"} <= set(ran)
+    # StageOutput, Artifact, canonical JSON (a memo key): plumbing in no stage's list, 2-D or 3-D
+    infrastructure = {"pipeline.stages", "pipeline.store", "pipeline.cache"}
+    for name in ("equilibrium", "linearize", "eigen", "response", "flutter"):
+        modules = default_registry()[name].code_modules_by_model["strip2d"]
+        closure = set(module_closure(modules))
+        missing = {m for m in ran[name] if m not in closure and m not in infrastructure}
+        assert not missing, f"{name}: the 2-D task ran {sorted(missing)}, which its fingerprint leaves out"
+        assert {"rotorcore.coupled", "rotorcore.aeroelastic3d", "rotorcore.aero.kernels"}.isdisjoint(closure)
