@@ -110,8 +110,8 @@ def plan_status(cfg: Config, registry: Mapping[str, Stage] | None = None) -> dic
 
 def format_plan_status(status: dict[str, Any]) -> str:
     """``plan_status`` as the text ``python -m pipeline ... dry_run=true`` prints."""
-    lines = [f"study {status['study']} (dry run: nothing computed or written): {status['n_tasks']} tasks, "
-             f"{status['n_cached']} cached, {status['n_to_compute']} to compute; report "
+    lines = [f"study {status['study']} (dry run: nothing computed, no result written): "
+             f"{status['n_tasks']} tasks, {status['n_cached']} cached, {status['n_to_compute']} to compute; report "
              f"{'current' if status['report_current'] else 'to write'}",
              f"  {'stage':14s} {'tasks':>6s} {'cached':>7s} {'to compute':>11s}"]
     for row in status["stages"]:

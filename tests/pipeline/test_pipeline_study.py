@@ -252,7 +252,7 @@ def test_dry_run_lists_what_would_be_computed_and_writes_nothing(tmp_path):
         return done.stdout.splitlines()[0], rows
 
     head, rows = dry()
-    assert "nothing computed or written" in head and "report to write" in head
+    assert "nothing computed, no result written" in head and "report to write" in head
     assert rows and all(cached == 0 and to_compute == tasks for tasks, cached, to_compute in rows.values())
     assert not (out / "studies").exists() and not (out / "cache").exists()
     first = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
