@@ -164,7 +164,7 @@ def phasing_restrict(matrix: np.ndarray, n_blades: int, phasing: str | None, row
                      columns: bool = True) -> np.ndarray:
     """E^T M E (rows and columns), E^T M (rows) or M E (columns) with E = ``phasing_subspace`` of the matching
     size, as weighted sums of the blade blocks of M instead of dense products with E (which is mostly
-    zeros): for the wake transition of the paper's panelling 0.03 s instead of 0.8 s.  phasing None: M."""
+    zeros): for the wake transition of the paper's panelling about 0.1 s instead of 1 s.  phasing None: M."""
     m = np.asarray(matrix, dtype=float)
     if phasing is None:
         return m

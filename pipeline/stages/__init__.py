@@ -6,7 +6,8 @@ subset (the one its key is computed from) and ``upstream`` maps role -> ``Artifa
 ``code_modules`` (optional) lists the modules that compute the result; their source fingerprint is part of
 the key (``pipeline.fingerprint``). ``code_modules_by_model`` (optional, aero model -> modules) narrows that
 list for the tasks of one aerodynamic model: the 2-D strip tasks of the stages that serve both models are
-fingerprinted on the strip-theory code alone, so editing the panel code leaves 2-D results cached. ``available()`` is False for stages whose physics is not implemented yet; selecting such a stage fails at
+fingerprinted on the strip-theory code alone, so editing the panel code leaves 2-D results cached.
+``available()`` is False for stages whose physics is not implemented yet; selecting such a stage fails at
 start with a clear message, never with a fake result.
 
 Stage order (the plan follows it): geometry (+ free wake), hover (rigid-rotor loads), influence, mrom (eigenbasis), equilibrium (per
