@@ -133,6 +133,10 @@ def test_mrom_with_every_mode_reproduces_direct_roots_and_response(case):
     rd = panel_time_response(lin, blade, direct_wake_space(lin), peq.equilibrium, 72)
     rf = panel_time_response(lin, blade, modal_wake_space(lin, basis, basis.n_available), peq.equilibrium, 72)
     assert np.max(np.abs(rd.tip_flap - rf.tip_flap)) < 1e-6 * np.max(np.abs(rd.tip_flap))
+    # the labels do not depend on the continuation path: twice the coupling steps, the same roots
+    finer = panel_roots(lin, blade, direct_wake_space(lin), coupling_steps=10)
+    assert [(r.mode, r.order) for r in finer] == [(r.mode, r.order) for r in direct]
+    assert max(abs(a.s - b.s) for a, b in zip(finer, direct)) < 1e-9
     # the flutter search's subset: the same roots as the full set, in the blade's order; an unknown pair refused
     subset = panel_roots(lin, blade, direct_wake_space(lin), coupling_steps=5, roots=[("torsion", 1), ("lag", 1)])
     ref = [r for r in direct if (r.mode, r.order) in {("torsion", 1), ("lag", 1)}]
