@@ -1,3 +1,11 @@
+import os
+
+# The suite's matrices are small, so BLAS threads only oversubscribe the cores the dask-worker tests use:
+# the README test command took 7:19 uncapped against 5:14 with one thread (2 cores). A cap the user set wins.
+# This runs before numpy is first imported (pytest loads this file before any test module).
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
 from pathlib import Path
 
 import pytest
