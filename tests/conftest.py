@@ -1,7 +1,8 @@
 import os
 
-# The suite's matrices are small, so BLAS threads only oversubscribe the cores the dask-worker tests use:
-# the README test command took 7:19 uncapped against 5:14 with one thread (2 cores). A cap the user set wins.
+# The suite's matrices are small, so BLAS threads only oversubscribe the cores the dask-worker tests use
+# (2 cores, test_panel_aeroelastic + test_pipeline_local_cluster back to back: 53-55 s with 2 BLAS threads,
+# 32-40 s with 1; the whole README test command 7:19 uncapped, 6:00 capped). A cap the user set wins.
 # This runs before numpy is first imported (pytest loads this file before any test module).
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
