@@ -40,7 +40,7 @@ from rotorcore.aeroelastic3d import direct_wake_space, linearize_panel, panel_ro
 from rotorcore.params import RotorParameters  # noqa: E402
 from rotorcore.structure.beam import BladeModel  # noqa: E402
 
-from bench_hot_paths import best_of as _timed  # noqa: E402  (best of n runs: (seconds, result))
+from _timing import best_of as _timed  # noqa: E402  (best of n runs: (seconds, result))
 
 
 def main() -> None:

@@ -20,7 +20,6 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import math  # noqa: E402
 import sys  # noqa: E402
-import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -36,6 +35,7 @@ from rotorcore.mrom_balanced import _stein, balanced_basis, phasing_subspace  # 
 from rotorcore.params import RotorParameters  # noqa: E402
 from rotorcore.structure import modes  # noqa: E402
 from rotorcore.structure.beam import BladeModel  # noqa: E402
+from _timing import best_of  # noqa: E402
 
 
 def _ritz_values_loop(root_power, size, x, derivatives=2):
@@ -58,15 +58,6 @@ def _shift_resolve_lfilter(layout, z, b):
     x[:, :-1] = lfilter([1.0 / z], [1.0, -1.0 / z], rows[:, :-1], axis=1)
     x[:, -1] = (rows[:, -1] + x[:, -2]) / (z - layout.last_row_factor)
     return x.reshape(b.shape)
-
-
-def best_of(fn, repeats=3):
-    best, out = np.inf, None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
 
 
 def main():

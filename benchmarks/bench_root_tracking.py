@@ -27,7 +27,6 @@ import os
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
@@ -41,16 +40,7 @@ import math  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-
-def _best(fn, repeat):
-    # not bench_hot_paths.best_of: importing that module puts this checkout first on sys.path, and the
-    # baseline run would then measure this code
-    best, out = math.inf, None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
+from _timing import best_of  # noqa: E402  (standard library only: no sys.path change)
 
 
 def measure(pitch_deg: float, repeat: int) -> dict:
@@ -83,11 +73,11 @@ def measure(pitch_deg: float, repeat: int) -> dict:
             roots = panel_roots(lin, blade, space)
         return [r for r in roots if r.mode == "lag" and r.order == 1]
 
-    t_all, roots = _best(lambda: panel_roots(lin, blade, space), repeat)
-    t_lag, lag = _best(lag_only, repeat)
+    t_all, roots = best_of(lambda: panel_roots(lin, blade, space), repeat)
+    t_lag, lag = best_of(lag_only, repeat)
     rigid = wake_only_system(hover.model.system)
-    t_bal, basis = _best(lambda: balanced_basis(rigid, 20, n_blades=2, phasing="collective"), 1)
-    t_obs, gram = _best(lambda: observability_gramian(lin.wake, n_blades=2, phasing=lin.phasing), 1)
+    t_bal, basis = best_of(lambda: balanced_basis(rigid, 20, n_blades=2, phasing="collective"), 1)
+    t_obs, gram = best_of(lambda: observability_gramian(lin.wake, n_blades=2, phasing=lin.phasing), 1)
     return {"times": {"all 11 direct roots": t_all, "lag root only (flutter search)": t_lag,
                       "balanced basis, 20 directions": t_bal, "observability gramian": t_obs},
             "roots": [[r.mode, int(r.order), float(r.s.real), float(r.s.imag)] for r in roots],
