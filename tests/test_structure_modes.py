@@ -29,9 +29,13 @@ def test_lag_frequencies_match_reference(reference):
         lam2 = row["lambda"] ** 2
         mu = np.sqrt(modes.bending_eigen(ops, 1.0, in_plane=True, tension_scale=lam2)[0][:3])
         np.testing.assert_allclose(mu, row[["mu_lag1", "mu_lag2", "mu_lag3"]].to_numpy(float), rtol=1e-4)
-        # and the lag/flap relation omega_v^2 = omega_flap^2 - lambda^2 holds mode by mode
+        # and the lag/flap relation omega_v^2 = omega_flap^2 - lambda^2 holds mode by mode, to the accuracy
+        # the generalised eigensolver attains with this Ritz basis, eps * cond(M) = 2e-7 (cond 9.6e8).  The
+        # relation is exact algebra, so only rounding separates the two; observed 1.2e-8 at lambda = 4 with
+        # OpenBLAS 0.3.31 (Haswell kernels), below 1e-8 on earlier machines.  A wrong in-plane term is O(1).
         flap = modes.bending_eigen(ops, 1.0, in_plane=False, tension_scale=lam2)[0][:3]
-        np.testing.assert_allclose(mu ** 2, flap - lam2, rtol=1e-8, atol=1e-10)
+        bound = np.finfo(float).eps * np.linalg.cond(ops.mass)
+        np.testing.assert_allclose(mu ** 2, flap - lam2, rtol=bound, atol=1e-10)
 
 
 def test_ritz_basis_converges():
