@@ -115,6 +115,7 @@ class WakeConfig:
     free_wake_rollup_deg: Optional[float] = None
     far_revolutions: Optional[float] = None
     prescribed_rollup: Optional[bool] = None
+    rollup_station: Optional[str] = None
     min_thrust_coefficient: Optional[float] = None
 
 
@@ -479,6 +480,8 @@ def _validate(obj: Config) -> Config:
     if obj.aero.model is AeroModel.panel3d or StudyPart.hover in obj.parts:
         if obj.wake.kind not in ("free", "prescribed"):
             fail("wake.kind", f"must be 'free' or 'prescribed', got {obj.wake.kind!r}")
+        if obj.wake.rollup_station not in (None, "integer", "smooth"):
+            fail("wake.rollup_station", f"must be 'integer' or 'smooth', got {obj.wake.rollup_station!r}")
         decay, margin = obj.wake.last_row_decay, obj.wake.last_row_margin
         if decay is not None and not (_finite(decay) and 0.0 < decay <= 1.0):
             fail("wake.last_row_decay", f"must lie in (0, 1] (1 drops the oldest row: a truncated wake), got {decay!r}")

@@ -9,7 +9,8 @@ Built from the ``hover`` and ``geometry`` artifacts only. Tables (tidy CSV):
 - ``thrust.csv``: pitch_deg, thrust_coefficient, torque_coefficient, wake_model, compressibility,
   measured_thrust_coefficient (C_T = T / (rho pi R^2 (Omega R)^2); measured where the reference has it),
   wake_converged (the hover wake iteration met its tolerance), rollup_station (first trailed station on the
-  tip-vortex law of the prescribed roll-up wake the free wake starts from; empty: tip station only)
+  tip-vortex law of the prescribed roll-up wake the free wake starts from, 1-based; fractional with
+  wake.rollup_station=smooth; empty: tip station only)
 - ``wake_geometry.csv``: wake_model, pitch_deg, blade, line (tip | root), age_deg, r_over_R, z_over_R
 - ``pressure_error.csv``: per station/surface/model, the RMS and max |Cp_computed - Cp_measured| at the taps;
   ``rms_error_2d_potential``: the same RMS for exact 2-D potential flow about the blade section (aero.airfoil)

@@ -90,7 +90,7 @@ def _read_hover_wake(geometry) -> dict[str, Any]:
     wake_ct = geometry.meta.get("wake_thrust_coefficient")
     return {"hover_thrust_coefficient": math.nan if thrust is None else float(thrust),
             "wake_converged": bool(geometry.meta.get("wake_converged", True)),
-            "rollup_station": math.nan if station is None else int(station),
+            "rollup_station": math.nan if station is None else float(station),   # fractional with wake.rollup_station=smooth
             # the C_T the wake geometry was built with: above hover_thrust_coefficient where the floor
             # wake.min_thrust_coefficient acts (near zero collective)
             "wake_thrust_coefficient": math.nan if wake_ct is None else float(wake_ct)}

@@ -12,4 +12,5 @@ free_wake_iterations: 24      # sweep cap (converged: C_T change < 0.5 % over 3 
 free_wake_rollup_deg: 15.0    # free wake: outboard lines roll up onto one tip vortex with this e-folding age (null: off)
 far_revolutions: 20.0         # steady far wake beyond the dynamic wake (steady solution only)
 prescribed_rollup: true       # Betz roll-up of the prescribed wake's outboard lines (0.15 c blade clearance)
+rollup_station: integer       # integer | smooth: fractional self-consistent roll-up station, wake smooth in pitch (README)
 min_thrust_coefficient: 2.5e-4  # floor on the wake geometry's C_T (null: none); lets the 3-D chain run near 0 deg (README)

@@ -10,4 +10,5 @@ free_wake_iterations: 24      # used by the free wake only
 free_wake_rollup_deg: 15.0    # used by the free wake only
 far_revolutions: 20.0         # steady far wake beyond the dynamic wake (steady solution only)
 prescribed_rollup: true       # Betz roll-up of the prescribed wake's outboard lines (0.15 c blade clearance)
+rollup_station: integer       # integer | smooth: fractional self-consistent roll-up station, wake smooth in pitch (README)
 min_thrust_coefficient: 2.5e-4  # floor on the wake geometry's C_T (null: none); lets the 3-D chain run near 0 deg (README)

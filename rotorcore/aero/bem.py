@@ -229,7 +229,8 @@ class HoverSolution:
     converged : the wake iteration met its tolerance (prescribed: C_T of the wake = C_T on it; free: the C_T
                 change between sweeps)
     rollup_station : prescribed roll-up wake: first station on the tip-vortex law (1-based, self-consistent
-                with the peak of mu_K); None without roll-up or after the fallback to the tip station only
+                with the peak of mu_K; fractional with station="smooth"); None without roll-up or after the
+                fallback to the tip station only
     wake_thrust_coefficient : the C_T the prescribed wake was built with (free wake: that of its start)
     """
 
@@ -242,7 +243,7 @@ class HoverSolution:
     torque_coefficient: float
     thrust_history: tuple
     converged: bool = True
-    rollup_station: int | None = None
+    rollup_station: float | None = None
     wake_thrust_coefficient: float = float("nan")
 
 
@@ -255,6 +256,29 @@ def _steady_hover_on(surface: LiftingSurface, wake: WakeGeometry, last_row_facto
     p = surface_pressure(surface, model.panels.centroids, model.panels.normals, sol.mu_body, vb)
     ct, cq = rotor_coefficients(model.panels.centroids, model.panels.areas, model.panels.normals, p)
     return model, sol, sigma, vb, p, ct, cq
+
+
+def circulation_peak_station(surface: LiftingSurface, mu_kutta: np.ndarray) -> float:
+    """Fractional station (1-based, as ``first_tip_station``) of the peak of blade 0's bound circulation.
+
+    A cubic spline of mu_K over the strip-centre radii is maximised; the peak radius r* is mapped to the
+    fractional strip index x* (linear in radius between strip centres) and the station is x* + 1, the outboard
+    edge of the peak strip when r* is at a strip centre (``argmax + 1`` there).  Between strip centres it
+    moves continuously, where ``argmax + 1`` jumps.  In [1, n_span]; n_span (peak in the tip strip) leaves
+    only the tip line on the tip law."""
+    from scipy.interpolate import CubicSpline
+
+    mu = np.asarray(mu_kutta, dtype=float)[:surface.n_span]
+    x = np.asarray(surface.stations, dtype=float)
+    centres = 0.5 * (x[:-1] + x[1:])
+    best = int(np.argmax(mu))
+    if mu.size < 4:
+        return float(best + 1)
+    spline = CubicSpline(centres, mu)
+    candidates = np.r_[centres[[0, -1]], [r for r in spline.derivative().roots(extrapolate=False)
+                                          if centres[0] <= r <= centres[-1]]]
+    peak = float(candidates[np.argmax(spline(candidates))])
+    return float(np.interp(peak, centres, np.arange(mu.size))) + 1.0
 
 
 def uniform_momentum_thrust(collective: float, solidity: float, lift_slope: float = 2.0 * np.pi) -> float:
@@ -273,6 +297,8 @@ def surface_collective(surface: LiftingSurface) -> float:
     return float(np.arcsin(np.clip(-chordwise[2], -1.0, 1.0)))
 
 
+#: how the prescribed roll-up wake's first tip-law station is found (``hover_prescribed_wake``)
+ROLLUP_STATIONS = ("integer", "smooth")
 #: smallest wake C_T the prescribed-wake iteration considers (a wake that barely leaves the rotor plane)
 PRESCRIBED_MIN_THRUST = 1e-6
 #: largest wake C_T it considers (C_T / sigma ~ 1 and more: far beyond stall of any rotor)
@@ -290,7 +316,8 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
                           max_iterations: int = 40, last_row_factor: float = 1.0 - 1e-4, wake_constants=None,
                           rollup: bool = False, clearance: float | None = None, far_revolutions: float = 0.0,
                           far_dpsi: float | None = None, rollup_age: float | None = None,
-                          min_wake_thrust: float = 0.0) -> HoverSolution:
+                          min_wake_thrust: float = 0.0, station: str = "integer",
+                          station_tolerance: float = 2e-3, station_iterations: int = 12) -> HoverSolution:
     """Steady hover with the Landgrebe prescribed wake whose C_T equals the panel C_T on it (a fixed point).
 
     The wake is a function of its C_T, C_w; the panel solution on it gives C_T(C_w).  The fixed point
@@ -300,11 +327,21 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
     enough: at low collective dC_T/dC_w approaches or exceeds 1 (the wake stays near the rotor plane), and the
     Table-1 rotor with the roll-up wake then drifted to C_T < 0 at 1 deg and cycled at 2 deg.
     rollup=True (Betz roll-up): the trailed lines outboard of the peak of the bound circulation mu_K follow the
-    tip-vortex law, so the tip vortex carries the peak circulation.  The roll-up station is iterated to self-
-    consistency (the peak of the solution on the wake built with it).  If that fails (no fixed point for the
-    station, or a cycle: the slowly descending rolled-up sheet under the next blade takes the thrust away at low
-    collective, Table-1 rotor at 1-3 deg), the innermost station outboard of those tried that has a fixed point
-    is used, and failing that the tip law at the tip station only (``rollup_station`` None).
+    tip-vortex law, so the tip vortex carries the peak circulation.  station selects how the roll-up station
+    is found:
+    "integer" (default): the whole-line station argmax(mu_K) + 1 is iterated to self-consistency (the peak of
+        the solution on the wake built with it).  If that fails (no fixed point for the station, or a cycle: the
+        slowly descending rolled-up sheet under the next blade takes the thrust away at low collective,
+        Table-1 rotor at 1-3 deg), the innermost station outboard of those tried that has a fixed point is
+        used, and failing that the tip law at the tip station only (``rollup_station`` None).  The station
+        jumps with the collective, and the wake with it: the Table-1 rotor's first torsion root moves by
+        +0.038 per rev between 12 and 13 deg (the peak from station 8 to 7), against -0.006 per deg either
+        side.
+    "smooth": the station is fractional, s = ``circulation_peak_station`` of the solution on the wake built
+        with s, the lines next to s blended between the two laws (``wake.tip_law_weights`` blend=True), found
+        by secant steps to station_tolerance (stations) in at most station_iterations wakes.  The wake then
+        moves continuously differentiably with the collective.  If that fails, the integer search above runs
+        (with the blended lines at the integer station).
     rollup=False: only the tip station follows the tip law, the rest the (faster) inboard-sheet law.
     clearance (chords, default None = off): markers are kept that far from the blade chord surfaces
     (``wake.keep_clear_of_blades``), which prevents a prescribed tip vortex from cutting the next blade.
@@ -330,6 +367,9 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
     """
     if not (np.isfinite(min_wake_thrust) and 0.0 <= min_wake_thrust < PRESCRIBED_MAX_THRUST):
         raise ValueError(f"min_wake_thrust must lie in [0, {PRESCRIBED_MAX_THRUST:g}), got {min_wake_thrust!r}")
+    if station not in ROLLUP_STATIONS:
+        raise ValueError(f"station must be one of {', '.join(ROLLUP_STATIONS)}, got {station!r}")
+    blend = station == "smooth"
     from .wake import LandgrebeConstants, keep_clear_of_blades, landgrebe_hover_wake
     cst = LandgrebeConstants() if wake_constants is None else wake_constants
     history: list[float] = []
@@ -340,7 +380,7 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
         wake = landgrebe_hover_wake(surface.te_points, thrust_coefficient=c_wake, solidity=solidity, dpsi=dpsi,
                                     n_revolutions=n_revolutions, constants=cst, first_tip_station=tip,
                                     far_revolutions=far_revolutions, far_dpsi=far_dpsi,
-                                    rollup_age=rollup_age if rollup else None)
+                                    rollup_age=rollup_age if rollup else None, blend=blend)
         if clearance is not None:
             wake = keep_clear_of_blades(wake, surface, clearance * surface.chord)
         out = (*_steady_hover_on(surface, wake, last_row_factor), c_wake)     # state[7]: the wake's C_T
@@ -391,6 +431,31 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
         best = min(seen.values(), key=lambda e: abs(e[1]))
         return best[0], False, best[2]
 
+    def continuous_station(start):
+        """(station, state): the fractional station s = peak(s) (``circulation_peak_station`` of the fixed
+        point on the wake built with s), by secant steps from the peak of ``start``; (None, start) if a wake
+        has no fixed point or the steps do not settle to ``station_tolerance``."""
+        s = min(max(circulation_peak_station(surface, start[1].mu_kutta), 1.0), float(surface.n_span))
+        state, points = start, []
+        for _ in range(station_iterations):
+            trial, ok, _ = fixed_point(state[5], s)
+            if not ok:
+                return None, start
+            state = trial
+            residual = circulation_peak_station(surface, trial[1].mu_kutta) - s
+            if abs(residual) <= station_tolerance:
+                return s, trial
+            points.append((s, residual))
+            if len(points) >= 2 and points[-1][1] != points[-2][1]:
+                (s0, h0), (s1, h1) = points[-2:]
+                step = s1 - h1 * (s1 - s0) / (h1 - h0)
+            else:
+                step = s + residual
+            s = min(max(step, 1.0), float(surface.n_span))
+            if budget[0] <= 0:
+                break
+        return None, start
+
     pitch = surface_collective(surface)
     guess = uniform_momentum_thrust(pitch, solidity) if thrust_guess is None else float(thrust_guess)
     floor = max(PRESCRIBED_MIN_THRUST, PRESCRIBED_PLAUSIBLE_FRACTION * uniform_momentum_thrust(pitch, solidity))
@@ -401,7 +466,10 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
                              wake_thrust_coefficient=state[7])
     state, converged, peak = fixed_point(guess, None)
     plain, station = state, None
-    if rollup and converged and peak < surface.n_span:
+    if rollup and converged and peak < surface.n_span and blend:
+        station, state = continuous_station(state)
+    if rollup and converged and peak < surface.n_span and station is None:
+        state = plain                                      # the integer stations
         tried: set[int] = set()
         while budget[0] > 0 and peak not in tried:          # self-consistent roll-up station
             tried.add(peak)
@@ -437,7 +505,7 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
                     clearance: float = 0.15, max_jump: float = 0.25, max_halvings: int = 3,
                     far_revolutions: float = 0.0, converged_sweeps: int = 3,
                     start: str = "far", rollup_age: float | None = np.deg2rad(15.0),
-                    min_wake_thrust: float = 0.0) -> HoverSolution:
+                    min_wake_thrust: float = 0.0, station: str = "integer") -> HoverSolution:
     """Steady hover with a free wake relaxed in the rotating frame (THEORY §4.3), started (unless ``initial``
     is given) from the roll-up Landgrebe wake with the same clearance.  start = "far" (default): that wake
     iterated on C_T with its far_revolutions of steady far wake; start = "extended": iterated without far wake,
@@ -461,6 +529,9 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
     (``wake.roll_up_lines``: Betz roll-up into one free tip vortex).  It needs a start wake with a roll-up
     station (``rollup_station`` not None) and has no effect otherwise.  Without it the Table-1 rotor's wake
     never settled (8 deg: C_T 0.0023-0.0037 from sweep to sweep; with it 0.00337 in 8 sweeps).
+    station: how the start wake's roll-up station is found (``hover_prescribed_wake``); "smooth" also blends
+    the lines next to the fractional station into the roll-up group (``wake.roll_up_lines`` blend=True).
+    start = "extended" rebuilds its start wake at the integer station argmax(mu_K) + 1 either way.
     Stops when the C_T change between accepted iterations is below ``tolerance`` relative for
     ``converged_sweeps`` consecutive sweeps (default 3: ``converged``), or at max_iterations or a rejected step
     (``converged`` False).  One sweep below tolerance can be a turning point of a slow oscillation of the
@@ -477,7 +548,7 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
         start = hover_prescribed_wake(surface, solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions,
                                       last_row_factor=last_row_factor, rollup=True, clearance=clearance,
                                       far_revolutions=far_revolutions if mode == "far" else 0.0,
-                                      min_wake_thrust=min_wake_thrust)
+                                      min_wake_thrust=min_wake_thrust, station=station)
         if far_revolutions > 0.0 and mode == "extended":
             tip = int(np.argmax(start.solution.mu_kutta[:surface.n_span])) + 1
             w = landgrebe_hover_wake(surface.te_points, thrust_coefficient=start.thrust_coefficient,
@@ -503,7 +574,8 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
             moved = convect_markers(wake, vel, relaxation=omega, free_ages=free_ages)
             if rollup_age is not None and start.rollup_station is not None:
                 trailed = np.diff(np.r_[0.0, sol.mu_kutta[:surface.n_span], 0.0])
-                moved = roll_up_lines(moved, trailed, start.rollup_station, rollup_age)
+                moved = roll_up_lines(moved, trailed, start.rollup_station, rollup_age,
+                                      blend=station == "smooth")
             trial_wake = keep_clear_of_blades(moved, surface, clearance * surface.chord, previous=wake)
             trial = _steady_hover_on(surface, trial_wake, last_row_factor)
             if abs(trial[5] - history[-1]) <= max_jump * abs(history[-1]) + 1e-12:

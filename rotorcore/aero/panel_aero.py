@@ -70,6 +70,10 @@ class PanelSettings:
         it the Table-1 rotor's free wake never settles (C_T 0.0023-0.0037 between sweeps at 8 deg)
     prescribed_rollup : Betz roll-up of the outboard trailed lines onto the tip vortex in the prescribed wake
         (with 0.15 c blade clearance); plain Landgrebe puts C-T C_T about 50 % high even with the far wake
+    rollup_station : "integer" (default) or "smooth": how that roll-up's first tip-law station is found
+        (``bem.hover_prescribed_wake``); "smooth" makes the wake, and every load and root on it, continuously
+        differentiable in the collective (the integer station jumps, e.g. 8 -> 7 between 12 and 13 deg on the
+        Table-1 rotor, and the first torsion root with it)
     min_wake_thrust : floor on the C_T the prescribed wake's geometry is built with (``bem.hover_prescribed_wake``;
         the free wake's start wake).  0 (default here) = off.  Without it the wake of a rotor near zero thrust
         lies in the rotor plane, the next blade runs through the returning sheet, and the wake-only system is
@@ -93,6 +97,7 @@ class PanelSettings:
     free_wake_relaxation: float = 0.3
     free_wake_rollup: float | None = math.radians(15.0)
     prescribed_rollup: bool = True
+    rollup_station: str = "integer"
     min_wake_thrust: float = 0.0
 
     def __post_init__(self):
@@ -151,14 +156,15 @@ def hover_wake(params: RotorParameters, settings: PanelSettings, pitch: float) -
                                          n_revolutions=settings.n_revolutions,
                                          last_row_factor=settings.last_row_factor,
                                          far_revolutions=settings.far_revolutions,
-                                         min_wake_thrust=settings.min_wake_thrust, **rollup)
+                                         min_wake_thrust=settings.min_wake_thrust,
+                                         station=settings.rollup_station, **rollup)
     return bem.hover_free_wake(surf, solidity=params.solidity, dpsi=settings.dpsi,
                                n_revolutions=settings.n_revolutions, last_row_factor=settings.last_row_factor,
                                max_iterations=settings.free_wake_iterations,
                                far_revolutions=settings.far_revolutions,
                                core_radius=settings.core_radius_over_chord * params.chord_over_R,
                                relaxation=settings.free_wake_relaxation, rollup_age=settings.free_wake_rollup,
-                               min_wake_thrust=settings.min_wake_thrust)
+                               min_wake_thrust=settings.min_wake_thrust, station=settings.rollup_station)
 
 
 @dataclass(frozen=True)

@@ -143,14 +143,16 @@ def landgrebe_descent(wake_age: np.ndarray, eta: np.ndarray, *, thrust_coefficie
 def landgrebe_hover_wake(te_points: np.ndarray, *, thrust_coefficient: float, solidity: float, dpsi: float,
                          n_revolutions: float = 2.0, twist_deg: float = 0.0,
                          constants: LandgrebeConstants = LandgrebeConstants(),
-                         first_tip_station: int | None = None, far_revolutions: float = 0.0,
-                         far_dpsi: float | None = None, rollup_age: float | None = None) -> WakeGeometry:
+                         first_tip_station: float | None = None, far_revolutions: float = 0.0,
+                         far_dpsi: float | None = None, rollup_age: float | None = None,
+                         blend: bool = False) -> WakeGeometry:
     """Prescribed hover wake trailed from the trailing-edge stations te_points (n_blades, n_span + 1, 3).
 
     The blades turn towards +y (about +z), so in the rotating frame a marker of age psi_w sits at the azimuth of
     its trailing-edge point minus psi_w.  Stations j >= first_tip_station (default: only the outermost one)
     follow the tip-vortex descent law, the others the inboard-sheet law; contraction is applied to each
-    station's radius.  n_rows = round(2 pi n_rev / dpsi).
+    station's radius.  blend=True (fractional first_tip_station): the lines next to it are blended between
+    the two laws (``tip_law_weights``).  n_rows = round(2 pi n_rev / dpsi).
     rollup_age (rad, default None = off): the tip-law lines converge onto the tip vortex, their radial offset
     from it decaying as exp(-psi_w / rollup_age) (down to 1e-3 of the initial offset, numerically one line),
     i.e. the trailed vorticity outboard of first_tip_station rolls up into one tip vortex (Betz); without it
@@ -162,7 +164,7 @@ def landgrebe_hover_wake(te_points: np.ndarray, *, thrust_coefficient: float, so
     n_rows = int(round(2.0 * np.pi * n_revolutions / dpsi))
     ages = dpsi * np.arange(n_rows + 2)
     kw = dict(thrust_coefficient=thrust_coefficient, solidity=solidity, twist_deg=twist_deg, constants=constants,
-              first_tip_station=first_tip_station, rollup_age=rollup_age)
+              first_tip_station=first_tip_station, rollup_age=rollup_age, blend=blend)
     markers = _landgrebe_markers(te, ages, **kw)
     far = None
     if far_revolutions > 0.0:
@@ -173,31 +175,71 @@ def landgrebe_hover_wake(te_points: np.ndarray, *, thrust_coefficient: float, so
 
 
 def _landgrebe_markers(te: np.ndarray, ages: np.ndarray, *, thrust_coefficient, solidity, twist_deg, constants,
-                       first_tip_station, rollup_age=None) -> np.ndarray:
+                       first_tip_station, rollup_age=None, blend=False) -> np.ndarray:
     """(n_blades, ages.size, n_span + 1, 3) Landgrebe markers of the given wake ages (rad)."""
     n_blades = te.shape[0]
     radius0 = np.hypot(te[..., 0], te[..., 1])
     azimuth0 = np.arctan2(te[..., 1], te[..., 0])
     tip_radius = radius0.max()
     markers = np.empty((n_blades, ages.size, te.shape[1], 3))
+    weights = tip_law_weights(te.shape[1], first_tip_station, blend=blend)
     for j in range(te.shape[1]):
         eta = radius0[0, j] / tip_radius
-        tip_law = j >= (te.shape[1] - 1 if first_tip_station is None else first_tip_station)
-        ratio, z = landgrebe_descent(ages, 1.0 if tip_law else min(eta, 1.0 - 1e-9),
-                                     thrust_coefficient=thrust_coefficient, solidity=solidity,
-                                     n_blades=n_blades, twist_deg=twist_deg, constants=constants)
-        if tip_law and rollup_age is not None:
-            offset = np.maximum(np.exp(-ages / rollup_age), 1e-3)
-            rad_of = lambda r0: ratio * (tip_radius - (tip_radius - r0) * offset)   # noqa: E731
-        else:
-            rad_of = lambda r0: ratio * r0                                          # noqa: E731
+        laws = []                                          # (share, on the tip law?)
+        if weights[j] < 1.0:
+            laws.append((1.0 - weights[j], False))
+        if weights[j] > 0.0:
+            laws.append((weights[j], True))
+        rad = np.zeros((n_blades, ages.size))
+        z = np.zeros(ages.size)
+        for weight, tip_law in laws:
+            ratio, descent = landgrebe_descent(ages, 1.0 if tip_law else min(eta, 1.0 - 1e-9),
+                                               thrust_coefficient=thrust_coefficient, solidity=solidity,
+                                               n_blades=n_blades, twist_deg=twist_deg, constants=constants)
+            for k in range(n_blades):
+                r0 = radius0[k, j]
+                if tip_law and rollup_age is not None:
+                    offset = np.maximum(np.exp(-ages / rollup_age), 1e-3)
+                    rad[k] += weight * ratio * (tip_radius - (tip_radius - r0) * offset)
+                else:
+                    rad[k] += weight * ratio * r0
+            z += weight * descent
         for k in range(n_blades):
             phi = azimuth0[k, j] - ages
-            rad = rad_of(radius0[k, j])
-            markers[k, :, j, 0] = rad * np.cos(phi)
-            markers[k, :, j, 1] = rad * np.sin(phi)
+            markers[k, :, j, 0] = rad[k] * np.cos(phi)
+            markers[k, :, j, 1] = rad[k] * np.sin(phi)
             markers[k, :, j, 2] = te[k, j, 2] + z
     return markers
+
+
+def tip_law_weights(n_stations: int, first_tip_station: float | None, blend: bool = False) -> np.ndarray:
+    """(n_stations,) share of each trailed line in the tip-vortex group of the roll-up wake.
+
+    blend=False: whole lines, w_j = 1 for j >= first_tip_station (an integer), 0 inboard.
+    blend=True: first_tip_station s is fractional (1-based station index, as ``bem.circulation_peak_station``
+    gives it).  Whole lines make the wake jump when s crosses an integer; the linear ramp
+    w_j = clip(j - s + 1, 0, 1) is continuous but leaves a slope kink there (Table-1 rotor: C_T per degree
+    0.00059 -> 0.00064 between 8 and 9 deg, where s crosses 8).  So the ramp is averaged over one station
+    spacing: w_j = B(j - s + 1) with B(t) = 0 (t <= -1/2), (t + 1/2)^2 / 2 (t <= 1/2), 1 - (3/2 - t)^2 / 2
+    (t <= 3/2), 1 beyond, continuously differentiable in s.  Two lines are blended, e.g. s = 8: lines 7 / 8 /
+    9 get 1/8, 7/8, 1.
+    The outermost line is always wholly on the tip law; None: that line only (no roll-up)."""
+    w = np.zeros(n_stations)
+    w[-1] = 1.0
+    if first_tip_station is None:
+        return w
+    s = float(first_tip_station)
+    if not (np.isfinite(s) and 0.0 <= s <= n_stations - 1):
+        raise ValueError(f"first_tip_station must lie in [0, {n_stations - 1}], got {first_tip_station!r}")
+    if not blend:
+        if s != round(s):
+            raise ValueError(f"first_tip_station {first_tip_station!r} is fractional: only blend=True blends lines")
+        w[int(round(s)):] = 1.0
+        return w
+    t = np.arange(n_stations) - s + 1.0
+    ramp = np.where(t <= -0.5, 0.0, np.where(t <= 0.5, 0.5 * (t + 0.5) ** 2,
+                                             np.where(t <= 1.5, 1.0 - 0.5 * (1.5 - t) ** 2, 1.0)))
+    return np.maximum(ramp, w)
 
 
 def _rotate_z(vectors: np.ndarray, angle: float) -> np.ndarray:
@@ -234,8 +276,8 @@ def convect_markers(wake: WakeGeometry, marker_velocity: np.ndarray, *, relaxati
     return wake.with_markers(m_old + relaxation * (new - m_old))
 
 
-def roll_up_lines(wake: WakeGeometry, trailed_strength: np.ndarray, first_line: int,
-                  rollup_age: float) -> WakeGeometry:
+def roll_up_lines(wake: WakeGeometry, trailed_strength: np.ndarray, first_line: float,
+                  rollup_age: float, blend: bool = False) -> WakeGeometry:
     """Betz roll-up of a free wake: the trailed lines j >= first_line converge onto their vorticity centroid.
 
     trailed_strength : (n_span + 1,) circulation trailed by each line (the jump of the Kutta strength mu_K
@@ -243,21 +285,29 @@ def roll_up_lines(wake: WakeGeometry, trailed_strength: np.ndarray, first_line: 
     j >= first_line is taken per blade and wake age (outboard of the circulation peak the g_j share one sign;
     |g| keeps the centroid inside the group if they do not), and each line is put at C + w(a) (P_j - C) with
     w = max(exp(-age / rollup_age), 1e-3), the offset law of the roll-up Landgrebe wake.  Lines inboard of
-    first_line, and the far wake (moved rigidly with the last dynamic marker), are left alone.
+    first_line, and the far wake (moved rigidly with the last dynamic marker), are left alone.  blend=True
+    (fractional first_line): each line belongs to the group with the share ``tip_law_weights`` gives it, its
+    strength weighted by that share in the centroid and its move scaled by it, so the result is continuously
+    differentiable in first_line.
     The lines outboard of the circulation peak then act as one tip vortex; left separate, filaments 0.01 R
     apart with a 0.05 c core orbit each other several times per radian of wake age, faster than the age step
     resolves, and the relaxation does not settle (Table-1 rotor at 8 deg: C_T 0.0023-0.0037 between sweeps).
     """
-    g = np.abs(np.asarray(trailed_strength, dtype=float)[first_line:])
+    strength = np.abs(np.asarray(trailed_strength, dtype=float))
+    share = tip_law_weights(strength.size, first_line, blend=blend)
+    first = int(np.flatnonzero(share > 0.0)[0])
+    g = (share * strength)[first:]
     total = g.sum()
-    if g.size < 2 or not total > 0.0:
+    if (share > 0.0).sum() < 2 or not total > 0.0:
         return wake
     m = wake.markers.copy()
-    group = m[:, :, first_line:]
+    group = m[:, :, first:]
     centre = np.einsum("kajx,j->kax", group, g) / total
     ages = wake.dpsi * np.arange(m.shape[1])
     weight = np.maximum(np.exp(-ages / rollup_age), 1e-3)[None, :, None, None]
-    m[:, :, first_line:] = centre[:, :, None] + weight * (group - centre[:, :, None])
+    rolled = centre[:, :, None] + weight * (group - centre[:, :, None])
+    part = share[first:][None, None, :, None]
+    m[:, :, first:] = np.where(part == 1.0, rolled, group + part * (rolled - group))
     return wake.with_markers(m)
 
 

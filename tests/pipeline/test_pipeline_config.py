@@ -58,6 +58,21 @@ def test_out_of_range_values_name_the_key(compose, override, fragment):
     assert str(info.value).startswith(fragment)
 
 
+def test_rollup_station_mode_is_checked_and_reaches_the_panel_settings(compose):
+    from pipeline.stages._panel import WAKE_FIELDS, panel_settings
+
+    with pytest.raises(ConfigError) as info:
+        compose("+study=smoke", "aero=panel3d", "wake.rollup_station=fractional")
+    assert str(info.value).startswith("wake.rollup_station")
+    for overrides, expected in (((), "integer"), (("wake.rollup_station=smooth",), "smooth"),
+                                (("wake=free", "wake.rollup_station=smooth"), "smooth")):
+        cfg = compose("+study=smoke", "aero=panel3d", *overrides)
+        aero = {"n_chordwise": cfg.aero.n_chordwise, "n_spanwise": cfg.aero.n_spanwise,
+                "root_cutout": cfg.aero.root_cutout, "airfoil": cfg.aero.airfoil}
+        wake = {name: getattr(cfg.wake, name) for name in WAKE_FIELDS}
+        assert panel_settings({"aero": aero, "wake": wake, "dpsi_deg": 5.0}).rollup_station == expected
+
+
 @pytest.mark.parametrize("value", ["-1e-4", "0.1", "nan"])
 def test_wake_thrust_floor_out_of_range_names_the_key(compose, value):
     with pytest.raises(ConfigError) as info:
