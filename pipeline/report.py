@@ -366,7 +366,7 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
     if sharpe_lines:
         head, sep, tail = text.partition("## Figures")
         text = head + "\n".join(sharpe_lines) + "\n" + sep + tail
-    unstable = _unstable_wakes(plan, store) + _unconverged_wakes(plan, store)
+    unstable = _unstable_wakes(plan, store) + _unconverged_wakes(plan, store) + _rollup_station_steps(plan, store)
     if unstable:
         head, sep, tail = text.partition("## Figures")
         text = head + "\n".join(unstable) + "\n\n" + sep + tail
@@ -450,6 +450,42 @@ def _unconverged_wakes(plan: Plan, store: ArtifactStore) -> list[str]:
             "The hover wake iteration (rotorcore.aero.bem.hover_prescribed_wake / hover_free_wake) stopped without "
             "meeting its C_T tolerance at these collectives; their results rest on the last wake iterate.", "",
             *[f"- θ = {p:g}°, {m} wake, {n} panel solutions" for p, m, n in sorted(rows, key=str)], ""]
+
+
+def _rollup_station_steps(plan: Plan, store: ArtifactStore) -> list[str]:
+    """Markdown lines naming the grid collectives between which the whole-line Betz roll-up station of the hover
+    wake (geometry stage, ``wake.rollup_station=integer``) changes: the wake, and every 3-D result on it, steps
+    there.  Empty when it never changes, or with ``wake.rollup_station=smooth``."""
+    runs: dict[tuple, list] = {}
+    for task in plan.by_stage("geometry"):
+        wake = task.config.get("wake") or {}
+        if wake.get("rollup_station") not in (None, "integer") or task.labels.get("pitch_deg") is None:
+            continue
+        try:
+            meta = store.read(task.stage, task.key).meta
+        except (OSError, CorruptArtifact):
+            continue
+        group = tuple(sorted((k, str(v)) for k, v in task.labels.items() if k != "pitch_deg"))
+        runs.setdefault(group, []).append((float(task.labels["pitch_deg"]), meta.get("rollup_station"),
+                                           str(meta.get("wake_model", "?"))))
+    steps = set()
+    for rows in runs.values():
+        rows = sorted(set(rows), key=lambda r: r[0])
+        steps.update((p0, s0, p1, s1, m) for (p0, s0, m), (p1, s1, _) in zip(rows, rows[1:]) if s0 != s1)
+    if not steps:
+        return []
+
+    def name(station):
+        return "tip line only" if station is None else f"{float(station):g}"
+
+    return ["## Note: Betz roll-up station steps", "",
+            "The hover wake's roll-up starts at a whole trailed line (wake.rollup_station=integer, the default), "
+            "which changes between these collectives; the wake, and every 3-D load and root on it, steps there "
+            "(Table-1 flutter blade, 28 x 10: first torsion root +0.038 per rev between 12 and 13 deg, against "
+            "-0.006 per deg either side). wake.rollup_station=smooth makes the station fractional and the wake "
+            "smooth in the collective (README).", "",
+            *[f"- θ = {p0:g}° -> {p1:g}°: station {name(s0)} -> {name(s1)} ({m} wake)"
+              for p0, s0, p1, s1, m in sorted(steps, key=lambda r: (r[4], r[0]))], ""]
 
 
 def _metrics(tables: dict[str, pd.DataFrame]) -> dict[str, Any]:
