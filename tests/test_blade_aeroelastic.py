@@ -14,7 +14,6 @@ from rotorcore.linear import dynamic_residual, linearize
 from rotorcore.params import RotorParameters
 from rotorcore.response import crank_nicolson_matrices, time_response
 from rotorcore.stability import eigenanalysis, flutter_onset, root_locus
-from rotorcore.structure import modes
 from rotorcore.structure.beam import BladeModel
 
 CONFIGS = {"soft_inplane": (0.7, 1.15, 5.0), "stiff_inplane": (1.5, 1.15, 5.0), "flutter": (1.2, 1.15, 2.5)}
@@ -32,9 +31,9 @@ def soft():
     return make("soft_inplane")
 
 
-#: relative accuracy of a Ritz frequency, eps * cond(M) of the bending basis (9.6e8): the calibrated
-#: frequencies come back from the blade's own eigenanalysis to 1.2e-9 (lag 0.7 with OpenBLAS 0.3.31)
-RITZ_ACCURACY = float(np.finfo(float).eps * np.linalg.cond(modes.bending_operators().mass))
+#: relative accuracy of a calibrated frequency coming back from the blade's own eigenanalysis: 4e-15
+#: observed (the Ritz solve through the stiffness Cholesky factor, modes._pencil; 1.2e-9 through the mass one)
+RITZ_ACCURACY = 1e-13
 
 
 def test_zero_pitch_in_vacuo_frequencies_equal_targets():

@@ -1,6 +1,7 @@
 """Tier 1 of the structural ladder: rotating cantilever operators, calibration (THEORY.md §6 items 1-2)."""
 
 import numpy as np
+import scipy.linalg as sla
 import pandas as pd
 import pytest
 
@@ -29,23 +30,51 @@ def test_lag_frequencies_match_reference(reference):
         lam2 = row["lambda"] ** 2
         mu = np.sqrt(modes.bending_eigen(ops, 1.0, in_plane=True, tension_scale=lam2)[0][:3])
         np.testing.assert_allclose(mu, row[["mu_lag1", "mu_lag2", "mu_lag3"]].to_numpy(float), rtol=1e-4)
-        # and the lag/flap relation omega_v^2 = omega_flap^2 - lambda^2 holds mode by mode, to the accuracy
-        # the generalised eigensolver attains with this Ritz basis, eps * cond(M) = 2e-7 (cond 9.6e8).  The
-        # relation is exact algebra, so only rounding separates the two; observed 1.2e-8 at lambda = 4 with
-        # OpenBLAS 0.3.31 (Haswell kernels), below 1e-8 on earlier machines.  A wrong in-plane term is O(1).
+        # and the lag/flap relation omega_v^2 = omega_flap^2 - lambda^2 holds mode by mode: the in-plane
+        # softening is the shift of the inverted pencil (modes._pencil), so only the rounding of 1/mu - s
+        # separates the two (0 observed).  A wrong in-plane term is O(1).
         flap = modes.bending_eigen(ops, 1.0, in_plane=False, tension_scale=lam2)[0][:3]
+        np.testing.assert_allclose(mu ** 2, flap - lam2, rtol=1e-13, atol=1e-10)
+
+
+def test_inverted_pencil_agrees_with_the_direct_pencil():
+    """The inverted-pencil solve (Cholesky of the stiffness part) and scipy's direct K x = w^2 M x (Cholesky
+    of M, cond 1e9) give the same first eight frequencies and mode shapes, to the direct solve's own
+    accuracy eps cond(M) ~ 3e-7; lag with the in-plane softening, torsion with the propeller term."""
+    bend, tors = modes.bending_operators(), modes.torsion_operators()
+    cases = [(bend, 0.02 * bend.stiffness + bend.tension - bend.mass,
+              modes.bending_eigen(bend, 0.02, in_plane=True)),
+             (tors, 20.0 * tors.stiffness + 1.5 * tors.tension + 1.0 * tors.mass,
+              modes.torsion_eigen(tors, 20.0, 1.5, 1.0))]
+    x = np.linspace(0.05, 1.0, 20)
+    for ops, k, (w2, vecs) in cases:
         bound = np.finfo(float).eps * np.linalg.cond(ops.mass)
-        np.testing.assert_allclose(mu ** 2, flap - lam2, rtol=bound, atol=1e-10)
+        w2_direct, vecs_direct = sla.eigh(k, ops.mass)
+        np.testing.assert_allclose(w2[:8], w2_direct[:8], rtol=bound)
+        shapes = modes.sample_modes(ops, vecs, w2, 8, x).values
+        direct = modes.sample_modes(ops, vecs_direct, w2_direct, 8, x).values
+        np.testing.assert_allclose(shapes, direct, atol=1e3 * bound)
+    # (that the inverted solve is the more accurate one is test_ritz_basis_converges: it reaches 5e-15,
+    # where the direct pencil on the x^2 P_k basis stalled at 1e-9)
+
+
+def test_torsion_without_stiffness_falls_back_to_the_direct_pencil():
+    """G = 0 and no trapeze term leaves only the propeller term: every frequency^2 is d_k."""
+    w2, _ = modes.torsion_eigen(modes.torsion_operators(), 0.0, 0.0, 1.3)
+    np.testing.assert_allclose(w2, 1.3, rtol=1e-12)
 
 
 def test_ritz_basis_converges():
-    """Spectral convergence: 16 -> 24 functions changes the first five frequencies by < 1e-8."""
+    """Spectral convergence to round-off: relative change of the first five frequencies (lambda = 12) against
+    24 functions is 2.4e-4 with 10, 9.7e-11 with 16, 4.9e-15 with 20 (measured)."""
     lam2 = 12.0 ** 2
-    f16 = modes.bending_eigen(modes.bending_operators(16), 1.0, False, lam2)[0][:5]
-    f24 = modes.bending_eigen(modes.bending_operators(24), 1.0, False, lam2)[0][:5]
-    f10 = modes.bending_eigen(modes.bending_operators(10), 1.0, False, lam2)[0][:5]
-    assert np.max(np.abs(f16 / f24 - 1)) < 1e-8
-    assert np.max(np.abs(f10 / f24 - 1)) > np.max(np.abs(f16 / f24 - 1))
+    f = {n: modes.bending_eigen(modes.bending_operators(n), 1.0, False, lam2)[0][:5] for n in (10, 16, 20, 24)}
+    change = {n: np.max(np.abs(f[n] / f[24] - 1)) for n in (10, 16, 20)}
+    assert change[16] < 1e-9
+    assert change[20] < 1e-12
+    assert change[10] > change[16] > change[20]
+    ft = {n: modes.torsion_eigen(modes.torsion_operators(n), 20.0, 1.5, 1.0)[0][:5] for n in (16, 24, 32)}
+    assert np.max(np.abs(ft[24] / ft[32] - 1)) < 1e-12 < np.max(np.abs(ft[16] / ft[32] - 1))
 
 
 @pytest.mark.parametrize("in_plane", [False, True])

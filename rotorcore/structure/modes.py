@@ -7,10 +7,14 @@ Nondimensional operators on 0 <= x <= 1 (x = r/R), tension T(x) = (1 - x^2)/2:
     torsion  -[(G + (K_A/K_m)^2 T) phi']' + d_k phi = omega^2 phi,   phi(0) = 0, phi'(1) = 0
 
 with G = GJ*/(k_m/R)^2 and d_k = (K_m2^2 - K_m1^2)/K_m^2 (propeller moment at zero pitch).  They are solved by
-a Rayleigh-Ritz method on shifted Legendre polynomials that satisfy the essential boundary conditions
-(x^2 P_k(2x - 1) in bending, x P_k(2x - 1) in torsion); the natural conditions come out of the weak form.
-Convergence is spectral: 24 functions give the first five bending frequencies to about 1e-8 (the
-round-off floor of the Ritz eigenproblem) and the reference table to 3e-7.
+a Rayleigh-Ritz method on polynomials that satisfy the essential boundary conditions, the span of
+x^2 P_k(2x - 1) in bending and x P_k(2x - 1) in torsion; the natural conditions come out of the weak form.
+The basis is the integrated Legendre one (second, resp. first, derivative sqrt(2k + 1) P_k(2x - 1)), whose
+stiffness matrix is the identity, and the eigenproblem is solved through the Cholesky factor of the
+stiffness part (``_pencil``), not of the mass matrix (condition 1e9).  Convergence is spectral and reaches
+round-off: with lambda = 12, 16 -> 24 bending functions change the first five frequencies by 1e-10 and
+20 -> 24 by 5e-15 (the x^2 P_k basis through the mass matrix's Cholesky factor stalled at 1e-9); 24 functions
+give the reference table to 3e-7, its own accuracy.
 
 The same Ritz discretisation is used to calibrate stiffnesses from target frequencies and to build the
 mode shapes of the Galerkin model, so the model's zero-pitch in-vacuo frequencies equal the targets.
@@ -41,9 +45,11 @@ def tension(x: np.ndarray) -> np.ndarray:
 
 
 def _ritz_functions(root_power: int, size: int) -> list[Legendre]:
-    x = Legendre([0.5, 0.5], domain=[0.0, 1.0])
-    root = x ** root_power
-    return [root * Legendre.basis(k, domain=[0.0, 1.0]) for k in range(size)]
+    """Integrated Legendre functions: f_k^(p) = sqrt(2k + 1) P_k(2x - 1) with f_k, ..., f_k^(p-1) zero at the
+    root (p = root_power).  The same span as x^p P_k(2x - 1), k < size, with an orthonormal p-th derivative,
+    so the stiffness matrix int f_i^(p) f_j^(p) is the identity (see ``bending_eigen``)."""
+    return [np.sqrt(2.0 * k + 1.0) * Legendre.basis(k, domain=[0.0, 1.0]).integ(root_power, lbnd=0.0)
+            for k in range(size)]
 
 
 @functools.lru_cache(maxsize=32)
@@ -94,32 +100,47 @@ def _operators(root_power: int, size: int) -> RitzOperators:
 
 
 def bending_operators(size: int = RITZ_SIZE) -> RitzOperators:
-    """Ritz matrices for cantilever bending (functions x^2 P_k(2x-1))."""
+    """Ritz matrices for cantilever bending (twice-integrated Legendre functions, the span of x^2 P_k(2x-1))."""
     return _operators(2, size)
 
 
 def torsion_operators(size: int = RITZ_SIZE) -> RitzOperators:
-    """Ritz matrices for torsion fixed at the root (functions x P_k(2x-1))."""
+    """Ritz matrices for torsion fixed at the root (integrated Legendre functions, the span of x P_k(2x-1))."""
     return _operators(1, size)
 
 
-def bending_eigen(ops: RitzOperators, stiffness: float, in_plane: bool, tension_scale: float = 1.0):
-    """Eigenvalues omega^2 (ascending) and Ritz eigenvectors of EI* K + s T K_T (- M if in-plane).
+def _pencil(positive: np.ndarray, mass: np.ndarray, shift: float):
+    """Eigenvalues omega^2 (ascending) and eigenvectors of (positive + shift M) x = omega^2 M x.
 
-    ``tension_scale`` multiplies the centrifugal terms, tension and in-plane softening (1 for the rotating
+    Solved as the inverted pencil M x = mu positive x, omega^2 = 1/mu + shift: the Cholesky factor is that
+    of the positive-definite stiffness part (the identity plus the tension term in this basis), not of the
+    mass matrix (condition 1e9 for 24 bending functions), so the low frequencies come out to a few eps
+    instead of eps cond(M).  A semidefinite stiffness part (torsion with no stiffness and no trapeze term)
+    falls back to the direct pencil."""
+    try:
+        mu, vecs = sla.eigh(mass, positive)
+    except sla.LinAlgError:
+        return sla.eigh(positive + shift * mass, mass)
+    order = np.argsort(-mu)
+    return 1.0 / mu[order] + shift, vecs[:, order]
+
+
+def bending_eigen(ops: RitzOperators, stiffness: float, in_plane: bool, tension_scale: float = 1.0):
+    """Eigenvalues omega^2 (ascending) and Ritz eigenvectors of EI* K + s T K_T (- s M if in-plane).
+
+    ``tension_scale`` s multiplies the centrifugal terms, tension and in-plane softening (1 for the rotating
     blade; lambda^2 with ``stiffness`` = 1 gives the classical nondimensionalisation mu^2 = omega^2 m L^4/EI
-    of the reference tables).
+    of the reference tables).  The in-plane softening is the shift of ``_pencil``: omega_v^2 is the flap
+    pencil's value minus s, exactly as the operators say.
     """
     k = stiffness * ops.stiffness + tension_scale * ops.tension
-    if in_plane:
-        k = k - tension_scale * ops.mass
-    return sla.eigh(k, ops.mass)
+    return _pencil(k, ops.mass, -tension_scale if in_plane else 0.0)
 
 
 def torsion_eigen(ops: RitzOperators, torsion_stiffness: float, trapeze: float, propeller: float):
     """Eigenvalues omega^2 and eigenvectors of -[(G + trapeze T) phi']' + propeller phi (G = GJ*/k_m^2)."""
-    k = torsion_stiffness * ops.stiffness + trapeze * ops.tension + propeller * ops.mass
-    return sla.eigh(k, ops.mass)
+    k = torsion_stiffness * ops.stiffness + trapeze * ops.tension
+    return _pencil(k, ops.mass, propeller)
 
 
 def _calibrate(frequency_sq_of, target: float, name: str, lower_bound: float) -> float:
