@@ -15,7 +15,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -104,9 +104,29 @@ def _frame(rows: list[dict[str, Any]], columns: list[str]) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=columns + extras)
 
 
+def _ratios_to_direct(cpu_rows: list[dict[str, Any]], direct_cpu: Mapping[tuple, Mapping[str, float]]) -> None:
+    """Set ``ratio_to_direct`` (and ``march_ratio_to_direct``) of each method's row (paper Table 2): its CPU
+    time over that of the direct wake at the same sweep points (``direct_cpu_s``, ``direct_march_cpu_s``), so
+    a method run at a few pitches only (``sweep.response_methods``) is not set against the whole sweep's direct
+    time.  A row with a point the direct wake did not run gets no ratio.  Drops the rows' ``points``."""
+    methods = {m.value for m in Method}
+    for row in cpu_rows:
+        points = row.pop("points", None)
+        if points is None or row["method"] not in methods:
+            continue
+        if any(where not in direct_cpu for where in points):
+            continue
+        for name in ("cpu_s", "march_cpu_s"):
+            if name not in row:
+                continue
+            direct = sum(direct_cpu[where][name] for where in points)
+            row[f"direct_{name}"] = direct
+            row[name.replace("cpu_s", "ratio_to_direct")] = row[name] / direct if direct > 0 else math.nan
+
+
 def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
     """The study's tidy tables, from the artifacts of ``plan`` (rows in plan order)."""
-    eq_rows, eig_rows, flutter_rows, response_rows, cpu, wakes = [], [], [], [], {}, {}
+    eq_rows, eig_rows, flutter_rows, response_rows, cpu, wakes, direct_cpu = [], [], [], [], {}, {}, {}
     histories = []
     for task in plan.ordered():
         art = store.read(task.stage, task.key)
@@ -170,19 +190,23 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
             group = (task.stage, labels.get("basis", "mrom"), 0, labels.get("aero_model"))
         timing = store.timing(task.stage, task.key)
         entry = cpu.setdefault(group, {"cpu_s": 0.0, "wall_s": 0.0, "n_tasks": 0})
-        entry["cpu_s"] += float(timing.get("cpu_s", math.nan))
+        task_cpu = {"cpu_s": float(timing.get("cpu_s", math.nan))}
+        entry["cpu_s"] += task_cpu["cpu_s"]
         entry["wall_s"] += float(timing.get("wall_s", math.nan))
         entry["n_tasks"] += 1
         if task.stage == "response" and "march_cpu_s" in art.meta:
-            entry["march_cpu_s"] = entry.get("march_cpu_s", 0.0) + float(art.meta["march_cpu_s"])
+            task_cpu["march_cpu_s"] = float(art.meta["march_cpu_s"])
+            entry["march_cpu_s"] = entry.get("march_cpu_s", 0.0) + task_cpu["march_cpu_s"]
+        if method_specific:
+            # the sweep point of the task, to compare a method with the direct wake at the same points
+            where = (task.stage, *(labels.get(name) for name in _POINT), labels.get("pitch_deg"), labels.get("mode"))
+            entry.setdefault("points", []).append(where)
+            if group[1] == "direct":
+                at = direct_cpu.setdefault(where, {"cpu_s": 0.0, "march_cpu_s": 0.0})
+                for name, value in task_cpu.items():
+                    at[name] += value
     cpu_rows = [{"stage": s, "method": m, "n_modes": n, **v, "aero_model": a} for (s, m, n, a), v in cpu.items()]
-    for row in cpu_rows:  # CPU time relative to the direct wake, same stage and model (paper Table 2)
-        direct = next((r for r in cpu_rows if r["stage"] == row["stage"] and r["aero_model"] == row["aero_model"]
-                       and r["method"] == "direct"), None)
-        if direct is not None and row["method"] in {m.value for m in Method}:
-            row["ratio_to_direct"] = row["cpu_s"] / direct["cpu_s"] if direct["cpu_s"] > 0 else math.nan
-            if "march_cpu_s" in row and "march_cpu_s" in direct and direct["march_cpu_s"] > 0:
-                row["march_ratio_to_direct"] = row["march_cpu_s"] / direct["march_cpu_s"]
+    _ratios_to_direct(cpu_rows, direct_cpu)
     _range_states(flutter_rows, eig_rows)
     return {"equilibrium": _frame(eq_rows, EQUILIBRIUM_COLUMNS),
             "eigenvalues": _frame(eig_rows, EIGEN_COLUMNS),
@@ -611,7 +635,8 @@ def _markdown(study_name: str, tables: dict[str, pd.DataFrame], figure_files: li
     if len(cpu):
         parts += ["## CPU time", "", "Summed over the study's stage results when they were computed.", "",
                   _md_table(cpu, ["stage", "aero_model", "method", "n_modes", "n_tasks", "cpu_s", "wall_s",
-                                  "ratio_to_direct", "march_cpu_s", "march_ratio_to_direct"]), "",
-                  "ratio_to_direct: CPU time of the stage over that of the direct wake (same stage and model); "
+                                  "ratio_to_direct", "direct_cpu_s", "march_cpu_s", "march_ratio_to_direct"]), "",
+                  "ratio_to_direct: CPU time of the stage over that of the direct wake at the same sweep points "
+                  "(same stage and model; direct_cpu_s); "
                   "march_*: the time march alone (paper Table 2).", ""]
     return "\n".join(parts)

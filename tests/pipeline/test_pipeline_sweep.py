@@ -76,6 +76,32 @@ def test_tables_have_the_issue_columns_and_stand_in_values(compose, outputs):
         load_results("no_such_study", root=outputs)
 
 
+def test_cpu_ratio_sets_each_method_against_the_direct_wake_at_its_own_points(compose, outputs):
+    """A wake model run only at the response pitch (sweep.response_methods) is compared with the direct wake
+    at that pitch, not with the whole sweep's direct time (which made root-matched look 8 x cheaper than
+    it is per point in the paper study); a method run at every pitch with the whole sweep's."""
+    from pipeline.plan import build_plan
+    from pipeline.run import cache_dir
+
+    cfg = compose(*SMALL, *PANEL, "sweep.response_methods=[root_matched]", "mrom.root_matched_basis=balanced")
+    run_study(cfg, registry=REGISTRY)
+    store, plan = ArtifactStore(cache_dir(cfg)), build_plan(cfg, REGISTRY)
+    direct = {t.labels["pitch_deg"]: store.timing("eigen", t.key)["cpu_s"]
+              for t in plan.by_stage("eigen") if t.labels["method"] == "direct"}
+    assert sorted(direct) == [0, 4, 8, 12] and all(v > 0 for v in direct.values())
+    cpu = pd.read_csv(outputs / "studies" / "smoke" / "cpu_time.csv")
+    eigen = cpu[cpu["stage"] == "eigen"].set_index(["method", "n_modes"])
+    for n_modes in (4, 20):
+        row = eigen.loc[("root_matched", n_modes)]
+        assert row["n_tasks"] == 1
+        assert row["direct_cpu_s"] == pytest.approx(direct[8], rel=1e-12)         # the response pitch only
+        assert row["ratio_to_direct"] == pytest.approx(row["cpu_s"] / direct[8], rel=1e-12)
+        row = eigen.loc[("mrom", n_modes)]
+        assert row["n_tasks"] == 4 and row["direct_cpu_s"] == pytest.approx(sum(direct.values()), rel=1e-12)
+        assert row["ratio_to_direct"] == pytest.approx(row["cpu_s"] / sum(direct.values()), rel=1e-12)
+    assert eigen.loc[("direct", 0), "ratio_to_direct"] == 1.0
+
+
 def test_changing_omega_v_recomputes_equilibrium_and_later_only(compose):
     run_study(compose(*SMALL, *PANEL), registry=REGISTRY)
     manifest = run_study(compose(*SMALL, *PANEL, "rotor.omega_v=0.8"), registry=REGISTRY)
