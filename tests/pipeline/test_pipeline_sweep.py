@@ -78,7 +78,7 @@ def test_tables_have_the_issue_columns_and_stand_in_values(compose, outputs):
 
 def test_cpu_ratio_sets_each_method_against_the_direct_wake_at_its_own_points(compose, outputs):
     """A wake model run only at the response pitch (sweep.response_methods) is compared with the direct wake
-    at that pitch, not with the whole sweep's direct time (which made root-matched look 8 x cheaper than
+    at that pitch, not with the whole sweep's direct time (which made root-matched look 9 x cheaper than
     it is per point in the paper study); a method run at every pitch with the whole sweep's."""
     from pipeline.plan import build_plan
     from pipeline.run import cache_dir
