@@ -23,10 +23,12 @@ basis of the wake vectors with that phasing, and V_r, W_r are lifted back with E
 ``aeroelastic3d.modal_wake_space`` take either; with the static correction Phi_w = H u + V_r c the steady
 state stays exact for any r (the same algebra as for eigenvectors: only W_r^T V_r = I is used).
 
-Cost: two dense Stein solves by Smith's squared iteration (sharing the squared powers of T), O(n^3) per
-doubling, about 15 doublings for the hover wake (|z|max ~ 0.999); with the blade-phasing restriction
-n = n_wake / N_b (1,440 at the paper's panelling: ~11 s on one core, 8 s of it the two gramians; the
-spectral radius, an eigvals of T, is most of the rest).  The long 0.25-deg wakes would need a low-rank
+Cost: two Stein solves by Smith's squared iteration (sharing the squared powers of T), O(n^3) per dense
+doubling, about 15 doublings for the hover wake (|z|max ~ 0.999); T^(2^k) keeps single entries outside its
+n_kutta 2^k dense rows, so the first 7-8 doublings multiply those rows as a sparse matrix (``_RowSplit``,
+1.5 x faster overall, ``benchmarks/bench_stein.py``); with the blade-phasing restriction n = n_wake / N_b
+(1,440 at the paper's panelling: ~8 s on one core, 6 s of it the two gramians; the spectral radius, an
+eigvals of T, 1.6 s, is most of the rest).  The long 0.25-deg wakes would need a low-rank
 (ADI / Krylov) gramian: not written, so this is for the default discretisation.
 """
 
@@ -36,6 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as la
+import scipy.sparse as sp
 
 from .mrom import WakeOnlySystem
 
@@ -75,6 +78,45 @@ class BalancedBasis:
         return float(2.0 * self.hankel[self.n_kept(n_modes):].sum())
 
 
+class _RowSplit:
+    """The products a @ y and a.T @ y of a square matrix whose rows are split into those with few nonzeros
+    (at most ``cap``, stored CSR) and the dense rest (BLAS).  The wake transition T is a delay line with
+    n_kutta dense Kutta rows, so T^(2^k) has about n_kutta 2^k dense rows and single entries elsewhere:
+    the first Smith doublings cost a fraction of a dense product (``_stein_pair``).  Same arithmetic as the
+    dense products, up to rounding order."""
+
+    def __init__(self, a: np.ndarray, cap: int):
+        nnz = np.count_nonzero(a, axis=1)
+        self.n = a.shape[0]
+        self.sparse_rows, self.dense_rows = np.flatnonzero(nnz <= cap), np.flatnonzero(nnz > cap)
+        self.sparse = sp.csr_matrix(a[self.sparse_rows])
+        self.dense = a[self.dense_rows]
+
+    def __matmul__(self, y: np.ndarray) -> np.ndarray:
+        out = np.empty((self.n, y.shape[1]))
+        out[self.sparse_rows] = self.sparse @ y
+        out[self.dense_rows] = self.dense @ y
+        return out
+
+    def transpose_matmul(self, y: np.ndarray) -> np.ndarray:
+        return self.sparse.T @ y[self.sparse_rows] + self.dense.T @ y[self.dense_rows]
+
+
+def _products(ak: np.ndarray, sparse_fraction: float):
+    """(ak @ y, ak.T @ y) as functions: through a ``_RowSplit`` of ak or of ak.T (the one with fewer dense
+    rows: T^(2^k) has the dense rows, its transpose, the observability gramian's, dense columns) while some
+    row has at most sparse_fraction n nonzeros; plain dense products otherwise."""
+    cap = int(sparse_fraction * ak.shape[0])
+    dense_rows = [int(np.sum(np.count_nonzero(m, axis=1) > cap)) for m in (ak, ak.T)]
+    if cap < 1 or min(dense_rows) == ak.shape[0]:
+        return (lambda y: ak @ y), (lambda y: ak.T @ y)
+    if dense_rows[0] <= dense_rows[1]:
+        split = _RowSplit(ak, cap)
+        return split.__matmul__, split.transpose_matmul
+    split = _RowSplit(ak.T, cap)
+    return split.transpose_matmul, split.__matmul__
+
+
 def _stein(a: np.ndarray, q: np.ndarray, tol: float = 1e-13, max_doublings: int = 60) -> np.ndarray:
     """X = a X a^T + q for a Schur-stable a, by Smith's squared iteration X <- X + a_k X a_k^T, a_k <- a_k^2
     (X after k steps sums the first 2^k terms of the series q + a q a^T + ...); 3 products per doubling.
@@ -83,20 +125,27 @@ def _stein(a: np.ndarray, q: np.ndarray, tol: float = 1e-13, max_doublings: int 
 
 
 def _stein_pair(a: np.ndarray, q_reach: np.ndarray | None, q_obs: np.ndarray | None, tol: float = 1e-13,
-                max_doublings: int = 60) -> tuple[np.ndarray | None, np.ndarray | None]:
+                max_doublings: int = 60,
+                sparse_fraction: float = 0.0625) -> tuple[np.ndarray | None, np.ndarray | None]:
     """(P, Q) with P = a P a^T + q_reach and Q = a^T Q a + q_obs (None: that one is not wanted), both by
     Smith's squared iteration with the powers a_k = a^(2^k) shared: 5 products per doubling for the pair
     instead of 6.  Each stops when its increment falls below tol of its size.  Raises ValueError if either
-    does not converge (a not stable)."""
+    does not converge (a not stable).
+    sparse_fraction : rows of a_k with at most this fraction of nonzeros are multiplied as a sparse matrix
+        (``_RowSplit``; 0 for dense products throughout).  On the hover wake (n = 1,440, 15 doublings) the
+        first 7-8 doublings then cost a fraction of a dense one: the gramians 1.5 x faster, the same to 5e-16
+        (``benchmarks/bench_stein.py``)."""
     xs = {name: np.array(x, dtype=float, copy=True) for name, x in (("p", q_reach), ("q", q_obs))
           if x is not None}
     pending = list(xs)
     ak = np.array(a, dtype=float, copy=True)
     for _ in range(max_doublings):
+        left, left_t = _products(ak, sparse_fraction)       # y -> a_k y and y -> a_k^T y
         for name in list(pending):
             x = xs[name]
             with np.errstate(over="ignore", invalid="ignore"):
-                inc = ak @ x @ ak.T if name == "p" else ak.T @ x @ ak
+                # a_k x a_k^T = a_k (a_k x^T)^T and a_k^T x a_k = a_k^T (a_k^T x^T)^T, for any x
+                inc = left(left(x.T).T) if name == "p" else left_t(left_t(x.T).T)
             x += inc
             size = np.abs(x).max()
             if not np.isfinite(size):
@@ -110,7 +159,7 @@ def _stein_pair(a: np.ndarray, q_reach: np.ndarray | None, q_obs: np.ndarray | N
         if pending == ["diverged"]:
             break
         with np.errstate(over="ignore", invalid="ignore"):
-            ak = ak @ ak
+            ak = left(ak)
     raise ValueError("the Stein equation of the wake gramian did not converge (is the wake-only system stable, "
                      "all |z| < 1?)")
 

@@ -6,7 +6,7 @@ import pytest
 import scipy.linalg as la
 
 from rotorcore.mrom import DirectWake, ModalWake, wake_eigenbasis, wake_only_system
-from rotorcore.mrom_balanced import _stein, _stein_pair, balanced_basis, phasing_subspace
+from rotorcore.mrom_balanced import _RowSplit, _products, _stein, _stein_pair, balanced_basis, phasing_subspace
 
 
 @pytest.fixture(scope="module")
@@ -51,6 +51,50 @@ def test_stein_pair_shares_the_powers():
     np.testing.assert_array_equal(_stein_pair(a, None, c.T @ c)[1], q)
     with pytest.raises(ValueError, match="did not converge"):
         _stein_pair(1.02 * a, b @ b.T, c.T @ c)
+
+
+def _delay_line(n: int = 320, n_dense: int = 8, radius: float = 0.995, seed: int = 3) -> np.ndarray:
+    """A wake-like transition: each row convects to the next, the last accumulates (decay 1e-3), and n_dense
+    dense 'Kutta' rows on top feed the whole state back; scaled to spectral radius ``radius``."""
+    rng = np.random.default_rng(seed)
+    a = np.zeros((n, n))
+    a[np.arange(n_dense, n), np.arange(n - n_dense)] = 1.0
+    a[n - 1, n - 1] = 1.0 - 1e-3
+    a[:n_dense] = 0.02 * rng.standard_normal((n_dense, n))
+    return a * (radius / np.abs(la.eigvals(a)).max())
+
+
+def test_row_split_products_equal_the_dense_ones():
+    """The split is taken on the side with the dense rows (T itself; T^T has dense columns) and both products
+    are the dense ones to rounding; a dense matrix gets the plain products."""
+    a = _delay_line()
+    y = np.random.default_rng(4).standard_normal((a.shape[0], 7))
+    for m in (a, a.T, a @ a):
+        left, left_t = _products(m, 1 / 16)
+        assert isinstance(getattr(left, "__self__", None), _RowSplit)
+        np.testing.assert_allclose(left(y), m @ y, rtol=1e-13, atol=1e-15)
+        np.testing.assert_allclose(left_t(y), m.T @ y, rtol=1e-13, atol=1e-15)
+    split = _RowSplit(a, a.shape[0] // 16)
+    assert split.dense_rows.tolist() == list(range(8))            # the Kutta rows, nothing else
+    left, _ = _products(np.random.default_rng(5).standard_normal((40, 40)), 1 / 16)
+    assert not isinstance(getattr(left, "__self__", None), _RowSplit)
+
+
+def test_stein_pair_with_row_split_products_equals_the_dense_iteration():
+    """On a wake-like delay line the row-split Smith iteration gives the dense one's gramians to rounding
+    (and scipy's), and still reports a divergence."""
+    a = _delay_line()
+    rng = np.random.default_rng(6)
+    b, c = np.zeros((a.shape[0], 8)), rng.standard_normal((5, a.shape[0]))
+    b[:8] = np.eye(8)                                              # Kutta input into the first rows
+    split = _stein_pair(a, b @ b.T, c.T @ c)
+    dense = _stein_pair(a, b @ b.T, c.T @ c, sparse_fraction=0.0)
+    for x, y in zip(split, dense):
+        np.testing.assert_allclose(x, y, rtol=0, atol=1e-13 * np.abs(y).max())
+    np.testing.assert_allclose(split[0], la.solve_discrete_lyapunov(a, b @ b.T), rtol=1e-8, atol=1e-10)
+    np.testing.assert_allclose(split[1], la.solve_discrete_lyapunov(a.T, c.T @ c), rtol=1e-8, atol=1e-10)
+    with pytest.raises(ValueError, match="did not converge"):
+        _stein_pair(1.01 * a / 0.995, b @ b.T, c.T @ c)
 
 
 def test_phasing_subspace_is_orthonormal_and_blade_major():
