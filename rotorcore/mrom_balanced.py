@@ -25,10 +25,11 @@ state stays exact for any r (the same algebra as for eigenvectors: only W_r^T V_
 
 Cost: two Stein solves by Smith's squared iteration (sharing the squared powers of T), O(n^3) per dense
 doubling, about 15 doublings for the hover wake (|z|max ~ 0.999); T^(2^k) keeps single entries outside its
-n_kutta 2^k dense rows, so the first 7-8 doublings multiply those rows as a sparse matrix (``_RowSplit``,
-1.5 x faster overall, ``benchmarks/bench_stein.py``); with the blade-phasing restriction n = n_wake / N_b
-(1,440 at the paper's panelling: ~8 s on one core, 6 s of it the two gramians; the spectral radius, an
-eigvals of T, 1.6 s, is most of the rest).  The long 0.25-deg wakes would need a low-rank
+n_kutta 2^k dense rows, so the first 7-8 doublings multiply the other rows as a sparse matrix (``_RowSplit``:
+the Stein solves 1.5 x faster, ``benchmarks/bench_stein.py``, the whole basis 1.37 x,
+``benchmarks/bench_root_tracking.py --baseline c029487``); with the blade-phasing restriction
+n = n_wake / N_b (1,440 at the paper's panelling: 8.6 s on one core, 6 s of it the two gramians; the
+spectral radius, an eigvals of T, 1.6 s, is most of the rest).  The long 0.25-deg wakes would need a low-rank
 (ADI / Krylov) gramian: not written, so this is for the default discretisation.
 """
 
