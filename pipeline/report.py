@@ -90,7 +90,8 @@ def _read_hover_wake(geometry) -> dict[str, Any]:
     wake_ct = geometry.meta.get("wake_thrust_coefficient")
     return {"hover_thrust_coefficient": math.nan if thrust is None else float(thrust),
             "wake_converged": bool(geometry.meta.get("wake_converged", True)),
-            "rollup_station": math.nan if station is None else float(station),   # fractional with wake.rollup_station=smooth
+            # fractional with wake.rollup_station=smooth
+            "rollup_station": math.nan if station is None else float(station),
             # the C_T the wake geometry was built with: above hover_thrust_coefficient where the floor
             # wake.min_thrust_coefficient acts (near zero collective)
             "wake_thrust_coefficient": math.nan if wake_ct is None else float(wake_ct)}
@@ -505,9 +506,8 @@ def _rollup_station_steps(plan: Plan, store: ArtifactStore) -> list[str]:
     return ["## Note: Betz roll-up station steps", "",
             "The hover wake's roll-up starts at a whole trailed line (wake.rollup_station=integer, the default), "
             "which changes between these collectives; the wake, and every 3-D load and root on it, steps there "
-            "(Table-1 flutter blade, 28 x 10: first torsion root +0.038 per rev between 12 and 13 deg, against "
-            "-0.006 per deg either side). wake.rollup_station=smooth makes the station fractional and the wake "
-            "smooth in the collective (README).", "",
+            "(the size of the step on the Table-1 blade: README, wake.rollup_station). "
+            "wake.rollup_station=smooth makes the station fractional and the wake smooth in the collective.", "",
             *[f"- θ = {p0:g}° -> {p1:g}°: station {name(s0)} -> {name(s1)} ({m} wake)"
               for p0, s0, p1, s1, m in sorted(steps, key=lambda r: (r[4], r[0]))], ""]
 
