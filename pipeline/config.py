@@ -533,6 +533,8 @@ def _validate(obj: Config) -> Config:
         for name in ("n_chordwise", "n_spanwise", "root_cutout"):
             if getattr(obj.aero, name) is None:
                 fail(f"aero.{name}", "must be set for a hover study (use aero=panel3d)")
+    if obj.aero.model is AeroModel.panel3d or StudyPart.hover in obj.parts:
+        _check_panel_settings(obj, fail)
     if obj.cluster.kind is ClusterKind.address and not obj.cluster.address:
         fail("cluster.address", "must be set (e.g. tcp://host:8786) for cluster=address")
 
@@ -554,6 +556,44 @@ def _validate(obj: Config) -> Config:
                 where, message = f"{where}.{name}", rest.lstrip(" :")
             fail(where, message)
     return obj
+
+
+#: PanelSettings field -> the config key it is read from (pipeline.stages._panel.panel_settings)
+_PANEL_SETTING_KEYS = {"n_chord": "aero.n_chordwise", "n_span": "aero.n_spanwise", "root_cutout": "aero.root_cutout",
+                       "dpsi": "solver.dpsi_deg", "wake_model": "wake.kind", "n_revolutions": "wake.revolutions",
+                       "far_revolutions": "wake.far_revolutions",
+                       "core_radius_over_chord": "wake.core_radius_over_chord",
+                       "last_row_margin": "wake.last_row_margin", "free_wake_rollup": "wake.free_wake_rollup_deg",
+                       "min_wake_thrust": "wake.min_thrust_coefficient", "free_wake_relaxation": "wake.relaxation",
+                       "last_row_factor": "wake.last_row_decay", "blend_age": "wake.near_wake_blend_deg",
+                       "free_wake_iterations": "wake.free_wake_iterations"}
+
+
+def _check_panel_settings(obj: Config, fail) -> None:
+    """Build the panel model's settings the geometry stage will build, so that an impossible panel or wake
+    parameter (an odd chordwise count, a non-positive wake length, ...) stops the run here with its config key
+    named, not later as a failed task."""
+    try:
+        from pipeline.stages._panel import panel_settings
+        import rotorcore.aero.panel_aero  # noqa: F401
+    except ImportError:  # physics package not importable: the stages will say so when they run
+        return
+    from pipeline.stages._panel import WAKE_FIELDS
+
+    subset = {"aero": {"n_chordwise": obj.aero.n_chordwise, "n_spanwise": obj.aero.n_spanwise,
+                       "root_cutout": obj.aero.root_cutout, "airfoil": obj.aero.airfoil},
+              "wake": {name: getattr(obj.wake, name) for name in WAKE_FIELDS}, "dpsi_deg": obj.solver.dpsi_deg}
+    try:
+        panel_settings(subset)
+    except (TypeError, ValueError) as exc:
+        message = str(exc)
+        if message.startswith("aero.airfoil:"):
+            fail("aero.airfoil", message.removeprefix("aero.airfoil:").strip())
+        field, _, why = message.removeprefix("PanelSettings.").partition(" ")
+        key = _PANEL_SETTING_KEYS.get(field)
+        if key is None:
+            fail("aero", message)
+        fail(key, why)
 
 
 def check_sharpe(obj: Config) -> None:

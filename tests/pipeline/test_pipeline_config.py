@@ -93,6 +93,29 @@ def test_wake_thrust_floor_reaches_the_panel_settings(compose):
         assert panel_settings({"aero": aero, "wake": wake, "dpsi_deg": 5.0}).min_wake_thrust == expected, overrides
 
 
+@pytest.mark.parametrize("override, key", [
+    ("aero.n_chordwise=7", "aero.n_chordwise"),            # odd: no closed section
+    ("aero.n_chordwise=2", "aero.n_chordwise"),
+    ("aero.n_spanwise=1", "aero.n_spanwise"),
+    ("aero.root_cutout=0.95", "aero.root_cutout"),
+    ("aero.airfoil=naca2412", "aero.airfoil"),             # cambered: not modelled
+    ("wake.revolutions=0", "wake.revolutions"),
+    ("wake.far_revolutions=-1", "wake.far_revolutions"),
+    ("wake.core_radius_over_chord=2", "wake.core_radius_over_chord"),
+    ("wake.relaxation=0", "wake.relaxation"),
+    ("solver.dpsi_deg=45", "solver.dpsi_deg"),             # the panel model's wake step is at most 30 deg
+])
+def test_impossible_panel_settings_name_their_config_key_before_anything_runs(compose, override, key):
+    """The panel model's own checks (rotorcore.aero.panel_aero.PanelSettings) run at config time, under the key
+    the value came from, for the aeroelastic chain and the hover study alike; the strip model never reads them."""
+    for study in ("flutter_boundary", "caradonna_tung"):
+        with pytest.raises(ConfigError) as info:
+            compose(f"+study={study}", override)
+        assert str(info.value).startswith(key + ":"), (study, str(info.value))
+    if not override.startswith("solver."):
+        compose("+study=smoke", override)
+
+
 def _run_cli(tmp_path, *args):
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     return subprocess.run([sys.executable, "-m", "pipeline", *args, f"paths.root={tmp_path / 'out'}",
@@ -113,6 +136,7 @@ def _run_cli(tmp_path, *args):
      "wake.free_wake_rollup_deg"),                                         # negative roll-up age
     (["+study=sharpe_correlation"], "sharpe.blade_properties"),            # measured data not supplied
     (["+study=smoke", "cluster=address"], "cluster.address"),             # missing scheduler address
+    (["+study=caradonna_tung", "aero.n_chordwise=7"], "aero.n_chordwise"),  # odd chordwise panel count
 ])
 def test_malformed_override_exits_nonzero_in_one_line_and_writes_nothing(tmp_path, args, fragment):
     result = _run_cli(tmp_path, *args)
