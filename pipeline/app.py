@@ -21,6 +21,7 @@ from .config import Config, register_schema, validate
 CONFIG_DIR = (Path(__file__).resolve().parent.parent / "conf").as_posix()
 EXIT_BAD_CONFIG = 2
 EXIT_FAILED = 1
+EXIT_UNCONVERGED = 3        # the study ran to the end, but some equilibrium points did not converge
 
 log = logging.getLogger("pipeline")
 
@@ -98,6 +99,9 @@ def _log_traceback_to_files(exc: BaseException, message: str) -> list[str]:
     return files
 
 
+_SHOWN_FAILURES = 3     # unconverged points named on the command line (report.md lists them all)
+
+
 def _shown_path(path: str) -> str:
     """``path`` relative to the working folder when it lies inside it."""
     try:
@@ -131,6 +135,17 @@ def _job(cfg: DictConfig) -> None:
         raise SystemExit(EXIT_FAILED) from None
     print(f"study {config.study_name}: {manifest['n_computed']} computed, {manifest['n_cached']} cached; "
           f"tables and figures in {Path(config.paths.root) / 'studies' / config.study_name}")
+    failed = manifest.get("unconverged_equilibria") or []
+    if failed:
+        from .report import describe_point
+
+        shown = failed[:_SHOWN_FAILURES]
+        more = f"; and {len(failed) - len(shown)} more" if len(failed) > len(shown) else ""
+        print(f"error: study {config.study_name}: {len(failed)} equilibrium point(s) did not converge (converged = "
+              f"False in equilibrium.csv, listed in report.md; raise solver.equilibrium_max_iter or lower "
+              f"solver.continuation_step_deg): "
+              + "; ".join(f"{describe_point(p)}: {p['reason']}" for p in shown) + more, file=sys.stderr)
+        raise SystemExit(EXIT_UNCONVERGED)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

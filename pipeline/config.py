@@ -540,6 +540,7 @@ def _validate(obj: Config) -> Config:
 
     try:
         from rotorcore.params import RotorParameters
+        from rotorcore.structure.beam import BladeModel
     except ImportError:  # physics package not importable: the stages will say so when they run
         return obj
     for label, rotor in rotor_variants(obj):
@@ -555,6 +556,17 @@ def _validate(obj: Config) -> Config:
                     raise ConfigError(f"{where}.{name}{rest}") from None
                 where, message = f"{where}.{name}", rest.lstrip(" :")
             fail(where, message)
+    # the Galerkin sizes, by the blade model's own checks (one blade model, tens of ms, on the first rotor)
+    st = obj.structure
+    try:
+        BladeModel(RotorParameters(**rotor_variants(obj)[0][1]), n_lag=st.n_lag, n_flap=st.n_flap,
+                   n_torsion=st.n_torsion, n_gauss=st.n_gauss)
+    except ValueError as exc:
+        message = str(exc)
+        if not message.startswith("BladeModel."):
+            raise
+        field, _, why = message.removeprefix("BladeModel.").partition(" ")
+        fail(f"structure.{field}", why)
     return obj
 
 

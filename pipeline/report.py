@@ -402,7 +402,8 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
     if sharpe_lines:
         head, sep, tail = text.partition("## Figures")
         text = head + "\n".join(sharpe_lines) + "\n" + sep + tail
-    unstable = _unstable_wakes(plan, store) + _unconverged_wakes(plan, store) + _rollup_station_steps(plan, store)
+    unstable = (_unconverged_equilibrium_lines(plan, store) + _unstable_wakes(plan, store)
+                + _unconverged_wakes(plan, store) + _rollup_station_steps(plan, store))
     if unstable:
         head, sep, tail = text.partition("## Figures")
         text = head + "\n".join(unstable) + "\n\n" + sep + tail
@@ -473,6 +474,41 @@ def _unstable_wakes(plan: Plan, store: ArtifactStore) -> list[str]:
             "until |z| <= 1 - margin; it is off (null) in this run, or its geometry-wise check missed this "
             "multiplier.", "",
             *[f"- θ = {p:g}°: max |z| = {r:.6f}" for p, r in seen]]
+
+
+def unconverged_equilibria(plan: Plan, store: ArtifactStore) -> list[dict[str, Any]]:
+    """The equilibrium points whose Newton solve failed (stored as not available, ``converged = False`` in
+    equilibrium.csv): per point its labels (aero_model, configuration, omega_v, omega_w, omega_phi, pitch_deg)
+    and the solver's ``reason``, in plan order.  Their downstream stages (linearisation, roots, response) have
+    nothing to rest on and are absent from the tables."""
+    out = []
+    for task in plan.by_stage("equilibrium"):
+        try:
+            art = store.read(task.stage, task.key)
+        except (OSError, CorruptArtifact):
+            continue
+        if not is_available(art):
+            out.append({**{name: task.labels.get(name) for name in _POINT}, "pitch_deg": task.labels.get("pitch_deg"),
+                        "reason": str(art.meta.get("reason", "no reason stored"))})
+    return out
+
+
+def describe_point(point: Mapping[str, Any]) -> str:
+    """One sweep point as the tables label it, e.g. ``strip2d, rotor, omega_v=0.7, pitch_deg=4``."""
+    parts = [str(point[k]) for k in ("aero_model", "configuration") if point.get(k) not in (None, "")]
+    parts += [f"{k}={point[k]:g}" for k in ("omega_v", "pitch_deg") if isinstance(point.get(k), (int, float))]
+    return ", ".join(parts)
+
+
+def _unconverged_equilibrium_lines(plan: Plan, store: ArtifactStore) -> list[str]:
+    points = unconverged_equilibria(plan, store)
+    if not points:
+        return []
+    return ["## Warning: equilibrium not converged", "",
+            f"{len(points)} of {len(plan.by_stage('equilibrium'))} equilibrium solutions failed (rows with "
+            "converged = False in equilibrium.csv; no roots or responses there). Raise "
+            "solver.equilibrium_max_iter or lower solver.continuation_step_deg, or leave the pitch out.", "",
+            *[f"- {describe_point(p)}: {p['reason']}" for p in points], ""]
 
 
 def _unconverged_wakes(plan: Plan, store: ArtifactStore) -> list[str]:

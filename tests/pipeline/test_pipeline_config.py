@@ -42,6 +42,8 @@ def test_study_values_and_command_line_precedence(compose):
     ("sweep.omega_v=[0.7,-1.5]", "sweep.omega_v"),
     ("sweep.pitch_deg=[0,90]", "sweep.pitch_deg"),
     ("structure.n_lag=0", "structure.n_lag"),
+    ("structure.n_flap=9", "structure.n_flap"),            # more than the model's 8 modes per family
+    ("structure.n_gauss=10", "structure.n_gauss"),         # too few quadrature points for the Galerkin integrals
     ("rotor.structural_coupling=2", "rotor.structural_coupling"),
     ("rotor.omega_w=0.9", "rotor.omega_w"),
     ("sweep.methods=[mrom]", "sweep.methods"),

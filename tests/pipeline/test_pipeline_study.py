@@ -119,6 +119,40 @@ def test_command_line_twice_second_run_all_cached(tmp_path):
     assert list((tmp_path / "out" / "hydra" / "smoke").iterdir())  # Hydra's run logs
 
 
+def test_a_newton_failure_names_the_point_exits_3_and_keeps_the_rest(tmp_path):
+    """Equilibria that do not converge (here one Newton iteration allowed: the 0 deg point reaches 4e-9, not the
+    1e-10 tolerance) are named with the solver's message on stderr and in report.md and manifest.json, the run
+    still writes its tables (converged = False rows) and exits 3; with the default iterations the same study
+    exits 0 and the warning is gone."""
+    import json
+
+    import pandas as pd
+
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    base = [sys.executable, "-m", "pipeline", "+study=smoke", "cluster=sync", "sweep.pitch_deg=[0,6]",
+            "sweep.response_pitch_deg=[]", "sweep.flutter_modes=[]", f"paths.root={tmp_path / 'out'}"]
+    study = tmp_path / "out" / "studies" / "smoke"
+    run = subprocess.run(base + ["solver.equilibrium_max_iter=1"], cwd=tmp_path, env=env, capture_output=True,
+                         text=True, timeout=300)
+    assert run.returncode == 3, run.stderr
+    errors = [line for line in run.stderr.splitlines() if line.startswith("error: ")]
+    assert len(errors) == 1 and "did not converge" in errors[0] and "pitch_deg=0" in errors[0], run.stderr
+    assert "solver.equilibrium_max_iter" in errors[0]
+    eq = pd.read_csv(study / "equilibrium.csv")
+    assert not eq["converged"].any()
+    manifest = json.loads((study / "manifest.json").read_text())
+    assert [p["pitch_deg"] for p in manifest["unconverged_equilibria"]] == [0.0, 6.0]
+    text = (study / "report.md").read_text()
+    assert "## Warning: equilibrium not converged" in text and "2 of 2 equilibrium solutions failed" in text
+
+    fixed = subprocess.run(base, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
+    assert fixed.returncode == 0, fixed.stderr
+    eq = pd.read_csv(study / "equilibrium.csv")
+    assert eq["converged"].all()
+    assert "Warning: equilibrium not converged" not in (study / "report.md").read_text()
+    assert json.loads((study / "manifest.json").read_text())["unconverged_equilibria"] == []
+
+
 def test_flutter_figure_names_configurations_and_the_points_that_never_cross():
     """With several configurations (flutter_sensitivity's values of R) every crossing is labelled with its
     configuration, and the configuration / model pairs without a crossing are listed in the legend."""
