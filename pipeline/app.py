@@ -16,7 +16,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
-from .config import Config, register_schema, validate
+from .config import Config, ConfigError, register_schema, validate
 
 CONFIG_DIR = (Path(__file__).resolve().parent.parent / "conf").as_posix()
 EXIT_BAD_CONFIG = 2
@@ -79,10 +79,25 @@ def _precheck(argv: Sequence[str]) -> int:
         from .stages import default_registry
 
         build_plan(cfg, default_registry())
+        _check_output_root(cfg.paths.root)
     except Exception as exc:  # every composition/validation failure becomes one line and status 2
         print(f"error: {one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_CONFIG
     return 0
+
+
+def _check_output_root(root: str) -> None:
+    """Raise ConfigError naming ``paths.root`` unless the folder exists and is writable or can be created
+    (its nearest existing ancestor is a writable folder); creates nothing."""
+    path = Path(root).expanduser().absolute()
+    probe = path
+    while not probe.exists() and probe != probe.parent:
+        probe = probe.parent
+    if not probe.is_dir():
+        raise ConfigError(f"paths.root: {root!r} cannot be a folder: {probe} is not a folder")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        what = "is not writable" if probe == path else f"cannot be created ({probe} is not writable)"
+        raise ConfigError(f"paths.root: {root!r} {what}")
 
 
 def _log_traceback_to_files(exc: BaseException, message: str) -> list[str]:

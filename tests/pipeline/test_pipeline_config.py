@@ -149,6 +149,21 @@ def test_malformed_override_exits_nonzero_in_one_line_and_writes_nothing(tmp_pat
     assert not list(tmp_path.iterdir())  # not even a Hydra log folder
 
 
+def test_an_output_root_that_cannot_be_a_folder_is_named_before_anything_runs(tmp_path):
+    """paths.root on (or below) an existing file: one error line naming paths.root, exit 2 (Hydra would
+    otherwise fail creating its log folder there with a traceback)."""
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a folder")
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    for root in (blocker, blocker / "below"):
+        result = subprocess.run([sys.executable, "-m", "pipeline", "+study=smoke", f"paths.root={root}"],
+                                cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
+        assert result.returncode == 2, result.stderr
+        lines = result.stderr.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("error: paths.root:"), result.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file"]
+
+
 def test_a_config_error_behind_a_command_line_flag_still_exits_2_in_one_line(tmp_path):
     """A flag (here -cd, the config folder) sends the run straight to Hydra, past the precheck: the job's own
     validation must still end in one error line and exit status 2, not a traceback."""
