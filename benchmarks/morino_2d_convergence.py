@@ -15,6 +15,12 @@ closed trailing edge) from two 2-D methods of ``rotorcore.aero.section2d``:
 
 ``--panels`` counts panels around the section, as the 3-D code's n_chord does.  Printed: c_l / (2 pi alpha),
 the change per refinement, and the observed order of the Morino values on the last three doublings.
+
+``--kutta`` adds the Morino lift with the other Kutta conditions of ``morino_lift`` (the doublet extrapolated to
+the trailing edge; equal trailing-edge speeds) and, as the control without a trailing edge, the same panels'
+surface-potential error about a circle (``morino_surface_potential``): is the first order the trailing
+edge's, and does a different Kutta condition cure it?  (Measured 2026-12-21: the circle is second order; the
+variants reach the Hess-Smith lift at order 1.0-1.3, none under 1 % per doubling from 28 panels.)
 """
 
 from __future__ import annotations
@@ -34,6 +40,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--alpha", type=float, default=5.0, help="angle of attack [deg]")
     ap.add_argument("--panels", default="28,56,112,224,448,896", help="panels around the section, comma-separated")
+    ap.add_argument("--kutta", action="store_true",
+                    help="also the other Kutta conditions of morino_lift and the circle control")
     args = ap.parse_args(argv)
     try:
         panels = [int(p) for p in args.panels.split(",")]
@@ -61,6 +69,19 @@ def main(argv=None):
             order = np.log2(d1 / d2)
             print(f"Morino observed order on the last three doublings: {order:.2f} "
                   f"(Richardson limit {morino[-1] + d2 / (2**order - 1):.5f})")
+    if args.kutta:
+        reference = section2d.solve_section(*section2d.naca00_contour(max(1600, 2 * panels[-1])), alpha).lift
+        print(f"\nlift error against Hess-Smith at {max(1600, 2 * panels[-1])} panels, per Kutta condition; "
+              "circle: max |phi - cos theta| at the panel midpoints")
+        print(f"{'panels':>6s} " + " ".join(f"{k:>13s}" for k in section2d.MORINO_KUTTA) + f" {'circle':>10s}")
+        for p in panels:
+            contour = section2d.naca00_contour(p)
+            errs = [100 * (section2d.morino_lift(*contour, alpha, k) / reference - 1) for k in section2d.MORINO_KUTTA]
+            theta = np.linspace(0.0, -2.0 * np.pi, p + 1)
+            xn, yn = np.cos(theta), np.sin(theta)
+            mid = np.arctan2(0.5 * (yn[1:] + yn[:-1]), 0.5 * (xn[1:] + xn[:-1]))
+            circle = np.max(np.abs(section2d.morino_surface_potential(xn, yn, 0.0) - np.cos(mid)))
+            print(f"{p:6d} " + " ".join(f"{e:+12.3f}%" for e in errs) + f" {circle:10.2e}")
 
 
 if __name__ == "__main__":

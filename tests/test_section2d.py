@@ -82,6 +82,41 @@ def test_morino_lift_on_the_3d_code_section_is_first_order_and_far_from_converge
     assert abs(morino[-1] / reference - 1.0) < 0.006
 
 
+def test_morino_panels_are_second_order_about_a_circle():
+    """Without a trailing edge the same constant source + doublet panels converge at second order: the surface
+    potential about a unit circle (exact cos(theta)) has max error 2.0e-3 / 5.2e-4 / 1.3e-4 at 28 / 56 / 112
+    panels (measured), so the first order of the lift comes from the trailing edge."""
+    errors = []
+    for n in (28, 56, 112):
+        theta = np.linspace(0.0, -2.0 * np.pi, n + 1)           # clockwise, as the section contours
+        xn, yn = np.cos(theta), np.sin(theta)
+        phi = section2d.morino_surface_potential(xn, yn, 0.0)
+        mid = np.arctan2(0.5 * (yn[1:] + yn[:-1]), 0.5 * (xn[1:] + xn[:-1]))
+        errors.append(np.max(np.abs(phi - np.cos(mid))))
+    assert errors[0] < 3e-3
+    assert all(0.2 < b / a < 0.3 for a, b in zip(errors, errors[1:]))
+
+
+def test_morino_kutta_variants_reach_the_hess_smith_lift_but_none_is_second_order():
+    """Kutta conditions at the trailing edge of the NACA 0012 (3-D code's stations, 5 deg): the paper's
+    centroid difference, the same extrapolated to the edge, and equal trailing-edge speeds.  Measured errors
+    against Hess-Smith at 1600 panels, 28 / 56 / 112 / 224 panels: -4.6 / -2.2 / -1.0 / -0.48 %,
+    -3.7 / -1.9 / -0.87 / -0.41 %, -4.0 / -1.6 / -0.64 / -0.26 %: all converge to it, none faster than
+    order 1.3, so none would put the 3-D C_T's chordwise doubling 28 -> 56 under 1 %."""
+    alpha = np.deg2rad(5.0)
+    reference = section2d.solve_section(*section2d.naca00_contour(1600), alpha).lift
+    for kutta in section2d.MORINO_KUTTA:
+        err = np.array([section2d.morino_lift(*section2d.naca00_contour(n), alpha, kutta) / reference - 1.0
+                        for n in (28, 56, 112, 224)])
+        assert np.all(err < 0) and abs(err[-1]) < 0.006, (kutta, err)
+        ratios = err[1:] / err[:-1]
+        assert np.all((0.35 < ratios) & (ratios < 0.45)) if kutta == "velocity" else \
+            np.all((0.4 < ratios) & (ratios < 0.55)), (kutta, ratios)
+        assert 0.015 < err[1] - err[0] < 0.03, kutta                 # the 28 -> 56 step: 1.5-3 %
+    with pytest.raises(ValueError, match="kutta"):
+        section2d.morino_lift(*section2d.naca00_contour(28), alpha, "pressure")
+
+
 def test_hess_smith_converges_under_refinement_and_is_odd_in_alpha():
     alpha = np.deg2rad(3.0)
     cl = [section2d.naca00_section(alpha, n_panels=n).lift for n in (100, 200, 400)]

@@ -115,17 +115,13 @@ def solve_section(x_nodes: np.ndarray, y_nodes: np.ndarray, alpha: float) -> Sec
                            alpha=float(alpha))
 
 
-def morino_lift(x_nodes: np.ndarray, y_nodes: np.ndarray, alpha: float) -> float:
-    """c_l of the contour by constant-strength source + doublet panels, internal Dirichlet (Morino), the 2-D
-    analogue of the 3-D method (paper Eq. 1): sigma = n . U and mu per panel, collocation at the midpoints,
-    internal perturbation potential zero, a semi-infinite wake doublet from the trailing edge (1, 0) along +x
-    with mu_w = mu(last panel) - mu(first panel) (upper minus lower trailing-edge panel); c_l = 2 Gamma.
+MORINO_KUTTA = ("centroid", "extrapolated", "velocity")
 
-    A reference for how fast that discretisation converges, not a load model: its lift error is first order in
-    the panel size (tests/test_section2d.py), where ``solve_section`` (Hess-Smith) is nearly converged on the
-    same contour.  Contour as ``solve_section`` (lower TE -> LE -> upper TE); the self term is fixed by the
-    closed-body identity sum_j C_ij = -1 at interior points.
-    """
+
+def _morino_operators(x_nodes, y_nodes):
+    """Constant source + doublet influence at the panel midpoints (internal Dirichlet): the panel frames of
+    ``_panel_frames`` plus ``doublet`` (n, n; self term from the closed-body identity sum_j C_ij = -1) and
+    ``source`` (n, n), potentials per unit strength."""
     length, cos_t, sin_t, xm, ym, xl, yl = _panel_frames(x_nodes, y_nodes)
     n = len(length)
     diag = np.arange(n)
@@ -139,14 +135,80 @@ def morino_lift(x_nodes: np.ndarray, y_nodes: np.ndarray, alpha: float) -> float
         source = xl * np.log(r1) - (xl - length) * np.log(r2) + 2.0 * yl * angle
     source[diag, diag] = xl[diag, diag] * np.log(r1[diag, diag]) - (xl[diag, diag] - length) * np.log(r2[diag, diag])
     source /= 4.0 * np.pi
+    return length, cos_t, sin_t, xm, ym, doublet, source
+
+
+def morino_surface_potential(x_nodes: np.ndarray, y_nodes: np.ndarray, alpha: float) -> np.ndarray:
+    """Perturbation potential (n,) at the panel midpoints of a closed contour without lift (no wake, no Kutta
+    condition) in the unit stream at alpha, by the same panels as ``morino_lift``: the check of the method away
+    from a trailing edge (a circle's is exact as cos(theta) times the radius)."""
+    length, cos_t, sin_t, xm, ym, doublet, source = _morino_operators(x_nodes, y_nodes)
+    sigma = sin_t * np.cos(alpha) - cos_t * np.sin(alpha)
+    return np.linalg.solve(doublet, -source @ sigma)
+
+
+def _derivative_weights(s_points: np.ndarray, s_at: float) -> np.ndarray:
+    """Weights w with sum w_k f(s_k) = f'(s_at) for the quadratic through the three points s_points."""
+    vander = np.vander(np.asarray(s_points, dtype=float) - s_at, 3, increasing=True)
+    return np.linalg.inv(vander)[1]
+
+
+def morino_lift(x_nodes: np.ndarray, y_nodes: np.ndarray, alpha: float, kutta: str = "centroid") -> float:
+    """c_l of the contour by constant-strength source + doublet panels, internal Dirichlet (Morino), the 2-D
+    analogue of the 3-D method (paper Eq. 1): sigma = n . U and mu per panel, collocation at the midpoints,
+    internal perturbation potential zero, a semi-infinite wake doublet from the trailing edge (1, 0) along +x;
+    c_l = 2 Gamma, Gamma the wake doublet.
+
+    ``kutta`` sets the wake doublet:
+
+    - ``"centroid"`` (the paper's and the 3-D code's): mu_w = mu(last panel) - mu(first panel), upper minus
+      lower trailing-edge panel at their midpoints;
+    - ``"extrapolated"``: the same difference with each surface's mu extrapolated linearly in arc length from
+      its two trailing-edge panels to the trailing edge;
+    - ``"velocity"``: mu_w a separate unknown and the Kutta condition on the speeds, as Hess-Smith's: the
+      tangential velocity U_t + dmu/ds (dmu/ds from the quadratic through each surface's last three panels, at
+      the trailing-edge panel's midpoint) equal and leaving the edge on both sides.
+
+    A reference for how fast that discretisation converges, not a load model: with every one of the three its
+    lift error is first order in the panel size (tests/test_section2d.py), where ``solve_section``
+    (Hess-Smith) is nearly converged on the same contour and the same panels' potential about a circle is
+    second order (``morino_surface_potential``).  Contour as ``solve_section`` (lower TE -> LE -> upper TE).
+    """
+    if kutta not in MORINO_KUTTA:
+        raise ValueError(f"kutta must be one of {', '.join(MORINO_KUTTA)}, got {kutta!r}")
+    length, cos_t, sin_t, xm, ym, doublet, source = _morino_operators(x_nodes, y_nodes)
+    n = len(length)
+    if n < 6:
+        raise ValueError("the contour needs at least 6 panels")
     wx, wy = xm - 1.0, ym
     wake = (np.pi * np.sign(wy) - np.arctan2(wy, wx)) / (2.0 * np.pi)
     sigma = sin_t * np.cos(alpha) - cos_t * np.sin(alpha)   # n . U, n outward = (sin, -cos) for this contour
-    lhs = doublet.copy()
-    lhs[:, -1] += wake
-    lhs[:, 0] -= wake
-    mu = np.linalg.solve(lhs, -source @ sigma)
-    return float(2.0 * (mu[-1] - mu[0]))
+    rhs = -source @ sigma
+    if kutta == "velocity":
+        arc = np.r_[0.0, np.cumsum(length)]
+        mid = 0.5 * (arc[1:] + arc[:-1])
+        lhs = np.zeros((n + 1, n + 1))
+        lhs[:n, :n] = doublet
+        lhs[:n, n] = wake
+        lhs[n, [n - 1, n - 2, n - 3]] = _derivative_weights(mid[[n - 1, n - 2, n - 3]], mid[-1])
+        lhs[n, [0, 1, 2]] += _derivative_weights(mid[[0, 1, 2]], mid[0])
+        u_t = np.cos(alpha) * cos_t + np.sin(alpha) * sin_t   # along the contour direction
+        # mu is the perturbation potential (morino_surface_potential): V_t = U_t + dmu/ds, and the two
+        # trailing-edge speeds leave the edge when their signed sum along the contour vanishes
+        mu = np.linalg.solve(lhs, np.r_[rhs, -(u_t[-1] + u_t[0])])
+        return float(2.0 * mu[n])
+    weights = np.zeros(n)
+    if kutta == "centroid":
+        weights[[-1, 0]] = 1.0, -1.0
+    else:
+        arc = np.r_[0.0, np.cumsum(length)]
+        mid = 0.5 * (arc[1:] + arc[:-1])
+        for last, inner, edge, sign in ((n - 1, n - 2, arc[-1], 1.0), (0, 1, 0.0, -1.0)):
+            t = (edge - mid[inner]) / (mid[last] - mid[inner])
+            weights[last] += sign * t
+            weights[inner] += sign * (1.0 - t)
+    mu = np.linalg.solve(doublet + np.outer(wake, weights), rhs)
+    return float(2.0 * weights @ mu)
 
 
 def naca00_section(alpha: float, thickness_ratio: float = 0.12, n_panels: int = 400) -> SectionSolution:
