@@ -1,7 +1,7 @@
 """Caradonna-Tung (NASA TM-81232, 1981) hover validation of the 3-D panel method: prints comparison tables.
 
     python benchmarks/validate_caradonna_tung.py [--quick]
-        [--sections far,main,cp,cp_convergence,sensitivity,sweep,convergence]
+        [--sections far,main,cp,cp_convergence,sensitivity,free_sensitivity,sweep,convergence]
 
 The default study (``DEFAULT``, the pipeline's `caradonna_tung` defaults): free wake relaxed from the roll-up
 Landgrebe wake, with Betz roll-up of its outboard lines (15 deg e-folding age), 2 revolutions of dynamic wake
@@ -11,7 +11,7 @@ Tables: C_T against the far-wake length (prescribed and free); C_T, sectional no
 trapezoidal integral of the measured Cp at r/R = 0.50 ... 0.96) and RMS Cp difference at the taps of r/R = 0.68
 and 0.80 (Cp on the local section speed Omega r, as in the report) for the wake variants, incompressible and
 Prandtl-Glauert; Cp at the taps; sensitivity of the prescribed wake to the (recalled, unverified) Landgrebe
-sheet constants; a collective sweep 0-12 deg; a convergence table of C_T (chordwise, spanwise, wake step,
+sheet constants and of the free wake to its core radius, roll-up age and relaxation; a collective sweep 0-12 deg; a convergence table of C_T (chordwise, spanwise, wake step,
 far-wake and dynamic-wake length), refined from the default; the tap RMS under chordwise refinement, with and
 without the nose tap at 0.80 R, beside the exact 2-D potential-flow floor at the measured section loading.
 Reference data are read from ../shared/reference (never copied).  Nothing here is tuned to the data.
@@ -157,7 +157,7 @@ def timed(fn, *a, **kw):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="coarser tables (fewer variants and refinements)")
-    ap.add_argument("--sections", default="far,main,cp,cp_convergence,sensitivity,sweep,convergence")
+    ap.add_argument("--sections", default="far,main,cp,cp_convergence,sensitivity,free_sensitivity,sweep,convergence")
     ap.add_argument("--chordwise", default="28,56,112",
                     help="panels around the section for the convergence table (28,56,112,224: +13 min for 224)")
     args = ap.parse_args(argv)
@@ -264,6 +264,22 @@ def main(argv=None):
                           ("contraction limit 0.85", LandgrebeConstants(contraction_limit=0.85))):
             h, wall = timed(prescribed, rotor, constants=cst)
             print_loads(name, h, rotor, cp_ref, ct_meas, cn_meas, wall)
+
+    if "free_sensitivity" in sections:
+        print("\nSensitivity of the free wake (2 + 20 far, 28 x 10) to its own modelling parameters, one at a time "
+              "(evidence, not a fit):\nvortex core radius, e-folding age of the tip roll-up, relaxation factor")
+        print(f"{'variant':34s} {'model':7s} {'C_T':>8s} {'err%':>6s} "
+              + " ".join(f"cn{st:.2f} err%".rjust(13) for st in STATIONS) + "  rms0.68 rms0.80")
+        variants = [("core 0.025 c", dict(core_chords=0.025)), ("core 0.05 c [DEFAULT]", dict()),
+                    ("core 0.10 c", dict(core_chords=0.10)), ("core 0.20 c", dict(core_chords=0.20)),
+                    ("roll-up 7.5 deg", dict(rollup_deg=7.5)), ("roll-up 30 deg", dict(rollup_deg=30.0)),
+                    ("relaxation 0.15", dict(relaxation=0.15)), ("relaxation 0.5", dict(relaxation=0.5))]
+        if args.quick:
+            variants = variants[:4]
+        for name, kw in variants:
+            h, wall = timed(free, rotor, **kw)
+            print_loads(name, h, rotor, cp_ref, ct_meas, cn_meas, wall)
+            print(f"{'':34s} {tip_vortex_geometry(h)}", flush=True)
 
     if "sweep" in sections:
         print("\nCollective sweep, 28 x 10, 5 deg, 2 + 20 far: the same study unchanged at any collective")
