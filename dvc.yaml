@@ -533,6 +533,7 @@ stages:
       - outputs/studies/paper/response_fit.csv
       - outputs/studies/paper/reduced_wake_error.csv
       - outputs/studies/paper/attribution.csv
+      - outputs/studies/paper/paper_comparison.csv
       - outputs/studies/paper/attribution.png
       - outputs/studies/paper/tip_deflections.png
       - outputs/studies/paper/lag_damping.png

@@ -1,7 +1,7 @@
 """Caradonna-Tung (NASA TM-81232, 1981) hover validation of the 3-D panel method: prints comparison tables.
 
     python benchmarks/validate_caradonna_tung.py [--quick]
-        [--sections far,main,cp,cp_convergence,sensitivity,free_sensitivity,sweep,convergence]
+        [--sections far,main,cp,cp_convergence,sensitivity,free_sensitivity,relaxation,sweep,convergence]
 
 The default study (``DEFAULT``, the pipeline's `caradonna_tung` defaults): free wake relaxed from the roll-up
 Landgrebe wake, with Betz roll-up of its outboard lines (15 deg e-folding age), 2 revolutions of dynamic wake
@@ -11,7 +11,8 @@ Tables: C_T against the far-wake length (prescribed and free); C_T, sectional no
 trapezoidal integral of the measured Cp at r/R = 0.50 ... 0.96) and RMS Cp difference at the taps of r/R = 0.68
 and 0.80 (Cp on the local section speed Omega r, as in the report) for the wake variants, incompressible and
 Prandtl-Glauert; Cp at the taps; sensitivity of the prescribed wake to the (recalled, unverified) Landgrebe
-sheet constants and of the free wake to its core radius, roll-up age and relaxation; a collective sweep 0-12 deg; a convergence table of C_T (chordwise, spanwise, wake step,
+sheet constants and of the free wake to its core radius, roll-up age and relaxation; the free-wake C_T per
+sweep under a 10x tighter stopping rule; a collective sweep 0-12 deg; a convergence table of C_T (chordwise, spanwise, wake step,
 far-wake and dynamic-wake length), refined from the default; the tap RMS under chordwise refinement, with and
 without the nose tap at 0.80 R, beside the exact 2-D potential-flow floor at the measured section loading.
 Reference data are read from ../shared/reference (never copied).  Nothing here is tuned to the data.
@@ -157,7 +158,8 @@ def timed(fn, *a, **kw):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="coarser tables (fewer variants and refinements)")
-    ap.add_argument("--sections", default="far,main,cp,cp_convergence,sensitivity,free_sensitivity,sweep,convergence")
+    ap.add_argument("--sections",
+                    default="far,main,cp,cp_convergence,sensitivity,free_sensitivity,relaxation,sweep,convergence")
     ap.add_argument("--chordwise", default="28,56,112",
                     help="panels around the section for the convergence table (28,56,112,224: +13 min for 224)")
     args = ap.parse_args(argv)
@@ -280,6 +282,23 @@ def main(argv=None):
             h, wall = timed(free, rotor, **kw)
             print_loads(name, h, rotor, cp_ref, ct_meas, cn_meas, wall)
             print(f"{'':34s} {tip_vortex_geometry(h)}", flush=True)
+
+    if "relaxation" in sections:
+        print("\nThe free-wake relaxation under a 10x tighter stopping rule (C_T change < 0.05 % over 3 sweeps, up to "
+              "40 sweeps) against the default (0.5 %):\nC_T per sweep; a plateau that several relaxation factors "
+              "reach is the relaxation's steady wake, drift or scatter after it the hover wake's instability")
+        cases = [(8.0, 0.15), (8.0, 0.3), (8.0, 0.5), (5.0, 0.3), (12.0, 0.3)]
+        if args.quick:
+            cases = cases[1:2]
+        measured = {5.0: 0.00213, 8.0: ct_meas, 12.0: 0.00796}   # 5 / 12 deg: report legends, not ../shared
+        for theta, relax in cases:
+            for tol in (5e-3, 5e-4):
+                h, wall = timed(free, rotor, collective_deg=theta, relaxation=relax, tolerance=tol, max_iterations=40)
+                print(f"  {theta:4.1f} deg relaxation {relax:4.2f} stop {tol:6.2%}: C_T {h.thrust_coefficient:.5f} "
+                      f"({100 * (h.thrust_coefficient / measured[theta] - 1):+5.1f} %), {len(h.thrust_history) - 1} "
+                      f"sweeps, {'converged' if h.converged else 'NOT converged'}, {wall:.0f} s", flush=True)
+                if tol < 5e-3:
+                    print("      " + " ".join(f"{c:.5f}" for c in h.thrust_history), flush=True)
 
     if "sweep" in sections:
         print("\nCollective sweep, 28 x 10, 5 deg, 2 + 20 far: the same study unchanged at any collective")

@@ -56,7 +56,7 @@ _POINT = ["aero_model", "configuration", "omega_v", "omega_w", "omega_phi"]
 #: the modules that write the tables, figures and report.md (their code, not comments, enters the report key)
 #: (and the rotorcore modules they compute with at report time: the response fit, the 2-D Cp floor)
 REPORT_MODULES = ("pipeline.report", "pipeline.figures", "pipeline.hover_report", "pipeline.mrom_report",
-                  "pipeline.sharpe", "rotorcore.modal_fit", "rotorcore.aero.section2d")
+                  "pipeline.sharpe", "pipeline.paper_comparison", "rotorcore.modal_fit", "rotorcore.aero.section2d")
 
 
 def report_key(plan: Plan, study_name: str, summary: dict[str, Any] | None = None) -> str:
@@ -398,7 +398,19 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
         sharpe_files, sharpe_lines = _write_sharpe(tables, study_dir, sharpe_cfg)
         written += sharpe_files
         figure_files = figure_files + [f for f in sharpe_files if f.suffix == ".png"]
+    from . import paper_comparison
+
+    comparison = paper_comparison.build(tables, summary.get("config"))
+    csv_path = study_dir / "paper_comparison.csv"
+    if not comparison.empty:
+        atomic_write_bytes(csv_path, comparison.to_csv(index=False, lineterminator="\n").encode())
+        written.append(csv_path)
+    else:
+        csv_path.unlink(missing_ok=True)          # from an earlier run of this study with the paper's blades
     text = _markdown(study_name, tables, figure_files, summary)
+    if not comparison.empty:
+        head, sep, tail = text.partition("## Figures")
+        text = head + "\n".join(paper_comparison.markdown(comparison)) + "\n" + sep + tail
     if sharpe_lines:
         head, sep, tail = text.partition("## Figures")
         text = head + "\n".join(sharpe_lines) + "\n" + sep + tail

@@ -60,6 +60,8 @@ def test_dvc_has_one_stage_per_study_with_the_report_files_as_outs():
             expected_here = expected
         if (study.get("sweep") or {}).get("attribution_modes"):   # the attribution stage's table and figure
             expected_here = expected_here | {"attribution.csv", "attribution.png"}
+        if name == "paper":      # every statement of the paper answered (other studies: some, or none)
+            expected_here = expected_here | {"paper_comparison.csv"}
         assert {"rotorcore", "pipeline", f"conf/study/{name}.yaml"} <= set(stage["deps"])
         outs = {(o if isinstance(o, str) else next(iter(o))) for o in stage["outs"]}
         assert {Path(o).name for o in outs} == expected_here
