@@ -74,6 +74,28 @@ def test_tables_have_the_issue_columns_and_stand_in_values(compose, outputs):
     assert load_results("smoke", "equilibrium", root=outputs).equals(eq)
     with pytest.raises(FileNotFoundError, match="no_such_study"):
         load_results("no_such_study", root=outputs)
+    # the optional tables: only those the study wrote are loaded; asking for a missing one names the file
+    assert set(tables) == set(TABLES)
+    with pytest.raises(FileNotFoundError, match="attribution.csv"):
+        load_results("smoke", "attribution", root=outputs)
+    with pytest.raises(KeyError, match="no_such_table"):
+        load_results("smoke", "no_such_table", root=outputs)
+
+
+def test_every_optional_table_a_study_can_write_is_loadable_by_name():
+    import sys
+
+    from pipeline.analysis import OPTIONAL_TABLES
+    from pipeline.hover_report import HOVER_TABLES
+
+    assert set(HOVER_TABLES) <= set(OPTIONAL_TABLES)
+    assert {"mrom_error", "attribution", "paper_comparison", "sharpe_correlation"} <= set(OPTIONAL_TABLES)
+    # loading results in a notebook must not import the figure code (it selects matplotlib's Agg backend)
+    import subprocess
+
+    code = "import sys, pipeline.analysis; print('pipeline.hover_report' in sys.modules, 'matplotlib' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+    assert out == ["False", "False"]
 
 
 def test_cpu_ratio_sets_each_method_against_the_direct_wake_at_its_own_points(compose, outputs):
