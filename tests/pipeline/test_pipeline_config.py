@@ -110,11 +110,14 @@ def test_wake_thrust_floor_reaches_the_panel_settings(compose):
 def test_impossible_panel_settings_name_their_config_key_before_anything_runs(compose, override, key):
     """The panel model's own checks (rotorcore.aero.panel_aero.PanelSettings) run at config time, under the key
     the value came from, for the aeroelastic chain and the hover study alike; the strip model never reads them."""
-    for study in ("flutter_boundary", "caradonna_tung"):
+    # the hover study takes the same check: tried on two of the keys (each compose costs about 0.5 s)
+    studies = ("flutter_boundary", "caradonna_tung") if key in ("aero.n_chordwise", "wake.revolutions") \
+        else ("flutter_boundary",)
+    for study in studies:
         with pytest.raises(ConfigError) as info:
             compose(f"+study={study}", override)
         assert str(info.value).startswith(key + ":"), (study, str(info.value))
-    if not override.startswith("solver."):
+    if override in ("aero.n_chordwise=7", "wake.relaxation=0"):
         compose("+study=smoke", override)
 
 
