@@ -1,6 +1,6 @@
 """Caradonna-Tung (NASA TM-81232, 1981) hover validation of the 3-D panel method: prints comparison tables.
 
-    python benchmarks/validate_caradonna_tung.py [--quick]
+    python benchmarks/validate_caradonna_tung.py [--quick] [--plot PNG]
         [--sections far,main,cp,cp_convergence,sensitivity,free_sensitivity,relaxation,sweep,convergence]
 
 The default study (``DEFAULT``, the pipeline's `caradonna_tung` defaults): free wake relaxed from the roll-up
@@ -149,6 +149,37 @@ def tip_vortex_geometry(h: bem.HoverSolution, ages_deg=(0, 90, 180, 360, 540, 72
             + " ".join(f"{x:.3f}" for x in r) + ", z/R " + " ".join(f"{tip[i, 2]:+.3f}" for i in idx))
 
 
+def _plot_relaxation(histories, path):
+    """C_T / measured per sweep of the relaxation section: one panel per collective, the default stop (dots at
+    its end) and the tighter one (lines), per relaxation factor."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    thetas = sorted({h[0] for h in histories})
+    fig, axes = plt.subplots(1, len(thetas), figsize=(4.2 * len(thetas), 3.8), squeeze=False)
+    for ax, theta in zip(axes[0], thetas):
+        for k, (th, relax, tol, ratio) in enumerate(h for h in histories if h[0] == theta):
+            color = {0.15: "tab:blue", 0.3: "tab:orange", 0.5: "tab:green"}.get(relax, "k")
+            if tol < 5e-3:
+                ax.plot(np.arange(len(ratio)), ratio, "-", color=color, lw=1.2,
+                        label=f"relaxation {relax:g}, stop 0.05 %")
+            else:
+                ax.plot(len(ratio) - 1, ratio[-1], "o", color=color, ms=6,
+                        label=f"relaxation {relax:g}, default stop 0.5 %")
+        ax.axhline(1.0, color="k", lw=0.8, ls="--", label="measured")
+        ax.set_title(f"Caradonna-Tung, {theta:g} deg, 28 x 10, free wake", fontsize=9)
+        ax.set_xlabel("relaxation sweep")
+        ax.set_ylabel("C_T / measured C_T")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    print(f"figure: {path}")
+
+
 def timed(fn, *a, **kw):
     t0 = time.perf_counter()
     out = fn(*a, **kw)
@@ -162,6 +193,7 @@ def main(argv=None):
                     default="far,main,cp,cp_convergence,sensitivity,free_sensitivity,relaxation,sweep,convergence")
     ap.add_argument("--chordwise", default="28,56,112",
                     help="panels around the section for the convergence table (28,56,112,224: +13 min for 224)")
+    ap.add_argument("--plot", default=None, help="relaxation section: write C_T per sweep to this PNG")
     args = ap.parse_args(argv)
     sections = set(args.sections.split(","))
     cp_ref, ct_meas, rotor = reference()
@@ -291,14 +323,18 @@ def main(argv=None):
         if args.quick:
             cases = cases[1:2]
         measured = {5.0: 0.00213, 8.0: ct_meas, 12.0: 0.00796}   # 5 / 12 deg: report legends, not ../shared
+        histories = []
         for theta, relax in cases:
             for tol in (5e-3, 5e-4):
                 h, wall = timed(free, rotor, collective_deg=theta, relaxation=relax, tolerance=tol, max_iterations=40)
+                histories.append((theta, relax, tol, np.asarray(h.thrust_history) / measured[theta]))
                 print(f"  {theta:4.1f} deg relaxation {relax:4.2f} stop {tol:6.2%}: C_T {h.thrust_coefficient:.5f} "
                       f"({100 * (h.thrust_coefficient / measured[theta] - 1):+5.1f} %), {len(h.thrust_history) - 1} "
                       f"sweeps, {'converged' if h.converged else 'NOT converged'}, {wall:.0f} s", flush=True)
                 if tol < 5e-3:
                     print("      " + " ".join(f"{c:.5f}" for c in h.thrust_history), flush=True)
+        if args.plot:
+            _plot_relaxation(histories, args.plot)
 
     if "sweep" in sections:
         print("\nCollective sweep, 28 x 10, 5 deg, 2 + 20 far: the same study unchanged at any collective")
