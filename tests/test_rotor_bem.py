@@ -420,6 +420,22 @@ def test_uniform_momentum_reference_values():
         assert bem.surface_collective(s) == pytest.approx(np.deg2rad(theta), abs=1e-12)
 
 
+def test_hover_torque_is_above_the_ideal_induced_power_and_rises_with_chordwise_refinement(
+        caradonna_tung, caradonna_tung_56_chordwise):
+    """The potential-flow torque (pressure-integrated, no profile drag) against momentum theory: for a given
+    thrust the ideal induced power, uniform inflow without swirl or tip loss, is the least any rotor needs,
+    C_Q >= C_T^1.5 / sqrt(2).  Measured induced-power factor kappa = C_Q sqrt(2) / C_T^1.5: 1.075 (free wake) /
+    1.111 (prescribed) at 28 chordwise, 1.234 (free) at 56.  The leading-edge suction converges slowly: C_Q
+    +16.8 % from 28 to 56 chordwise against C_T +1.1 % (README: read C_Q at 28 panels as 20 % or more low)."""
+    free28, free56 = caradonna_tung["free"], caradonna_tung_56_chordwise
+    for h in (free28, caradonna_tung["hover"], free56):
+        kappa = h.torque_coefficient * np.sqrt(2.0) / h.thrust_coefficient ** 1.5
+        assert 1.0 < kappa < 1.5, kappa
+    rise_q = free56.torque_coefficient / free28.torque_coefficient - 1.0
+    rise_t = free56.thrust_coefficient / free28.thrust_coefficient - 1.0
+    assert 0.10 < rise_q < 0.30 and rise_q > 5.0 * abs(rise_t), (rise_q, rise_t)
+
+
 @pytest.fixture(scope="module")
 def table1_rotor():
     out = {}
