@@ -74,6 +74,29 @@ def test_floor_leaves_a_loaded_rotor_alone():
     np.testing.assert_array_equal(floored.model.wake.markers, plain.model.wake.markers)
 
 
+def test_coned_rotor_at_zero_collective_is_consistent_on_the_floored_wake():
+    """A preconed blade spins about its span axis at Omega sin(precone) in the inertial frame: at zero collective
+    that pitch rate gives it a small thrust, odd and linear in the precone (Caradonna-Tung, 0.5 deg, 28 x 10:
+    C_T 2.0e-5).  On a wake floored above it the geometry is consistent (C_w = max(C_T, floor)), so the solution
+    counts as converged, as the floored branch at a small positive collective does; the study used to warn.
+    The wake below the rotor adds a part even in the precone (C_T = a beta + b beta^2; here b / a = -0.01 per
+    deg), so the odd part is checked for linearity."""
+    settings = coarse(FLOOR)
+    ct = {}
+    for beta in (-1.0, -0.5, 0.5, 1.0):
+        h = hover_wake(PARAMS, settings, 0.0, precone=math.radians(beta))
+        assert h.wake_thrust_coefficient == FLOOR
+        assert h.converged
+        ct[beta] = h.thrust_coefficient
+    odd = {b: 0.5 * (ct[b] - ct[-b]) for b in (0.5, 1.0)}
+    even = {b: 0.5 * (ct[b] + ct[-b]) for b in (0.5, 1.0)}
+    assert 1e-7 < ct[0.5] < FLOOR
+    assert odd[1.0] == pytest.approx(2.0 * odd[0.5], rel=0.01)
+    assert abs(even[0.5]) < 0.02 * odd[0.5]
+    flat = hover_wake(PARAMS, settings, 0.0)
+    assert abs(flat.thrust_coefficient) < 1e-12 and flat.converged
+
+
 @pytest.mark.parametrize("bad", [-1e-4, 0.1, float("nan")])
 def test_floor_out_of_range_is_refused(bad):
     with pytest.raises(ValueError, match="min_wake_thrust"):

@@ -353,7 +353,7 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
     max_iterations panel solutions in all.  Wakes below ``PRESCRIBED_PLAUSIBLE_FRACTION`` of the uniform-momentum
     C_T are not searched (their fixed points are wakes left in the rotor plane, not hover).  ``converged`` is
     False if no fixed point was found (the evaluated wake closest to one is returned; at zero collective C_T = 0
-    is the exact answer and counts as converged).
+    is the exact answer and counts as converged, and with min_wake_thrust so does any |C_T| up to the floor).
     min_wake_thrust (default 0 = off): a floor on the C_T the wake geometry is built with.  If the fixed point
     (or the zero-collective wake) has a smaller wake C_T, the wake is rebuilt at min_wake_thrust (same roll-up
     station) and the panel solution on it is returned: ``wake_thrust_coefficient`` then exceeds the C_T on it,
@@ -461,7 +461,11 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
     floor = max(PRESCRIBED_MIN_THRUST, PRESCRIBED_PLAUSIBLE_FRACTION * uniform_momentum_thrust(pitch, solidity))
     if guess <= PRESCRIBED_MIN_THRUST:
         state, _, _ = evaluate(max(PRESCRIBED_MIN_THRUST, min_wake_thrust), None)
-        converged = abs(state[5]) < 1e-8
+        # zero collective: C_T = 0 on a blade symmetric about its chord plane; a preconed blade spins about its
+        # span axis at Omega sin(precone) (a pitch rate) and has a small C_T (Caradonna-Tung, 0.5 deg: 2e-5),
+        # which on a floored wake is consistent (C_w = max(C_T, floor)) as in the floored branch below
+        converged = abs(state[5]) < 1e-8 or (min_wake_thrust > 0.0
+                                             and abs(state[5]) <= min_wake_thrust * (1.0 + tolerance))
         return HoverSolution(*state[:7], tuple(history), converged=converged, rollup_station=None,
                              wake_thrust_coefficient=state[7])
     state, converged, peak = fixed_point(guess, None)
