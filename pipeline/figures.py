@@ -380,21 +380,28 @@ def _no_data(name: str):
     return fig
 
 
-def write_figures(tables: dict[str, pd.DataFrame], study_dir: Path) -> list[Path]:
-    """Write every figure of ``FIGURES`` as ``<name>.png`` in ``study_dir``; return the paths."""
-    files = []
+def write_figures(tables: dict[str, pd.DataFrame], study_dir: Path) -> tuple[list[Path], list[Path]]:
+    """Write every figure of ``FIGURES`` as ``<name>.png`` in ``study_dir`` (a "not part of this study" card
+    where the study has no data for it, so that every study leaves the same files); return (all the paths, the
+    paths of figures drawn from data: the ones report.md shows)."""
+    files, drawn = [], []
     for name, draw in FIGURES.items():
-        fig = draw(tables) or _no_data(name)
+        fig = draw(tables)
+        has_data = fig is not None
+        fig = fig or _no_data(name)
         path = study_dir / f"{name}.png"
         fig.savefig(path, dpi=110, metadata=_METADATA)
         plt.close(fig)
         files.append(path)
+        if has_data:
+            drawn.append(path)
     fig = damping_by_configuration(tables)            # only when configurations are variants of one blade
     if fig is not None:
         path = study_dir / "damping_by_configuration.png"
         fig.savefig(path, dpi=110, metadata=_METADATA)
         plt.close(fig)
         files.append(path)
+        drawn.append(path)
     response = tables.get("time_response")
     if response is not None and "configuration" in response.columns and response["configuration"].nunique() > 1:
         for label, group in response.groupby("configuration", sort=False):   # one readable file per blade
@@ -403,4 +410,5 @@ def write_figures(tables: dict[str, pd.DataFrame], study_dir: Path) -> list[Path
             fig.savefig(path, dpi=110, metadata=_METADATA)
             plt.close(fig)
             files.append(path)
-    return files
+            drawn.append(path)
+    return files, drawn

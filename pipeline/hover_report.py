@@ -11,8 +11,10 @@ Built from the ``hover`` and ``geometry`` artifacts only. Tables (tidy CSV):
   wake_converged (the hover wake iteration met its tolerance), rollup_station (first trailed station on the
   tip-vortex law of the prescribed roll-up wake the free wake starts from, 1-based; fractional with
   wake.rollup_station=smooth; empty: tip station only), wake_iterations and wake_last_change (iterations of
-  the hover wake -- free-wake relaxation sweeps, or the prescribed wake's C_T iterations -- and the relative C_T
-  change of the last one: how settled the wake is, beside wake_converged)
+  the hover wake -- free-wake relaxation sweeps, or the prescribed wake's C_T iterations -- and how settled the
+  wake is, beside wake_converged: for the free wake the relative C_T change of the last sweep, for the
+  prescribed wake the relative change of its geometry's C_T one more fixed-point step would make,
+  |max(C_T, floor) - C_w| / C_T with C_w the C_T the wake was built with and floor wake.min_thrust_coefficient)
 - ``wake_geometry.csv``: wake_model, pitch_deg, blade, line (tip | root), age_deg, r_over_R, z_over_R
 - ``pressure_error.csv``: per station/surface/model, the RMS and max |Cp_computed - Cp_measured| at the taps;
   ``rms_error_2d_potential``: the same RMS for exact 2-D potential flow about the blade section (aero.airfoil)
@@ -134,8 +136,13 @@ def build_hover_tables(plan, store, hover_cfg: dict[str, Any],
         pitch, wake_model = task.labels["pitch_deg"], task.labels["wake_model"]
         if task.stage == "geometry":
             history = np.asarray(art.arrays.get("thrust_history", np.zeros(0)), dtype=float)
-            last_change = (abs(history[-1] - history[-2]) / abs(history[-1])
-                           if history.size > 1 and history[-1] != 0.0 else math.nan)
+            if wake_model == "prescribed":
+                last_change = _prescribed_residual(float(art.arrays["thrust_coefficient"]),
+                                                   art.meta.get("wake_thrust_coefficient"),
+                                                   (task.config.get("wake") or {}).get("min_thrust_coefficient"))
+            else:
+                last_change = (abs(history[-1] - history[-2]) / abs(history[-1])
+                               if history.size > 1 and history[-1] != 0.0 else math.nan)
             wake_state[(pitch, wake_model)] = (bool(art.meta.get("wake_converged", True)),
                                                art.meta.get("rollup_station"), max(history.size - 1, 0),
                                                float(last_change))
@@ -209,6 +216,17 @@ def build_hover_tables(plan, store, hover_cfg: dict[str, Any],
 
 
 # ----------------------------------------------------------------------------------------------- figures
+
+def _prescribed_residual(thrust: float, wake_thrust: float | None, floor: float | None) -> float:
+    """Relative change of the wake's C_T that one more plain fixed-point step would make, C_w -> max(C_T, floor):
+    |max(C_T, floor) - C_w| / |C_T| (0 on a floored wake the C_T stays under; nan without the wake's C_T, or
+    for C_T = 0 on an unfloored wake, where a relative change means nothing)."""
+    if wake_thrust is None or not math.isfinite(float(wake_thrust)):
+        return math.nan
+    target = max(thrust, float(floor)) if floor else thrust
+    gap = abs(target - float(wake_thrust))
+    return 0.0 if gap == 0.0 else (gap / abs(thrust) if thrust != 0.0 else math.nan)
+
 
 def _cp_axes(ax, tables, measured, station, pitch, thickness_ratio=0.12):
     pressure = tables["pressure"]

@@ -347,8 +347,8 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
         written.append(path)
     from . import figures
 
-    figure_files = figures.write_figures(tables, study_dir)
-    written += figure_files
+    all_figures, figure_files = figures.write_figures(tables, study_dir)
+    written += all_figures
     hover_cfg = summary.get("config", {}).get("hover")
     hover_tables = None
     if hover_cfg is not None and plan.by_stage("hover"):
@@ -641,17 +641,34 @@ def _key_results(tables: dict[str, pd.DataFrame]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def _table_names(study_parts) -> list[str]:
+    """The CSV tables a study writes: the common ones, then those of its hover part."""
+    names = list(TABLES)
+    if "hover" in study_parts:
+        from .hover_report import HOVER_TABLES
+
+        names += list(HOVER_TABLES)
+    return names
+
+
 def _markdown(study_name: str, tables: dict[str, pd.DataFrame], figure_files: list[Path],
               summary: dict[str, Any]) -> str:
     eq = tables["equilibrium"]
+    study_parts = ((summary.get("config") or {}).get("parts") or {}).get("parts", ["aeroelastic"])
+    hover_only = list(study_parts) == ["hover"]
+    if not hover_only:
+        scope = (f"Aerodynamic model(s): {', '.join(sorted(set(eq['aero_model']))) if len(eq) else '-'}; "
+                 f"{len(eq)} equilibrium points ({int(eq['converged'].sum()) if len(eq) else 0} converged), ")
+    else:                       # e.g. caradonna_tung: the rigid-rotor hover part alone
+        scope = ("Parts: hover, the rigid rotor alone (no aeroelastic part: the blade tables `equilibrium.csv`, "
+                 "`eigenvalues.csv`, ... are empty); ")
+    signs = ("Signs: lag (lead +), flap (up +), torsion (nose-up +); deflections divided by R; eigenvalues "
+             "per rev; lag damping = -Re(s)/Omega (positive = stable)." if not hover_only else
+             "Signs: collective and precone nose-up / flap-up positive; C_T = T / (rho pi R^2 (Omega R)^2).")
     parts = [f"# Study `{study_name}`", "",
-             f"Aerodynamic model(s): {', '.join(sorted(set(eq['aero_model']))) if len(eq) else '-'}; "
-             f"{len(eq)} equilibrium points ({int(eq['converged'].sum()) if len(eq) else 0} converged), "
-             f"{summary.get('n_tasks', 0)} stage results.", "",
-             "Signs: lag (lead +), flap (up +), torsion (nose-up +); deflections divided by R; eigenvalues "
-             "per rev; lag damping = -Re(s)/Omega (positive = stable).", "",
+             scope + f"{summary.get('n_tasks', 0)} stage results.", "", signs, "",
              "Tables (CSV, read with `pipeline.analysis.load_results`): " +
-             ", ".join(f"`{name}.csv`" for name in TABLES) + ".", ""]
+             ", ".join(f"`{name}.csv`" for name in _table_names(study_parts)) + ".", ""]
     config = summary.get("config", {})
     if config:
         parts += ["## Configuration", ""]

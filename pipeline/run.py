@@ -145,6 +145,12 @@ def report_summary(cfg: Config) -> dict[str, Any]:
                            "measured_damping_csv": csv, "measured_sha256": file_digest(csv) if csv else None,
                            "rotor_speed_rpm": cfg.sharpe.rotor_speed_rpm}
     plain["aero"] = {k: v for k, v in plain["aero"].items() if v is not None}
+    if parts == ["hover"]:      # the rigid hover rotor is cfg.hover's: the Table-1 blade's groups do not enter
+        for group in ("rotor", "structure", "mrom"):
+            plain.pop(group, None)
+        plain["solver"] = {"dpsi_deg": plain["solver"]["dpsi_deg"]}
+        plain["sweep"] = {"pitch_deg": plain["sweep"]["pitch_deg"]}
+        plain["wake"].pop("kind", None)            # hover.wake_models names the wakes the hover part runs
     return plain
 
 

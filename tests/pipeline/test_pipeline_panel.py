@@ -269,6 +269,18 @@ def test_changing_omega_v_reuses_geometry_influence_and_basis(run):
     assert lag["omega_v"] == 0.8 and lag["imag_per_rev"] == pytest.approx(0.8, abs=0.05)
 
 
+def test_prescribed_wake_residual_counts_the_floor():
+    """thrust.csv's wake_last_change for a prescribed wake: how far the wake's C_T (C_w) is from its fixed point
+    C_w = max(C_T, floor); 0 on a floored wake whose C_T stays under the floor (a coned rotor at zero collective)."""
+    from pipeline.hover_report import _prescribed_residual
+
+    assert _prescribed_residual(2.05e-5, 2.5e-4, 2.5e-4) == 0.0
+    assert _prescribed_residual(3.0e-4, 2.5e-4, 2.5e-4) == pytest.approx(1.0 / 6.0)     # C_T over the floor
+    assert _prescribed_residual(4.22e-3, 4.224e-3, 2.5e-4) == pytest.approx(4e-6 / 4.22e-3)
+    assert _prescribed_residual(4.22e-3, 4.224e-3, None) == pytest.approx(4e-6 / 4.22e-3)
+    assert math.isnan(_prescribed_residual(0.0, 1e-6, None)) and math.isnan(_prescribed_residual(1e-3, None, 0.0))
+
+
 def test_hover_study_tables_figures_and_compressibility(tmp_path):
     from pipeline.app import compose_config
     from pipeline.hover_report import HOVER_FIGURES, HOVER_TABLES
@@ -305,8 +317,12 @@ def test_hover_study_tables_figures_and_compressibility(tmp_path):
     assert bool(thrust.loc["none", "wake_converged"]) and thrust["rollup_station"].isna().all()   # roll-up off
     history = np.asarray(geometry.arrays["thrust_history"])                # C_T per wake iteration
     assert (thrust["wake_iterations"] == len(history) - 1).all() and len(history) > 1
-    assert thrust["wake_last_change"].to_numpy() == pytest.approx(abs(history[-1] - history[-2]) / abs(history[-1]),
-                                                                  rel=1e-9)
+    # the prescribed wake's: the relative change of its geometry's C_T one more fixed-point step would make,
+    # within the fixed point's tolerance (1e-3) where wake_converged
+    c_t, c_w = float(geometry.arrays["thrust_coefficient"]), geometry.meta["wake_thrust_coefficient"]
+    gap = abs(max(c_t, cfg.wake.min_thrust_coefficient) - c_w) / c_t
+    assert thrust["wake_last_change"].to_numpy() == pytest.approx(np.full(2, gap), rel=1e-9)
+    assert gap <= 1e-3
     measured_ct = pd.read_csv(REFERENCE / "caradonna_tung_1981_thrust_CT_theta8.csv", comment="#")
     assert thrust.loc["none", "measured_thrust_coefficient"] == pytest.approx(float(measured_ct["CT"].iloc[0]))
     pressure = tables["pressure"]
@@ -327,9 +343,16 @@ def test_hover_study_tables_figures_and_compressibility(tmp_path):
     loads = tables["sectional_loads"]
     assert (loads["normal_force_coefficient"] > 0).all()
     assert len(tables["wake_geometry"]) and (tables["wake_geometry"]["age_deg"].max() > 300)
+    report = (folder / "report.md").read_text()
     for name in HOVER_FIGURES:
         assert (folder / f"{name}.png").stat().st_size > 10_000
-        assert f"]({name}.png)" in (folder / "report.md").read_text()
+        assert f"]({name}.png)" in report
+    # a hover-only study: the blade figures are written (every study leaves the same files) as "not part of this
+    # study" cards, but report.md shows only what has data, and neither the Table-1 blade's config groups
+    assert (folder / "tip_deflections.png").is_file() and "tip_deflections.png" not in report
+    assert report.count("![") == len(HOVER_FIGURES)
+    assert "Parts: hover" in report and "- **hover**:" in report
+    assert "- **rotor**:" not in report and "- **structure**:" not in report and "omega_v" not in report
 
 
 def test_panel_flutter_search_brackets_on_the_grid_then_brent(monkeypatch):
