@@ -572,6 +572,27 @@ def test_real_rotor_modal_identities(real_rotor, n_modes):
     assert relative_error(model.body_potential(model.initial(u), u), phi_b) < 1e-10
 
 
+def test_real_rotor_slowest_modes_are_the_accumulated_last_row(real_rotor):
+    """The largest-|z| rule (THEORY §5.2) first keeps the n_kutta modes of the accumulated last row: one per
+    Kutta strip, at |z| within 3 (1 - f) of the last-row factor f, non-oscillatory, as
+    ``WakeOnlySystem.last_row_multipliers`` estimates (measured 8 modes 0.99792-0.99949 here, estimate within
+    7e-5; the next mode 0.930 at 0.62 per rev).  So an MROM with r <= n_kutta keeps no wake dynamics at all --
+    on the paper's rotor at 28 x 10 (n_kutta = 20) the paper's MROM-4 and -20 (benchmarks/mrom_mode_content.py).
+    With the oldest row dropped (f = 0) the slowest modes are the wake's own oscillatory ones."""
+    panel, wake, basis = real_rotor
+    f, n_k = panel.layout.last_row_factor, wake.n_kutta
+    z = basis.multipliers
+    assert np.all(np.abs(z[:n_k] - f) < 3.0 * (1.0 - f)) and np.all(np.abs(np.angle(z[:n_k])) < 1e-6)
+    estimate = np.sort(np.abs(wake.last_row_multipliers()))
+    assert np.abs(np.sort(np.abs(z[:n_k])) - estimate).max() < 2e-4
+    assert np.abs(z[n_k]) < f - 0.05 and np.abs(np.angle(z[n_k])) > 0.1 * np.deg2rad(10.0)   # > 0.1 per rev
+    lay = panel.layout
+    dropped = DiscretePanelSystem(A11=panel.A11, A12=panel.A12, source_influence=panel.source_influence,
+                                  layout=WakeLayout(lay.n_strips, lay.n_rows, 0.0))
+    z0 = wake_eigenbasis(wake_only_system(dropped), method="dense").multipliers
+    assert np.abs(z0[0]) < 0.95 and np.abs(np.angle(z0[0])) > 0.1 * np.deg2rad(10.0)
+
+
 def test_real_rotor_mode_selection_convergence(real_rotor):
     """Harmonic response of the real rotor (dpsi = 10 deg, up to 2/rev), static correction on.
 
