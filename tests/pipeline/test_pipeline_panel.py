@@ -527,6 +527,24 @@ def test_report_warns_about_an_unconverged_hover_wake(tmp_path):
     assert "## Warning: hover wake not converged" in text and "θ = 8°, free wake, 2 panel solutions" in text
 
 
+def test_hover_study_at_zero_collective_converges_without_a_warning(tmp_path):
+    """caradonna_tung at 0 deg (coarse): the coned blades' small C_T sits on the floored prescribed wake, which
+    is consistent (wake_converged, residual 0), and the report raises no wake warning (it did before
+    2026-12-23, when the flag expected C_T = 0 exactly)."""
+    from pipeline.app import compose_config
+
+    outputs = tmp_path / "outputs"
+    cfg = compose_config([f"paths.root={outputs}", "cluster=sync", "+study=caradonna_tung", "aero.n_chordwise=8",
+                          "aero.n_spanwise=6", "solver.dpsi_deg=15", "wake.revolutions=1", "wake.far_revolutions=0",
+                          "hover.wake_models=[prescribed]", "sweep.pitch_deg=[0]"])
+    run_study(cfg)
+    folder = outputs / "studies" / "caradonna_tung"
+    thrust = pd.read_csv(folder / "thrust.csv")
+    assert thrust["wake_converged"].all() and (thrust["wake_last_change"] == 0.0).all()
+    assert (0.0 < thrust["thrust_coefficient"]).all() and (thrust["thrust_coefficient"] < cfg.wake.min_thrust_coefficient).all()
+    assert "hover wake not converged" not in (folder / "report.md").read_text()
+
+
 def test_flutter_search_chain_reproduces_the_grid_artifacts(run):
     """The flutter stage evaluates pitches between grid points in one process (``equilibrium_chain`` and
     ``rigid_basis``); at a grid pitch it must give what the staged chain stored: the same tip deflections, the
