@@ -442,10 +442,11 @@ def _viscous_estimate(rotor, theta_deg: float = 8.0):
 def _sweep_map(h: bem.HoverSolution, *, core_chords=FREE["core_chords"], rollup_deg=FREE["rollup_deg"],
                clearance=0.15, free_fraction=0.75, last_row_factor=1.0 - 1e-4):
     """One unrelaxed sweep of bem.hover_free_wake's iteration (panel solve on the wake, induced velocity at the
-    markers, re-integration of the trailed lines, Betz roll-up, blade clearance) as a map of blade 0's free
+    markers, then ``bem.relaxed_wake`` with relaxation 1: re-integration of the trailed lines, Betz roll-up,
+    blade clearance) as a map of blade 0's free
     markers (ages >= 1), the other blades by rotation: x -> (G(x), C_T on x).  Its fixed points are the steady
     wakes of the relaxation, whatever the relaxation factor."""
-    from rotorcore.aero.wake import _rotate_z, convect_markers, keep_clear_of_blades, roll_up_lines
+    from rotorcore.aero.wake import _rotate_z
 
     s, w0 = h.model.surface, h.model.wake
     m0 = w0.markers
@@ -463,10 +464,10 @@ def _sweep_map(h: bem.HoverSolution, *, core_chords=FREE["core_chords"], rollup_
         model, sol, sigma, *_rest, ct, _cq = bem._steady_hover_on(s, wake, last_row_factor)
         vel = bem.induced_velocity_field(model, sol, sigma, markers.reshape(-1, 3), core_radius=core,
                                          body="lifting_line").reshape(markers.shape)
-        moved = convect_markers(wake, vel, relaxation=1.0, free_ages=free_ages)
-        trailed = np.diff(np.r_[0.0, sol.mu_kutta[:s.n_span], 0.0])
-        moved = roll_up_lines(moved, trailed, h.rollup_station, np.deg2rad(rollup_deg))
-        moved = keep_clear_of_blades(moved, s, clearance * s.chord, previous=wake)
+        moved = bem.relaxed_wake(s, wake, vel, sol.mu_kutta, relaxation=1.0, free_ages=free_ages,
+                                 rollup_station=h.rollup_station,
+                                 rollup_age=None if rollup_deg is None else np.deg2rad(rollup_deg),
+                                 clearance=clearance)
         return moved.markers[0, 1:].ravel(), ct
 
     return sweep, m0[0, 1:].ravel().copy(), w0

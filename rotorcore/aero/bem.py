@@ -502,6 +502,26 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
                          wake_thrust_coefficient=state[7])
 
 
+def relaxed_wake(surface: LiftingSurface, wake: WakeGeometry, velocity: np.ndarray, mu_kutta: np.ndarray, *,
+                 relaxation: float, free_ages: int, rollup_station, rollup_age: float | None,
+                 clearance: float, blend: bool = False) -> WakeGeometry:
+    """The marker update of one free-wake sweep (``hover_free_wake``), without the panel solve on its result.
+
+    velocity (n_blades, n_rows + 2, n_span + 1, 3): induced velocity at the markers of ``wake`` from the steady
+    solution on it, whose Kutta strengths are mu_kutta.  The trailed lines are re-integrated with
+    under-relaxation (``wake.convect_markers``; markers older than free_ages keep the last free velocity), the
+    lines from rollup_station outwards drawn onto their vorticity centroid with e-folding age rollup_age (rad;
+    ``wake.roll_up_lines``, blend for a fractional station; skipped if either is None), and the markers kept
+    clearance chords away from the blade chord surfaces (``wake.keep_clear_of_blades``)."""
+    from .wake import convect_markers, keep_clear_of_blades, roll_up_lines
+
+    moved = convect_markers(wake, velocity, relaxation=relaxation, free_ages=free_ages)
+    if rollup_age is not None and rollup_station is not None:
+        trailed = np.diff(np.r_[0.0, mu_kutta[:surface.n_span], 0.0])
+        moved = roll_up_lines(moved, trailed, rollup_station, rollup_age, blend=blend)
+    return keep_clear_of_blades(moved, surface, clearance * surface.chord, previous=wake)
+
+
 def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = np.deg2rad(5.0),
                     n_revolutions: float = 2.0, core_radius: float | None = None, relaxation: float = 0.3,
                     tolerance: float = 5e-3, max_iterations: int = 24, free_fraction: float = 0.75,
@@ -542,7 +562,7 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
     relaxation (C-T rotor, 8 deg: stopped at sweep 3 with the tip vortex still rising at 90 deg), hence 3.
     ``thrust_history`` holds the accepted iterations.
     """
-    from .wake import convect_markers, keep_clear_of_blades, landgrebe_hover_wake, roll_up_lines
+    from .wake import keep_clear_of_blades, landgrebe_hover_wake
     if start not in ("far", "extended"):
         raise ValueError(f"start must be 'far' or 'extended', got {start!r}")
     if rollup_age is not None and not rollup_age > 0.0:
@@ -570,17 +590,13 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
     converged = False
     for _ in range(max_iterations):
         model, sol, sigma = state[0], state[1], state[2]
-        pts = wake.markers.reshape(-1, 3)
-        vel = induced_velocity_field(model, sol, sigma, pts, core_radius=core,
+        vel = induced_velocity_field(model, sol, sigma, wake.markers.reshape(-1, 3), core_radius=core,
                                      body="lifting_line").reshape(wake.markers.shape)
         omega = relaxation
         for _attempt in range(max_halvings + 1):
-            moved = convect_markers(wake, vel, relaxation=omega, free_ages=free_ages)
-            if rollup_age is not None and start.rollup_station is not None:
-                trailed = np.diff(np.r_[0.0, sol.mu_kutta[:surface.n_span], 0.0])
-                moved = roll_up_lines(moved, trailed, start.rollup_station, rollup_age,
-                                      blend=station == "smooth")
-            trial_wake = keep_clear_of_blades(moved, surface, clearance * surface.chord, previous=wake)
+            trial_wake = relaxed_wake(surface, wake, vel, sol.mu_kutta, relaxation=omega, free_ages=free_ages,
+                                      rollup_station=start.rollup_station, rollup_age=rollup_age,
+                                      clearance=clearance, blend=station == "smooth")
             trial = _steady_hover_on(surface, trial_wake, last_row_factor)
             if abs(trial[5] - history[-1]) <= max_jump * abs(history[-1]) + 1e-12:
                 break
