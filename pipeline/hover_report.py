@@ -215,8 +215,6 @@ def build_hover_tables(plan, store, hover_cfg: dict[str, Any],
     return {name: pd.DataFrame(r, columns=HOVER_TABLES[name]) for name, r in rows.items()}
 
 
-# ----------------------------------------------------------------------------------------------- figures
-
 def _prescribed_residual(thrust: float, wake_thrust: float | None, floor: float | None) -> float:
     """Relative change of the wake's C_T that one more plain fixed-point step would make, C_w -> max(C_T, floor):
     |max(C_T, floor) - C_w| / |C_T| (0 on a floored wake the C_T stays under; nan without the wake's C_T, or
@@ -227,6 +225,8 @@ def _prescribed_residual(thrust: float, wake_thrust: float | None, floor: float 
     gap = abs(target - float(wake_thrust))
     return 0.0 if gap == 0.0 else (gap / abs(thrust) if thrust != 0.0 else math.nan)
 
+
+# ----------------------------------------------------------------------------------------------- figures
 
 def _cp_axes(ax, tables, measured, station, pitch, thickness_ratio=0.12):
     pressure = tables["pressure"]
