@@ -36,23 +36,16 @@ for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from pipeline.app import compose_config  # noqa: E402
-from pipeline.plan import build_plan  # noqa: E402
-from pipeline.stages import default_registry  # noqa: E402
+from reduced_wake_inside_disc import linearize_config  # noqa: E402
+
 from pipeline.stages._panel import panel_settings, rigid_rotor  # noqa: E402
 from pipeline.stages._wakes import equilibrium_chain, rigid_basis, wake_space  # noqa: E402
 from rotorcore.aero.panel_aero import hover_wake  # noqa: E402
 from rotorcore.aeroelastic3d import panel_roots  # noqa: E402
 
 WAKE_ENDS = {"accumulated last row (default)": [], "oldest row dropped": ["wake.last_row_decay=1"]}
-
-
-def linearize_config(overrides, pitch):
-    cfg = compose_config(["+study=flutter_boundary", f"sweep.pitch_deg=[{pitch}]", "sweep.methods=[direct]",
-                          "sweep.n_modes=[0]", "sweep.flutter_modes=[]", "sweep.compare_strip2d=false",
-                          *overrides])
-    return build_plan(cfg, default_registry()).by_stage("linearize")[0].config
 
 
 def root_errors(reference: dict, reduced: dict) -> tuple[tuple[float, str], tuple[float, str]]:
