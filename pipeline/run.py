@@ -151,6 +151,8 @@ def report_summary(cfg: Config) -> dict[str, Any]:
         plain["solver"] = {"dpsi_deg": plain["solver"]["dpsi_deg"]}
         plain["sweep"] = {"pitch_deg": plain["sweep"]["pitch_deg"]}
         plain["wake"].pop("kind", None)            # hover.wake_models names the wakes the hover part runs
+        for name in ("phasing", "blade_velocity"):   # perturbation settings of the aeroelastic chain
+            plain["aero"].pop(name, None)
     return plain
 
 

@@ -74,6 +74,29 @@ def test_floor_leaves_a_loaded_rotor_alone():
     np.testing.assert_array_equal(floored.model.wake.markers, plain.model.wake.markers)
 
 
+def test_coned_blade_kinematics_are_the_flat_blade_plus_a_spin_about_its_span_axis():
+    """Why a coned rotor lifts at zero collective (README, bem.hover_prescribed_wake): in the blade's own axes the
+    rotation Omega z of a blade coned by beta is Omega cos(beta) about the flat blade's normal axis plus
+    Omega sin(beta) about its span axis, a steady pitch rate (nose up: the leading edge rises).  So the source
+    strengths sigma = n . V_b of the coned blades equal cos(beta) sigma_flat + sin(beta) n . (e_span x r) of the
+    flat ones, exactly (every blade, each about its own span axis)."""
+    from rotorcore.aero.geometry import rotor_blades
+    from rotorcore.aero.kernels import panel_set
+
+    beta = math.radians(2.0)
+    kw = dict(n_blades=3, n_chord=8, n_span=4, collective=0.0)
+    flat, coned = rotor_blades(**kw), rotor_blades(precone=beta, **kw)
+    pf, pc = panel_set(bem.oriented(flat.corners)), panel_set(bem.oriented(coned.corners))
+    sigma_flat = bem.source_strength(pf, bem.rotor_surface_velocity(pf.centroids))
+    sigma_coned = bem.source_strength(pc, bem.rotor_surface_velocity(pc.centroids))
+    spin = np.cross(flat.span_axis[flat.blade], pf.centroids)    # e_span x r, each blade about its own axis
+    predicted = math.cos(beta) * sigma_flat + math.sin(beta) * np.einsum("ij,ij->i", pf.normals, spin)
+    assert np.abs(sigma_coned - predicted).max() < 1e-14                 # every panel, caps included
+    assert np.abs(sigma_coned - sigma_flat).max() > 1e-3                 # the precone does change them
+    leading = (flat.strip >= 0) & (flat.chord_fraction < 0.2)            # ahead of the quarter-chord axis
+    assert np.all(spin[leading, 2] > 0)                                  # the spin lifts the leading edge
+
+
 def test_coned_rotor_at_zero_collective_is_consistent_on_the_floored_wake():
     """A preconed blade spins about its span axis at Omega sin(precone) in the inertial frame: at zero collective
     that pitch rate gives it a small thrust, odd and linear in the precone (Caradonna-Tung, 0.5 deg, 28 x 10:

@@ -352,8 +352,10 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
     Converged when |C_T - C_w| < tolerance |C_T|; thrust_guess defaults to ``uniform_momentum_thrust``.  At most
     max_iterations panel solutions in all.  Wakes below ``PRESCRIBED_PLAUSIBLE_FRACTION`` of the uniform-momentum
     C_T are not searched (their fixed points are wakes left in the rotor plane, not hover).  ``converged`` is
-    False if no fixed point was found (the evaluated wake closest to one is returned; at zero collective C_T = 0
-    is the exact answer and counts as converged, and with min_wake_thrust so does any |C_T| up to the floor).
+    False if no fixed point was found (the evaluated wake closest to one is returned).  At zero collective an
+    unconed rotor has C_T = 0 exactly, which counts as converged; a coned one has a small C_T from the blades'
+    spin about their span axes (Omega sin(precone)), which with min_wake_thrust counts as converged up to the
+    floor.
     min_wake_thrust (default 0 = off): a floor on the C_T the wake geometry is built with.  If the fixed point
     (or the zero-collective wake) has a smaller wake C_T, the wake is rebuilt at min_wake_thrust (same roll-up
     station) and the panel solution on it is returned: ``wake_thrust_coefficient`` then exceeds the C_T on it,

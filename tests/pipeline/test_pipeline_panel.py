@@ -353,6 +353,7 @@ def test_hover_study_tables_figures_and_compressibility(tmp_path):
     assert report.count("![") == len(HOVER_FIGURES)
     assert "Parts: hover" in report and "- **hover**:" in report
     assert "- **rotor**:" not in report and "- **structure**:" not in report and "omega_v" not in report
+    assert "blade_velocity" not in report and "phasing" not in report and "n_chordwise=8" in report
 
 
 def test_panel_flutter_search_brackets_on_the_grid_then_brent(monkeypatch):
