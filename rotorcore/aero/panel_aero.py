@@ -127,6 +127,11 @@ class PanelSettings:
             raise ValueError(f"PanelSettings.min_wake_thrust must lie in [0, 0.1), got {self.min_wake_thrust!r}")
         if not 0.0 < self.free_wake_relaxation <= 1.0:
             raise ValueError(f"PanelSettings.free_wake_relaxation must lie in (0, 1], got {self.free_wake_relaxation!r}")
+        if not (isinstance(self.free_wake_iterations, int) and self.free_wake_iterations >= 1):
+            raise ValueError("PanelSettings.free_wake_iterations must be an integer >= 1 (relaxation sweeps), "
+                             f"got {self.free_wake_iterations!r}")
+        if not self.blend_age > 0.0:        # also rejects nan; 0 would divide the blend weight by zero
+            raise ValueError(f"PanelSettings.blend_age must be > 0 deg, got {math.degrees(self.blend_age)!r} deg")
 
 
 def dynamic_system(system, settings: PanelSettings):
