@@ -112,6 +112,7 @@ class WakeConfig:
     last_row_decay: Optional[float] = None
     last_row_margin: Optional[float] = None
     free_wake_iterations: Optional[int] = None
+    free_wake_stop: Optional[str] = None
     free_wake_rollup_deg: Optional[float] = None
     far_revolutions: Optional[float] = None
     prescribed_rollup: Optional[bool] = None
@@ -582,7 +583,7 @@ _PANEL_SETTING_KEYS = {"n_chord": "aero.n_chordwise", "n_span": "aero.n_spanwise
                        "last_row_margin": "wake.last_row_margin", "free_wake_rollup": "wake.free_wake_rollup_deg",
                        "min_wake_thrust": "wake.min_thrust_coefficient", "free_wake_relaxation": "wake.relaxation",
                        "last_row_factor": "wake.last_row_decay", "blend_age": "wake.near_wake_blend_deg",
-                       "free_wake_iterations": "wake.free_wake_iterations"}
+                       "free_wake_iterations": "wake.free_wake_iterations", "free_wake_stop": "wake.free_wake_stop"}
 
 
 def _check_panel_settings(obj: Config, fail) -> None:

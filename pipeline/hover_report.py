@@ -14,7 +14,10 @@ Built from the ``hover`` and ``geometry`` artifacts only. Tables (tidy CSV):
   the hover wake -- free-wake relaxation sweeps, or the prescribed wake's C_T iterations -- and how settled the
   wake is, beside wake_converged: for the free wake the relative C_T change of the last sweep, for the
   prescribed wake the relative change of its geometry's C_T one more fixed-point step would make,
-  |max(C_T, floor) - C_w| / C_T with C_w the C_T the wake was built with and floor wake.min_thrust_coefficient)
+  |max(C_T, floor) - C_w| / C_T with C_w the C_T the wake was built with and floor wake.min_thrust_coefficient),
+  wake_window_change (free wake: the spread max - min of C_T over its last 3 sweeps over its smallest, what the
+  ``wake.free_wake_stop=window`` rule holds below 0.5 %, beside the default "step" rule's per-sweep changes;
+  empty for the prescribed wake)
 - ``wake_geometry.csv``: wake_model, pitch_deg, blade, line (tip | root), age_deg, r_over_R, z_over_R
 - ``pressure_error.csv``: per station/surface/model, the RMS and max |Cp_computed - Cp_measured| at the taps;
   ``rms_error_2d_potential``: the same RMS for exact 2-D potential flow about the blade section (aero.airfoil)
@@ -49,7 +52,7 @@ HOVER_TABLES = {
                         "moment_coefficient", "wake_model", "compressibility"],
     "thrust": ["pitch_deg", "thrust_coefficient", "torque_coefficient", "wake_model", "compressibility",
                "measured_thrust_coefficient", "wake_converged", "rollup_station", "wake_iterations",
-               "wake_last_change"],
+               "wake_last_change", "wake_window_change"],
     "wake_geometry": ["wake_model", "pitch_deg", "blade", "line", "age_deg", "r_over_R", "z_over_R"],
     "pressure_error": ["pitch_deg", "r_over_R", "surface", "wake_model", "compressibility", "n_taps",
                        "rms_error", "max_error", "rms_error_2d_potential"],
@@ -140,12 +143,14 @@ def build_hover_tables(plan, store, hover_cfg: dict[str, Any],
                 last_change = _prescribed_residual(float(art.arrays["thrust_coefficient"]),
                                                    art.meta.get("wake_thrust_coefficient"),
                                                    (task.config.get("wake") or {}).get("min_thrust_coefficient"))
+                window_change = math.nan                 # a root search on C_T, not a relaxation
             else:
                 last_change = (abs(history[-1] - history[-2]) / abs(history[-1])
                                if history.size > 1 and history[-1] != 0.0 else math.nan)
+                window_change = _window_spread(history)
             wake_state[(pitch, wake_model)] = (bool(art.meta.get("wake_converged", True)),
                                                art.meta.get("rollup_station"), max(history.size - 1, 0),
-                                               float(last_change))
+                                               float(last_change), float(window_change))
             markers = np.asarray(art.arrays["markers"])
             dpsi = float(art.arrays["dpsi"])
             for blade in range(markers.shape[0]):
@@ -206,13 +211,24 @@ def build_hover_tables(plan, store, hover_cfg: dict[str, Any],
                         "max_error": float(np.max(np.abs(err))),
                         "rms_error_2d_potential": float(np.sqrt(np.mean(err_2d**2)))})
     for row in rows["thrust"]:
-        converged, station, iterations, last_change = wake_state.get((row["pitch_deg"], row["wake_model"]),
-                                                                     (True, None, 0, math.nan))
+        converged, station, iterations, last_change, window_change = wake_state.get(
+            (row["pitch_deg"], row["wake_model"]), (True, None, 0, math.nan, math.nan))
         row["wake_converged"] = converged
         row["rollup_station"] = station
         row["wake_iterations"] = iterations
         row["wake_last_change"] = last_change
+        row["wake_window_change"] = window_change
     return {name: pd.DataFrame(r, columns=HOVER_TABLES[name]) for name, r in rows.items()}
+
+
+def _window_spread(history: np.ndarray, sweeps: int = 3) -> float:
+    """Spread max - min of a free wake's C_T over its last ``sweeps`` sweeps (sweeps + 1 values, the stopping
+    window of ``bem.free_wake_settled``) over the smallest |C_T| among them, the quantity its "window" rule holds
+    below the tolerance; nan for a shorter history or a zero C_T in the window."""
+    recent = np.asarray(history, dtype=float)[-(sweeps + 1):]
+    if recent.size < sweeps + 1 or np.min(np.abs(recent)) == 0.0:
+        return math.nan
+    return float((recent.max() - recent.min()) / np.min(np.abs(recent)))
 
 
 def _prescribed_residual(thrust: float, wake_thrust: float | None, floor: float | None) -> float:

@@ -7,6 +7,7 @@ near_wake_blend_deg: 30.0
 last_row_decay: 1.0e-3        # last_row_factor = 1 - decay, in (0, 1]; 1 drops the oldest row (truncated wake)
 last_row_margin: 5.0e-4       # decay raised per geometry until the wake-only |z| <= 1 - margin (null: off)
 free_wake_iterations: 24      # used by the free wake only
+free_wake_stop: step          # used by the free wake only
 free_wake_rollup_deg: 15.0    # used by the free wake only
 far_revolutions: 20.0         # steady far wake beyond the dynamic wake (steady solution only)
 prescribed_rollup: true       # Betz roll-up of the prescribed wake's outboard lines (0.15 c blade clearance)

@@ -524,6 +524,30 @@ def relaxed_wake(surface: LiftingSurface, wake: WakeGeometry, velocity: np.ndarr
     return keep_clear_of_blades(moved, surface, clearance * surface.chord, previous=wake)
 
 
+#: stopping rules of the free-wake relaxation (:func:`free_wake_settled`)
+FREE_WAKE_STOP_RULES = ("step", "window")
+
+
+def free_wake_settled(history, tolerance: float = 5e-3, sweeps: int = 3, rule: str = "step") -> bool:
+    """Whether the C_T ``history`` of a free-wake relaxation (one value per accepted sweep, the start wake
+    first) has settled over its last ``sweeps`` sweeps, i.e. its last sweeps + 1 values c:
+
+    "step": every change |c[k+1] - c[k]| < tolerance |c[k+1]| (the relative change of each sweep);
+    "window": max(c) - min(c) < tolerance min|c| (the spread over the window; implies "step").
+
+    False while the history is shorter than sweeps + 1.  An absolute 1e-12 is added to the bound, so that a
+    history of zeros counts as settled.
+    """
+    if rule not in FREE_WAKE_STOP_RULES:
+        raise ValueError(f"rule must be one of {', '.join(FREE_WAKE_STOP_RULES)}, got {rule!r}")
+    recent = np.asarray(history, dtype=float)[-(sweeps + 1):]
+    if sweeps < 1 or recent.size < sweeps + 1:
+        return False
+    if rule == "step":
+        return bool(np.all(np.abs(np.diff(recent)) < tolerance * np.abs(recent[1:]) + 1e-12))
+    return bool(recent.max() - recent.min() < tolerance * np.min(np.abs(recent)) + 1e-12)
+
+
 def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = np.deg2rad(5.0),
                     n_revolutions: float = 2.0, core_radius: float | None = None, relaxation: float = 0.3,
                     tolerance: float = 5e-3, max_iterations: int = 24, free_fraction: float = 0.75,
@@ -531,7 +555,8 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
                     clearance: float = 0.15, max_jump: float = 0.25, max_halvings: int = 3,
                     far_revolutions: float = 0.0, converged_sweeps: int = 3,
                     start: str = "far", rollup_age: float | None = np.deg2rad(15.0),
-                    min_wake_thrust: float = 0.0, station: str = "integer") -> HoverSolution:
+                    min_wake_thrust: float = 0.0, station: str = "integer",
+                    stop_rule: str = "step") -> HoverSolution:
     """Steady hover with a free wake relaxed in the rotating frame (THEORY §4.3), started (unless ``initial``
     is given) from the roll-up Landgrebe wake with the same clearance.  start = "far" (default): that wake
     iterated on C_T with its far_revolutions of steady far wake; start = "extended": iterated without far wake,
@@ -558,17 +583,22 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
     station: how the start wake's roll-up station is found (``hover_prescribed_wake``); "smooth" also blends
     the lines next to the fractional station into the roll-up group (``wake.roll_up_lines`` blend=True).
     start = "extended" rebuilds its start wake at the integer station argmax(mu_K) + 1 either way.
-    Stops when the C_T change between accepted iterations is below ``tolerance`` relative for
-    ``converged_sweeps`` consecutive sweeps (default 3: ``converged``), or at max_iterations or a rejected step
-    (``converged`` False).  One sweep below tolerance can be a turning point of a slow oscillation of the
-    relaxation (C-T rotor, 8 deg: stopped at sweep 3 with the tip vortex still rising at 90 deg), hence 3.
-    ``thrust_history`` holds the accepted iterations.
+    Stops when the last ``converged_sweeps`` sweeps (default 3) have settled by ``stop_rule``
+    (:func:`free_wake_settled`; ``converged``), or at max_iterations or a rejected step (``converged`` False).
+    stop_rule "step" (default): each of their C_T changes is below ``tolerance`` relative; "window": the spread
+    max - min of the C_T they span (converged_sweeps + 1 values) is, which also rejects a slow drift of just
+    under ``tolerance`` per sweep (C-T rotor at 3 deg: 0.45-0.49 % per sweep met "step" at sweep 38).  One sweep
+    below tolerance can be a turning point of a slow oscillation of the relaxation (C-T rotor, 8 deg: stopped
+    at sweep 3 with the tip vortex still rising at 90 deg), hence 3.  ``thrust_history`` holds the accepted
+    iterations.
     """
     from .wake import keep_clear_of_blades, landgrebe_hover_wake
     if start not in ("far", "extended"):
         raise ValueError(f"start must be 'far' or 'extended', got {start!r}")
     if rollup_age is not None and not rollup_age > 0.0:
         raise ValueError(f"rollup_age must be positive (rad) or None, got {rollup_age!r}")
+    if stop_rule not in FREE_WAKE_STOP_RULES:
+        raise ValueError(f"stop_rule must be one of {', '.join(FREE_WAKE_STOP_RULES)}, got {stop_rule!r}")
     mode, start = start, initial
     if start is None:
         start = hover_prescribed_wake(surface, solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions,
@@ -607,9 +637,7 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
             break                                   # no acceptable step: keep the last accepted wake
         wake, state = trial_wake, trial
         history.append(state[5])
-        recent = np.asarray(history[-(converged_sweeps + 1):])
-        if recent.size == converged_sweeps + 1 and np.all(
-                np.abs(np.diff(recent)) < tolerance * np.abs(recent[1:]) + 1e-12):
+        if free_wake_settled(history, tolerance, converged_sweeps, stop_rule):
             converged = True
             break
     return HoverSolution(*state, tuple(history), converged=converged, rollup_station=start.rollup_station,

@@ -65,6 +65,9 @@ class PanelSettings:
         the far-wake induction: Caradonna-Tung C_T +61 % (plain Landgrebe) against +1.3 % with the free wake and
         20 far revolutions (benchmarks/validate_caradonna_tung.py)
     core_radius_over_chord, free_wake_relaxation : free-wake vortex core / c and under-relaxation
+    free_wake_iterations, free_wake_stop : the free wake's sweep cap and stopping rule (``bem.free_wake_settled``:
+        "step", each of 3 consecutive sweeps changes C_T by < 0.5 %, the default; "window", C_T spans < 0.5 %
+        over them)
     free_wake_rollup : e-folding wake age [rad] of the free wake's Betz roll-up (the trailed lines outboard of
         the circulation peak drawn onto their vorticity centroid, ``wake.roll_up_lines``); None = off.  Without
         it the Table-1 rotor's free wake never settles (C_T 0.0023-0.0037 between sweeps at 8 deg)
@@ -92,6 +95,7 @@ class PanelSettings:
     blend_age: float = math.radians(30.0)
     thickness_ratio: float = 0.12
     free_wake_iterations: int = 24
+    free_wake_stop: str = "step"
     far_revolutions: float = 20.0
     core_radius_over_chord: float = 0.05
     free_wake_relaxation: float = 0.3
@@ -130,6 +134,9 @@ class PanelSettings:
         if not (isinstance(self.free_wake_iterations, int) and self.free_wake_iterations >= 1):
             raise ValueError("PanelSettings.free_wake_iterations must be an integer >= 1 (relaxation sweeps), "
                              f"got {self.free_wake_iterations!r}")
+        if self.free_wake_stop not in bem.FREE_WAKE_STOP_RULES:
+            raise ValueError(f"PanelSettings.free_wake_stop must be one of {', '.join(bem.FREE_WAKE_STOP_RULES)}, "
+                             f"got {self.free_wake_stop!r}")
         if not self.blend_age > 0.0:        # also rejects nan; 0 would divide the blend weight by zero
             raise ValueError(f"PanelSettings.blend_age must be > 0 deg, got {math.degrees(self.blend_age)!r} deg")
 
@@ -170,7 +177,7 @@ def hover_wake(params: RotorParameters, settings: PanelSettings, pitch: float,
                                          station=settings.rollup_station, **rollup)
     return bem.hover_free_wake(surf, solidity=params.solidity, dpsi=settings.dpsi,
                                n_revolutions=settings.n_revolutions, last_row_factor=settings.last_row_factor,
-                               max_iterations=settings.free_wake_iterations,
+                               max_iterations=settings.free_wake_iterations, stop_rule=settings.free_wake_stop,
                                far_revolutions=settings.far_revolutions,
                                core_radius=settings.core_radius_over_chord * params.chord_over_R,
                                relaxation=settings.free_wake_relaxation, rollup_age=settings.free_wake_rollup,

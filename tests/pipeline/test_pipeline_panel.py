@@ -281,6 +281,16 @@ def test_prescribed_wake_residual_counts_the_floor():
     assert math.isnan(_prescribed_residual(0.0, 1e-6, None)) and math.isnan(_prescribed_residual(1e-3, None, 0.0))
 
 
+def test_free_wake_window_spread():
+    """thrust.csv's wake_window_change for a free wake: C_T's spread over the last 3 sweeps over its smallest
+    |C_T| (what wake.free_wake_stop=window holds below 0.5 %); nan with fewer than 4 values or a zero C_T."""
+    from pipeline.hover_report import _window_spread
+
+    assert _window_spread(np.array([9.0, 4.0, 4.02, 3.99, 4.01])) == pytest.approx(0.03 / 3.99)
+    assert _window_spread(-np.array([4.0, 4.02, 3.99, 4.01])) == pytest.approx(0.03 / 3.99)
+    assert math.isnan(_window_spread(np.array([4.0, 4.02, 3.99]))) and math.isnan(_window_spread(np.zeros(5)))
+
+
 def test_hover_study_tables_figures_and_compressibility(tmp_path):
     from pipeline.app import compose_config
     from pipeline.hover_report import HOVER_FIGURES, HOVER_TABLES
@@ -323,6 +333,7 @@ def test_hover_study_tables_figures_and_compressibility(tmp_path):
     gap = abs(max(c_t, cfg.wake.min_thrust_coefficient) - c_w) / c_t
     assert thrust["wake_last_change"].to_numpy() == pytest.approx(np.full(2, gap), rel=1e-9)
     assert gap <= 1e-3
+    assert thrust["wake_window_change"].isna().all()                       # a root search, not a relaxation
     measured_ct = pd.read_csv(REFERENCE / "caradonna_tung_1981_thrust_CT_theta8.csv", comment="#")
     assert thrust.loc["none", "measured_thrust_coefficient"] == pytest.approx(float(measured_ct["CT"].iloc[0]))
     pressure = tables["pressure"]
