@@ -592,6 +592,35 @@ def _metrics(tables: dict[str, pd.DataFrame]) -> dict[str, Any]:
             **({"response_march_cpu_ratio_to_direct": ratios} if ratios else {})}
 
 
+#: reduced_wake_error.csv up to this many rows goes into report.md whole; longer, as one row per reduced wake
+REDUCED_TABLE_ROWS = 24
+
+
+def _reduced_wake_summary(reduced: pd.DataFrame) -> pd.DataFrame:
+    """One row per (configuration, omega_v, method, n_modes) of ``reduced_wake_error.csv``: the pitch range, the
+    worst real-part error and its pitch, the worst frequency error, how many points meet 0.002 per rev and 2 %,
+    and the worst tip-history errors (where histories were computed)."""
+    keys = [k for k in ("configuration", "omega_v", "method", "n_modes") if k in reduced.columns]
+    rows = []
+    for key, g in reduced.groupby(keys, sort=False, dropna=False):
+        real = g["max_real_error_per_rev"].astype(float)
+        freq = g["max_frequency_rel_error"].astype(float)
+        ok = (real <= 0.002) & (freq <= 0.02)
+        pitches = g["pitch_deg"].astype(float)
+        row = dict(zip(keys, key if isinstance(key, tuple) else (key,)))
+        row.update(pitch_range_deg=f"{pitches.min():g}-{pitches.max():g}" if len(g) > 1 else f"{pitches.iloc[0]:g}",
+                   max_real_error_per_rev=float(real.max()) if real.notna().any() else math.nan,
+                   at_pitch_deg=float(pitches[real.idxmax()]) if real.notna().any() else math.nan,
+                   max_frequency_rel_error=float(freq.max()) if freq.notna().any() else math.nan,
+                   within_criterion=f"{int(ok.sum())} of {len(g)}")
+        for name in ("tip_lag_error", "tip_flap_error", "tip_torsion_error"):
+            if name in g.columns:
+                values = g[name].astype(float)
+                row[name] = float(values.max()) if values.notna().any() else math.nan
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
 def _md_table(frame: pd.DataFrame, columns: Iterable[str]) -> str:
     columns = [c for c in columns if c in frame.columns]
     lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
@@ -705,10 +734,19 @@ def _markdown(study_name: str, tables: dict[str, pd.DataFrame], figure_files: li
                   "the march relative to the direct peak (`reduced_wake_error.csv`). `root_matched` reproduces the "
                   "direct roots by construction (rational interpolation at them): its check is the time history. "
                   "`band_balanced` is balanced on the blade's own inputs and loads in the band 0..mrom.band_per_rev.",
-                  "", _md_table(reduced, ["configuration", "omega_v", "pitch_deg", "method", "n_modes",
-                                          "max_real_error_per_rev",
-                                          "max_frequency_rel_error", "worst_root", "tip_lag_error",
-                                          "tip_flap_error", "tip_torsion_error"]), ""]
+                  ""]
+        columns = ["configuration", "omega_v", "pitch_deg", "method", "n_modes", "max_real_error_per_rev",
+                   "max_frequency_rel_error", "worst_root", "tip_lag_error", "tip_flap_error", "tip_torsion_error"]
+        if len(reduced) <= REDUCED_TABLE_ROWS:
+            parts += [_md_table(reduced, columns), ""]
+        else:
+            parts += [f"{len(reduced)} sweep points: the worst over the pitches of each reduced wake here, every "
+                      "point in the CSV. within_criterion: the points whose every structural root is within 0.002 "
+                      "per rev in real part and 2 % in frequency of the direct wake's (issue 6's criterion).", "",
+                      _md_table(_reduced_wake_summary(reduced),
+                                ["configuration", "omega_v", "method", "n_modes", "pitch_range_deg",
+                                 "max_real_error_per_rev", "at_pitch_deg", "max_frequency_rel_error",
+                                 "within_criterion", "tip_lag_error", "tip_flap_error", "tip_torsion_error"]), ""]
     parts += ["## Figures", ""]
     for path in figure_files:
         parts += [f"![{path.stem}]({path.name})", ""]

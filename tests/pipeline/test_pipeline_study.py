@@ -266,6 +266,29 @@ def test_key_results_list_configurations_that_share_another_ones_equilibrium():
     assert key.loc["all", "min_lag_damping"] == pytest.approx(0.01)
 
 
+def test_long_reduced_wake_tables_are_summarised_per_reduced_wake():
+    """reduced_wake_error.csv beyond REDUCED_TABLE_ROWS rows (flutter_boundary: 168) goes into report.md as one
+    row per reduced wake: the worst root errors over the pitches, where the worst real part is, and how many
+    points meet issue 6's 0.002 per rev / 2 %; the tip-history errors where histories exist."""
+    from pipeline.report import REDUCED_TABLE_ROWS, _reduced_wake_summary
+
+    rows = [{"configuration": "rotor", "omega_v": 1.2, "pitch_deg": float(p), "method": "mrom", "n_modes": n,
+             "max_real_error_per_rev": (0.001 if p < 3 else 0.01 * p) / n, "max_frequency_rel_error": 0.001 * p,
+             "worst_root": "torsion1", "tip_lag_error": 0.05 if p == 11 else math.nan}
+            for n in (4, 20) for p in range(0, 26)]
+    frame = pd.DataFrame(rows)
+    assert len(frame) > REDUCED_TABLE_ROWS
+    summary = _reduced_wake_summary(frame).set_index("n_modes")
+    assert list(summary.index) == [4, 20]
+    assert summary.loc[4, "pitch_range_deg"] == "0-25" and summary.loc[4, "at_pitch_deg"] == 25.0
+    assert summary.loc[4, "max_real_error_per_rev"] == pytest.approx(0.25 / 4)
+    assert summary.loc[20, "max_frequency_rel_error"] == pytest.approx(0.025)
+    # 4 modes: only 0-2 deg within 0.002 per rev; 20 modes: 0-4 deg (0.01 p / 20 <= 0.002 up to p = 4), and the
+    # frequency error 0.001 p stays within 2 % to 20 deg
+    assert summary.loc[4, "within_criterion"] == "3 of 26" and summary.loc[20, "within_criterion"] == "5 of 26"
+    assert summary.loc[4, "tip_lag_error"] == 0.05
+
+
 def test_dry_run_lists_what_would_be_computed_and_writes_nothing(tmp_path):
     """dry_run=true on an empty cache: every task to compute, nothing written but Hydra's log folder; after
     the run: everything cached and the report current; after editing one rotor parameter: the stages that
