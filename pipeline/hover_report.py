@@ -222,13 +222,12 @@ def build_hover_tables(plan, store, hover_cfg: dict[str, Any],
 
 
 def _window_spread(history: np.ndarray, sweeps: int = 3) -> float:
-    """Spread max - min of a free wake's C_T over its last ``sweeps`` sweeps (sweeps + 1 values, the stopping
-    window of ``bem.free_wake_settled``) over the smallest |C_T| among them, the quantity its "window" rule holds
-    below the tolerance; nan for a shorter history or a zero C_T in the window."""
-    recent = np.asarray(history, dtype=float)[-(sweeps + 1):]
-    if recent.size < sweeps + 1 or np.min(np.abs(recent)) == 0.0:
-        return math.nan
-    return float((recent.max() - recent.min()) / np.min(np.abs(recent)))
+    """Spread max - min of a free wake's C_T over its last ``sweeps`` sweeps over the smallest |C_T| among them:
+    the quantity the "window" stopping rule holds below its tolerance (``bem.free_wake_window_spread``); nan for
+    a shorter history or a zero C_T in the window."""
+    from rotorcore.aero.bem import free_wake_window_spread
+
+    return free_wake_window_spread(history, sweeps)
 
 
 def _prescribed_residual(thrust: float, wake_thrust: float | None, floor: float | None) -> float:

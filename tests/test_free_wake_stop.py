@@ -38,6 +38,18 @@ def test_a_slow_drift_meets_the_step_rule_but_not_the_window_rule():
         bem.free_wake_settled(turning, 5e-3, 3, "mean")
 
 
+def test_window_spread_is_what_the_window_rule_compares():
+    """bem.free_wake_window_spread (thrust.csv's wake_window_change) against the rule's decision: settled exactly
+    when the spread is below the tolerance, on histories both sides of it."""
+    rng = np.random.default_rng(11)
+    for _ in range(500):
+        h = 2e-3 * (1.0 + rng.uniform(-5e-3, 5e-3, size=6).cumsum())
+        assert bem.free_wake_settled(h, 5e-3, 3, "window") == (bem.free_wake_window_spread(h, 3) < 5e-3)
+    assert bem.free_wake_window_spread([1.0, 1.01, 0.99, 1.0], 3) == pytest.approx(0.02 / 0.99)
+    assert math.isnan(bem.free_wake_window_spread([1.0, 1.0, 1.0], 3))
+    assert math.isnan(bem.free_wake_window_spread([0.0, 1.0, 1.0, 1.0], 3))
+
+
 def test_the_window_rule_implies_the_step_rule():
     """Random histories near the threshold: every window-settled one is step-settled (the window's bound uses
     the smallest |C_T|, so each change, at most the spread, is below tolerance times its own |C_T|)."""

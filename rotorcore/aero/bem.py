@@ -545,7 +545,23 @@ def free_wake_settled(history, tolerance: float = 5e-3, sweeps: int = 3, rule: s
         return False
     if rule == "step":
         return bool(np.all(np.abs(np.diff(recent)) < tolerance * np.abs(recent[1:]) + 1e-12))
-    return bool(recent.max() - recent.min() < tolerance * np.min(np.abs(recent)) + 1e-12)
+    spread, scale = _window(recent)
+    return bool(spread < tolerance * scale + 1e-12)
+
+
+def _window(recent: np.ndarray) -> tuple[float, float]:
+    """(max - min, min |c|) of the C_T values of a stopping window."""
+    return float(recent.max() - recent.min()), float(np.min(np.abs(recent)))
+
+
+def free_wake_window_spread(history, sweeps: int = 3) -> float:
+    """The relative spread the "window" rule of :func:`free_wake_settled` compares with its tolerance: (max - min)
+    / min|c| of the last sweeps + 1 values c of ``history``; nan for a shorter history or a zero C_T in it."""
+    recent = np.asarray(history, dtype=float)[-(sweeps + 1):]
+    if sweeps < 1 or recent.size < sweeps + 1:
+        return float("nan")
+    spread, scale = _window(recent)
+    return spread / scale if scale > 0.0 else float("nan")
 
 
 def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = np.deg2rad(5.0),
