@@ -486,6 +486,21 @@ def _validate(obj: Config) -> Config:
             if getattr(obj.aero, name) is None:
                 fail(f"aero.{name}", "must be set for aero=panel3d")
     if obj.aero.model is AeroModel.panel3d or StudyPart.hover in obj.parts:
+        # the hover wakes (Landgrebe / Kocurek-Tangler, the free wake relaxed from them) descend below the disk:
+        # a rotor at negative collective thrusts down and its wake would rise, which no wake model here gives
+        panel_pitches = []
+        if obj.aero.model is AeroModel.panel3d:
+            panel_pitches += [("sweep.pitch_deg", p) for p in sweep.pitch_deg]
+            panel_pitches += [("sweep.response_pitch_deg", p) for p in sweep.response_pitch_deg]
+        if StudyPart.hover in obj.parts:
+            key = "hover.pitch_deg" if obj.hover.pitch_deg is not None else "sweep.pitch_deg"
+            panel_pitches += [(key, p) for p in (obj.hover.pitch_deg if obj.hover.pitch_deg is not None
+                                                  else sweep.pitch_deg)]
+        for key, pitch in panel_pitches:
+            if _finite(pitch) and pitch < 0.0:
+                fail(key, f"collective {pitch!r} deg is negative: the panel model's hover wakes descend below the "
+                     "disk, but a rotor thrusting down has its wake above it (not modelled); use collectives >= 0, "
+                     "or aero=strip2d (its momentum inflow takes either sign)")
         if obj.wake.kind not in ("free", "prescribed"):
             fail("wake.kind", f"must be 'free' or 'prescribed', got {obj.wake.kind!r}")
         if obj.wake.rollup_station not in (None, "integer", "smooth"):
@@ -503,6 +518,9 @@ def _validate(obj: Config) -> Config:
             fail("wake.free_wake_rollup_deg", f"must lie in (0, 180] deg or be null (no roll-up), got {rollup!r}")
         if obj.aero.phasing not in ("collective", "differential"):
             fail("aero.phasing", f"must be 'collective' or 'differential', got {obj.aero.phasing!r}")
+        if obj.aero.phasing == "differential" and obj.rotor.n_blades != 2:
+            fail("aero.phasing", f"'differential' (blades out of phase) is defined for two blades, and "
+                 f"rotor.n_blades is {obj.rotor.n_blades}: use 'collective'")
     if obj.aero.blade_velocity not in BLADE_VELOCITY_TERMS:
         fail("aero.blade_velocity", f"must be one of {', '.join(BLADE_VELOCITY_TERMS)}, got "
              f"{obj.aero.blade_velocity!r}")

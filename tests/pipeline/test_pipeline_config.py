@@ -126,6 +126,20 @@ def test_impossible_panel_settings_name_their_config_key_before_anything_runs(co
         compose("+study=smoke", override)
 
 
+def test_negative_collective_is_refused_for_the_panel_model_only(compose):
+    """The panel model's hover wakes descend below the disk, so a collective below zero (thrust down, wake
+    above the disk) stops at config time under the key it came from; the strip model's momentum inflow takes
+    either sign, and zero collective (the floored wake) stays allowed."""
+    for study, override, key in (("flutter_boundary", "sweep.pitch_deg=[0,-0.5]", "sweep.pitch_deg"),
+                                 ("time_response", "sweep.response_pitch_deg=[-11]", "sweep.response_pitch_deg"),
+                                 ("caradonna_tung", "sweep.pitch_deg=[-2,8]", "sweep.pitch_deg")):
+        with pytest.raises(ConfigError) as info:
+            compose(f"+study={study}", override)
+        assert str(info.value).startswith(key + ":") and "negative" in str(info.value), str(info.value)
+    assert compose("+study=smoke", "sweep.pitch_deg=[-4,0,4]").sweep.pitch_deg == [-4.0, 0.0, 4.0]
+    assert compose("+study=flutter_boundary", "sweep.pitch_deg=[0,4]").sweep.pitch_deg == [0.0, 4.0]
+
+
 def _run_cli(tmp_path, *args):
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     return subprocess.run([sys.executable, "-m", "pipeline", *args, f"paths.root={tmp_path / 'out'}",
@@ -142,12 +156,16 @@ def _run_cli(tmp_path, *args):
     (["+study=no_such_study"], "study/no_such_study"),                    # unknown study
     (["+study=smoke", "aero=panel3d", "wake.kind=vortex_ring"], "wake.kind"),  # unknown wake model
     (["+study=smoke", "aero=panel3d", "aero.phasing=cyclic"], "aero.phasing"),  # unknown blade phasing
+    (["+study=smoke", "aero=panel3d", "rotor.n_blades=4", "aero.phasing=differential"],
+     "aero.phasing"),                                                      # out of phase needs two blades
     (["+study=smoke", "aero=panel3d", "wake=free", "wake.free_wake_rollup_deg=-15"],
      "wake.free_wake_rollup_deg"),                                         # negative roll-up age
     (["+study=sharpe_correlation"], "sharpe.blade_properties"),            # measured data not supplied
     (["+study=smoke", "cluster=address"], "cluster.address"),             # missing scheduler address
     (["+study=caradonna_tung", "aero.n_chordwise=7"], "aero.n_chordwise"),  # odd chordwise panel count
     (["+study=caradonna_tung", "hover.precone_deg=40"], "hover.precone_deg"),  # not a precone
+    (["+study=flutter_boundary", "sweep.pitch_deg=[-4,0,4]"], "sweep.pitch_deg"),  # 3-D wake: thrust up only
+    (["+study=caradonna_tung", "hover.pitch_deg=[-1]"], "hover.pitch_deg"),
 ])
 def test_malformed_override_exits_nonzero_in_one_line_and_writes_nothing(tmp_path, args, fragment):
     result = _run_cli(tmp_path, *args)
