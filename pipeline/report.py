@@ -158,12 +158,16 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
             modes = art.meta.get("mode", ["other"] * s.size)
             order = np.atleast_1d(art.arrays.get("order", np.zeros(s.size, int)))
             zeta = np.atleast_1d(art.arrays["damping_ratio"])
+            energy = np.asarray(art.arrays.get("energy_fractions", np.full((s.size, 3), np.nan)),
+                                dtype=float).reshape(s.size, 3)
             for i in range(s.size):
                 eig_rows.append({**point, "pitch_deg": labels["pitch_deg"], "method": labels["method"],
                                  "n_modes": labels["n_modes"],
                                  "static_correction": bool(labels["static_correction"]), "mode": modes[i],
                                  "real_per_rev": float(s[i].real), "imag_per_rev": float(s[i].imag),
-                                 "damping_ratio": float(zeta[i]), "order": int(order[i])})
+                                 "damping_ratio": float(zeta[i]), "order": int(order[i]),
+                                 **{f"{family}_energy_fraction": float(energy[i, k])
+                                    for k, family in enumerate(("lag", "flap", "torsion"))}})
         elif task.stage == "flutter":
             crit = float(art.arrays["critical_pitch"])
             flutter_rows.append({**point, "method": labels["method"], "n_modes": labels["n_modes"],

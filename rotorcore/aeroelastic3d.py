@@ -31,7 +31,7 @@ from .linear import LinearSystem, linearize
 from .aero.strip import StripTheory
 from .mrom import DirectWake, WakeEigenbasis, WakeOnlySystem, WakeStateSpace, wake_only_system
 from .response import TimeResponse
-from .stability import eigenanalysis
+from .stability import eigenanalysis, energy_fractions
 
 #: which blade-velocity terms of the panel perturbation model ``linearize_panel`` keeps (THEORY.md §4.5-4.6):
 #: "all" (the default, the physics), "source" (E3 q' in the source strengths only: the paper's Eq. 13 has
@@ -277,6 +277,17 @@ def panel_roots(lin: PanelLinearModel, blade, space: WakeStateSpace, coupling_st
         select = [i for i, pair in enumerate(have) if pair in wanted]
     return track_structural_roots(coupling_family(lin.structure, lin.loads, space, lin.dpsi),
                                   lambda _sys: resolvent, sr, lin.dpsi, n_steps=coupling_steps, select=select)
+
+
+def root_energy_fractions(lin: PanelLinearModel, blade, roots) -> np.ndarray:
+    """Kinetic-energy share (k, 3) of lag, flap and torsion in the displacement part of each coupled root's
+    eigenvector (``StructuralRoot.vector[:n_dof]``), with the structure's mass matrix: the same measure as
+    ``stability.Roots.energy_fractions`` of the strip model (``stability.energy_fractions``)."""
+    n = blade.n_dof
+    if not roots:
+        return np.zeros((0, 3))
+    vectors = np.array([np.asarray(r.vector)[:n] for r in roots]).T
+    return energy_fractions(blade, lin.structure.M, vectors)
 
 
 def panel_time_response(lin: PanelLinearModel, blade, space: WakeStateSpace, eq: Equilibrium, n_steps: int,

@@ -54,7 +54,18 @@ def _family_slices(blade):
     return (blade.lag_slice, blade.flap_slice, blade.torsion_slice)
 
 
-def _energy_fractions(blade, mass, vecs):
+def energy_fractions(blade, mass, vecs) -> np.ndarray:
+    """Kinetic-energy share (k, 3) of the lag, flap and torsion coordinates in each of k mode shapes.
+
+    vecs : (n_dof, k) displacement parts of eigenvectors (any complex scaling); mass : (n_dof, n_dof) M.
+    Share of family f = |q_f^H M_ff q_f| / sum over the three families (the mass terms coupling two
+    families are left out), so each row sums to 1.  Torsion carries little kinetic energy for its
+    displacement (its inertia is the section's polar radius of gyration squared), so a torsion root's
+    torsion share can be well below one half; the labels of ``eigenanalysis`` come from continuation.
+    """
+    vecs = np.asarray(vecs)
+    if vecs.ndim == 1:
+        vecs = vecs[:, None]
     fr = []
     for sl in _family_slices(blade):
         block = mass[sl, sl]
@@ -85,7 +96,7 @@ def roots_from_state(blade, mass, a_matrix) -> Roots:
     keep = s.imag >= -1e-12 * np.maximum(1.0, np.abs(s))
     # Real roots come without a conjugate partner; keep one per conjugate pair of complex roots.
     s, vec = s[keep], vec[:n, keep]
-    frac = _energy_fractions(blade, mass, vec)
+    frac = energy_fractions(blade, mass, vec)
     labels = tuple(FAMILIES[i] if frac[k, i] > 0.5 else "other" for k, i in enumerate(np.argmax(frac, 1)))
     idx = np.lexsort((s.real, np.abs(s.imag)))
     s, vec, frac = s[idx], vec[:, idx], frac[idx]

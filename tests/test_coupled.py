@@ -207,3 +207,29 @@ def test_root_subset_and_resolvent_memo(setup):
     assert [(r.mode, r.order) for r in subset] == [(full[1].mode, full[1].order), (full[3].mode, full[3].order)]
     for got, ref in zip(subset, (full[1], full[3])):
         assert abs(got.z - ref.z) < 1e-12
+
+
+def test_root_energy_fractions_of_the_coupled_roots_use_the_strip_models_measure(setup):
+    """With the aerodynamic coupling off, the coupled discrete-time roots are the Crank-Nicolson images of the
+    structure's, with the same mode shapes: their kinetic-energy shares (``root_energy_fractions``, from the
+    displacement part of the coupled eigenvector) equal ``eigenanalysis``'s ``energy_fractions``.  With the
+    coupling on they move, and every row still sums to 1."""
+    from types import SimpleNamespace
+
+    from rotorcore.aeroelastic3d import root_energy_fractions
+    from rotorcore.coupled import coupling_family, shifted_wake_resolvent, track_structural_roots
+    from rotorcore.stability import eigenanalysis
+    blade, structure, wake, aero = setup
+    h = math.radians(5)
+    roots0 = eigenanalysis(structure, blade)
+    space = DirectWake(wake).state_space()
+    res = shifted_wake_resolvent(wake)
+    family = coupling_family(structure, aero, space, h)
+    lin = SimpleNamespace(structure=structure)
+    uncoupled = track_structural_roots(lambda _a: family(0.0), lambda _s: res, roots0, h)
+    np.testing.assert_allclose(root_energy_fractions(lin, blade, uncoupled), roots0.energy_fractions,
+                               rtol=0, atol=1e-10)
+    coupled = root_energy_fractions(lin, blade, track_structural_roots(family, lambda _s: res, roots0, h))
+    np.testing.assert_allclose(coupled.sum(axis=1), 1.0, rtol=0, atol=1e-12)
+    assert np.all(coupled >= 0) and np.max(np.abs(coupled - roots0.energy_fractions)) > 1e-3
+    assert root_energy_fractions(lin, blade, []).shape == (0, 3)

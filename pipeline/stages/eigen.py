@@ -3,7 +3,8 @@
 Config subset: rotor, structure, aero, method (direct | mrom | balanced), n_modes, static_correction (+ panel
 settings with aero=panel3d). Upstream: ``linearize`` (and ``mrom``, the basis, for mrom and balanced).
 Datasets: ``s`` complex [per rev (s/Omega)], ``order`` (1 = lowest root of its family), ``damping_ratio`` =
--Re s / |s|; the mode
+-Re s / |s|, ``energy_fractions`` (k, 3) the kinetic-energy share of the lag, flap and torsion coordinates in
+each root's mode shape (``rotorcore.stability.energy_fractions``; version 3); the mode
 families ("lag" | "flap" | "torsion" | "other") are in ``meta["mode"]``.
 
 Strip model: the fields of ``rotorcore.stability.Roots``. Panel model: the structural roots of the coupled
@@ -26,12 +27,12 @@ from ._wakes import (BASIS_MODULES, basis_from_arrays, root_matched, root_matche
 
 class EigenStage:
     name = "eigen"
-    version = 2
+    version = 3
     code_modules = ("pipeline.stages.eigen", "rotorcore.stability", "rotorcore.linear", *MODEL_MODULES,
                     *CHAIN_MODULES, *BASIS_MODULES)
     code_modules_by_model = strip_modules("pipeline.stages.eigen", "rotorcore.stability", "rotorcore.linear")
     units = {"s": "per rev (s/Omega)", "z": "per time step", "order": "-", "damping_ratio": "-",
-             "iterations": "-"}
+             "iterations": "-", "energy_fractions": "- (lag, flap, torsion)"}
 
     def available(self) -> bool:
         return importable("rotorcore.stability")
@@ -43,7 +44,7 @@ class EigenStage:
         if not is_available(upstream["linearize"]):
             return unavailable_output(upstream["linearize"].meta.get("reason", "no linear system"))
         if config["aero"]["model"] == "panel3d":
-            from rotorcore.aeroelastic3d import panel_roots
+            from rotorcore.aeroelastic3d import panel_roots, root_energy_fractions
 
             blade, lin = stored_linear_model(config, upstream["linearize"])
             basis = (basis_from_arrays(upstream["mrom"].arrays, upstream["mrom"].meta.get("method", ""))
@@ -57,7 +58,9 @@ class EigenStage:
             else:
                 space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis,
                                    int(config["rotor"]["n_blades"]))
-            arrays, meta = roots_output(panel_roots(lin, blade, space))
+            roots = panel_roots(lin, blade, space)
+            arrays, meta = roots_output(roots)
+            arrays["energy_fractions"] = root_energy_fractions(lin, blade, roots)
             return StageOutput(arrays={**arrays, **extra}, meta={**meta, "n_wake_states": int(space.A.shape[0])})
         if config["method"] != "direct":
             raise NotImplementedError(f"method={config['method']} needs aero=panel3d")

@@ -136,9 +136,13 @@ def test_tables_hold_the_rotorcore_chain(run):
     eig = run["tables"]["eigenvalues"]
     direct = eig[eig["method"] == "direct"]
     assert len(direct) == len(roots)
-    for r in roots:
+    from rotorcore.aeroelastic3d import root_energy_fractions
+    energy = root_energy_fractions(lin, blade, roots)
+    shares = ["lag_energy_fraction", "flap_energy_fraction", "torsion_energy_fraction"]
+    for r, e in zip(roots, energy):
         match = direct[(direct["mode"] == r.mode) & (direct["order"] == r.order)].iloc[0]
         assert complex(match["real_per_rev"], match["imag_per_rev"]) == pytest.approx(r.s, abs=1e-7)
+        np.testing.assert_allclose(match[shares].to_numpy(dtype=float), e, rtol=0, atol=1e-7)
     # MROM-4: basis of the rigid geometry's wake-only system, projected onto the equilibrium transition
     from rotorcore.aeroelastic3d import modal_wake_space
     from rotorcore.aero.panel_aero import dynamic_system

@@ -75,6 +75,11 @@ def test_smoke_tables_against_analytic_limits(smoke):
     assert -first.loc["lag", "real_per_rev"] == pytest.approx(profile, rel=0.1)
     assert np.allclose(eig["damping_ratio"], -eig["real_per_rev"] / np.hypot(eig["real_per_rev"],
                                                                              eig["imag_per_rev"]))
+    # kinetic-energy shares of each root's mode shape: rows sum to 1; at zero pitch (soft in-plane blade, the
+    # bending directions far apart in frequency) each first root lives mostly in its own family
+    shares = eig[["lag_energy_fraction", "flap_energy_fraction", "torsion_energy_fraction"]].to_numpy()
+    assert np.all(shares >= 0) and np.allclose(shares.sum(axis=1), 1.0, rtol=0, atol=1e-12)
+    assert first.loc["lag", "lag_energy_fraction"] > 0.99 and first.loc["flap", "flap_energy_fraction"] > 0.99
 
 
 def test_smoke_time_response_starts_at_the_perturbed_equilibrium(smoke):
