@@ -38,6 +38,7 @@ stages:
       - outputs/studies/smoke/lag_damping.png
       - outputs/studies/smoke/eigenvalues_vs_pitch.png
       - outputs/studies/smoke/root_locus.png
+      - outputs/studies/smoke/mode_composition.png
       - outputs/studies/smoke/time_response.png
       - outputs/studies/smoke/flutter_boundary.png
       - outputs/studies/smoke/report.md
@@ -79,6 +80,7 @@ stages:
       - outputs/studies/hodges_ormiston_2d/lag_damping.png
       - outputs/studies/hodges_ormiston_2d/eigenvalues_vs_pitch.png
       - outputs/studies/hodges_ormiston_2d/root_locus.png
+      - outputs/studies/hodges_ormiston_2d/mode_composition.png
       - outputs/studies/hodges_ormiston_2d/time_response.png
       - outputs/studies/hodges_ormiston_2d/flutter_boundary.png
       - outputs/studies/hodges_ormiston_2d/report.md
@@ -121,6 +123,7 @@ stages:
       - outputs/studies/caradonna_tung/lag_damping.png
       - outputs/studies/caradonna_tung/eigenvalues_vs_pitch.png
       - outputs/studies/caradonna_tung/root_locus.png
+      - outputs/studies/caradonna_tung/mode_composition.png
       - outputs/studies/caradonna_tung/time_response.png
       - outputs/studies/caradonna_tung/flutter_boundary.png
       - outputs/studies/caradonna_tung/pressure.csv
@@ -172,6 +175,7 @@ stages:
       - outputs/studies/equilibrium_soft_inplane/lag_damping.png
       - outputs/studies/equilibrium_soft_inplane/eigenvalues_vs_pitch.png
       - outputs/studies/equilibrium_soft_inplane/root_locus.png
+      - outputs/studies/equilibrium_soft_inplane/mode_composition.png
       - outputs/studies/equilibrium_soft_inplane/time_response.png
       - outputs/studies/equilibrium_soft_inplane/flutter_boundary.png
       - outputs/studies/equilibrium_soft_inplane/report.md
@@ -216,6 +220,7 @@ stages:
       - outputs/studies/lag_damping_stiff_inplane/lag_damping.png
       - outputs/studies/lag_damping_stiff_inplane/eigenvalues_vs_pitch.png
       - outputs/studies/lag_damping_stiff_inplane/root_locus.png
+      - outputs/studies/lag_damping_stiff_inplane/mode_composition.png
       - outputs/studies/lag_damping_stiff_inplane/time_response.png
       - outputs/studies/lag_damping_stiff_inplane/flutter_boundary.png
       - outputs/studies/lag_damping_stiff_inplane/report.md
@@ -258,6 +263,7 @@ stages:
       - outputs/studies/flutter_boundary/lag_damping.png
       - outputs/studies/flutter_boundary/eigenvalues_vs_pitch.png
       - outputs/studies/flutter_boundary/root_locus.png
+      - outputs/studies/flutter_boundary/mode_composition.png
       - outputs/studies/flutter_boundary/time_response.png
       - outputs/studies/flutter_boundary/flutter_boundary.png
       - outputs/studies/flutter_boundary/report.md
@@ -300,6 +306,7 @@ stages:
       - outputs/studies/flutter_sensitivity/lag_damping.png
       - outputs/studies/flutter_sensitivity/eigenvalues_vs_pitch.png
       - outputs/studies/flutter_sensitivity/root_locus.png
+      - outputs/studies/flutter_sensitivity/mode_composition.png
       - outputs/studies/flutter_sensitivity/time_response.png
       - outputs/studies/flutter_sensitivity/flutter_boundary.png
       - outputs/studies/flutter_sensitivity/report.md
@@ -342,6 +349,7 @@ stages:
       - outputs/studies/flutter_velocity_terms/lag_damping.png
       - outputs/studies/flutter_velocity_terms/eigenvalues_vs_pitch.png
       - outputs/studies/flutter_velocity_terms/root_locus.png
+      - outputs/studies/flutter_velocity_terms/mode_composition.png
       - outputs/studies/flutter_velocity_terms/time_response.png
       - outputs/studies/flutter_velocity_terms/flutter_boundary.png
       - outputs/studies/flutter_velocity_terms/report.md
@@ -384,6 +392,7 @@ stages:
       - outputs/studies/time_response/lag_damping.png
       - outputs/studies/time_response/eigenvalues_vs_pitch.png
       - outputs/studies/time_response/root_locus.png
+      - outputs/studies/time_response/mode_composition.png
       - outputs/studies/time_response/time_response.png
       - outputs/studies/time_response/flutter_boundary.png
       - outputs/studies/time_response/report.md
@@ -426,6 +435,7 @@ stages:
       - outputs/studies/cpu_time/lag_damping.png
       - outputs/studies/cpu_time/eigenvalues_vs_pitch.png
       - outputs/studies/cpu_time/root_locus.png
+      - outputs/studies/cpu_time/mode_composition.png
       - outputs/studies/cpu_time/time_response.png
       - outputs/studies/cpu_time/flutter_boundary.png
       - outputs/studies/cpu_time/report.md
@@ -469,6 +479,7 @@ stages:
       - outputs/studies/mrom_convergence/lag_damping.png
       - outputs/studies/mrom_convergence/eigenvalues_vs_pitch.png
       - outputs/studies/mrom_convergence/root_locus.png
+      - outputs/studies/mrom_convergence/mode_composition.png
       - outputs/studies/mrom_convergence/time_response.png
       - outputs/studies/mrom_convergence/flutter_boundary.png
       - outputs/studies/mrom_convergence/mrom_error.csv
@@ -539,6 +550,7 @@ stages:
       - outputs/studies/paper/lag_damping.png
       - outputs/studies/paper/eigenvalues_vs_pitch.png
       - outputs/studies/paper/root_locus.png
+      - outputs/studies/paper/mode_composition.png
       - outputs/studies/paper/time_response.png
       - outputs/studies/paper/flutter_boundary.png
       - outputs/studies/paper/pressure.csv

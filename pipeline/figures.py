@@ -6,6 +6,7 @@ Every study writes the same set of files (a figure without data says so), so DVC
 - ``lag_damping.png``: lag damping -Re(s)/Omega of the first lag mode vs collective (Fig 8)
 - ``eigenvalues_vs_pitch.png``: Re and Im of the first lag/flap/torsion roots vs collective (Figs 9-10)
 - ``root_locus.png``: the same roots in the complex plane, collective increasing along each line
+- ``mode_composition.png``: lag and flap kinetic-energy shares of the first lag and flap roots vs collective
 - ``time_response.png``: tip perturbations vs azimuth (Figs 11-16); with several blade configurations also
   ``time_response_<configuration>.png``, one per configuration
 - ``flutter_boundary.png``: critical collective vs omega_v per mode family
@@ -256,6 +257,42 @@ def root_locus(tables):
     return fig
 
 
+SHARE_COLUMNS = {"lag": "lag_energy_fraction", "flap": "flap_energy_fraction"}
+
+
+def mode_composition(tables):
+    """Lag and flap kinetic-energy shares of the first lag and first flap roots vs collective: one row per
+    configuration, 3-D direct wake solid, 2-D strip dashed (the reduced wakes would repeat the direct one).
+    None without the energy columns."""
+    roots = _first_roots(tables["eigenvalues"])
+    if not len(roots) or not set(SHARE_COLUMNS.values()) <= set(roots.columns):
+        return None
+    roots = roots[(roots["method"] == "direct") & roots["mode"].isin(("lag", "flap"))]
+    roots = roots[roots[list(SHARE_COLUMNS.values())].notna().all(axis=1)]
+    if not len(roots):
+        return None
+    configs = list(_by_configuration(roots))
+    fig, axes = plt.subplots(len(configs), 2, figsize=(12, 3.8 * len(configs)), squeeze=False,
+                             constrained_layout=True)
+    for row, (title, config_rows) in zip(axes, configs):
+        for ax, mode in zip(row, ("lag", "flap")):
+            for model, curve in config_rows[config_rows["mode"] == mode].groupby("aero_model", sort=False):
+                curve = curve.sort_values("pitch_deg")
+                strip = model == "strip2d"
+                name = "2-D strip" if strip else "3-D direct"
+                for k, (family, column) in enumerate(SHARE_COLUMNS.items()):
+                    ax.plot(curve["pitch_deg"], curve[column], color=f"C{k}", ls="--" if strip else "-",
+                            marker="x" if strip else "o", ms=3, lw=1.1, label=f"{name}: {family} share")
+            ax.set_ylim(-0.03, 1.03)
+            ax.set_xlabel(PITCH_LABEL)
+            ax.set_ylabel("kinetic-energy share [-]")
+            ax.set_title(f"{title}\nfirst {mode} root (label by continuation from the structure)", fontsize=9)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+    fig.suptitle("What the first lag and flap roots move: lag and flap shares of their kinetic energy")
+    return fig
+
+
 def time_response(tables):
     """Rows: lag, flap, torsion; one column per configuration and collective (the paper's Figs 11-16)."""
     response = tables["time_response"]
@@ -370,6 +407,7 @@ def flutter_boundary(tables):
 
 FIGURES = {"tip_deflections": tip_deflections, "lag_damping": lag_damping,
            "eigenvalues_vs_pitch": eigenvalues_vs_pitch, "root_locus": root_locus,
+           "mode_composition": mode_composition,
            "time_response": time_response, "flutter_boundary": flutter_boundary}
 
 

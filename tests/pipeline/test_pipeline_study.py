@@ -100,7 +100,8 @@ def test_smoke_leaves_tables_figures_and_report(smoke):
     for name, columns in TABLES.items():
         assert list(tables[name].columns[: len(columns)]) == columns
     figures = sorted(p.name for p in folder.glob("*.png"))
-    assert {"tip_deflections.png", "lag_damping.png", "root_locus.png", "time_response.png"} <= set(figures)
+    assert {"tip_deflections.png", "lag_damping.png", "root_locus.png", "time_response.png",
+            "mode_composition.png"} <= set(figures)
     report = (folder / "report.md").read_text()
     assert all(f"]({name})" in report for name in figures)
     assert set(pd.read_csv(folder / "flutter_boundary.csv")["mode"]) == {"lag"}
@@ -328,3 +329,31 @@ def test_dry_run_lists_what_would_be_computed_and_writes_nothing(tmp_path):
     head, edited = dry("rotor.omega_phi=4.0")
     assert "report to write" in head
     assert edited["equilibrium"][2] == edited["equilibrium"][0] > 0 and edited["eigen"][2] > 0
+
+
+def test_mode_composition_plots_the_lag_and_flap_shares_of_the_direct_and_strip_roots():
+    """mode_composition: one row per configuration, the first lag and first flap roots; per model the lag and
+    flap shares from the table (reduced wakes left out); None for a table without the energy columns."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pipeline.figures import mode_composition
+
+    rows = [{"aero_model": model, "configuration": "rotor", "omega_v": 1.2, "omega_w": 1.15, "omega_phi": 2.5,
+             "pitch_deg": p, "method": method, "n_modes": n, "mode": mode, "order": 1, "real_per_rev": -0.01,
+             "imag_per_rev": 1.2, "lag_energy_fraction": lag, "flap_energy_fraction": 1.0 - lag - 0.01,
+             "torsion_energy_fraction": 0.01}
+            for model, method, n in (("panel3d", "direct", 0), ("panel3d", "mrom", 4), ("strip2d", "direct", 0))
+            for p in (2.0, 0.0, 4.0) for mode, lag in (("lag", 0.9 - 0.1 * p), ("flap", 0.02 * p))]
+    fig = mode_composition({"eigenvalues": pd.DataFrame(rows)})
+    assert len(fig.axes) == 2
+    lines = {line.get_label(): line for line in fig.axes[0].get_lines()}
+    plt.close(fig)
+    assert sorted(lines) == ["2-D strip: flap share", "2-D strip: lag share", "3-D direct: flap share",
+                             "3-D direct: lag share"]
+    lag = lines["3-D direct: lag share"]
+    assert list(lag.get_xdata()) == [0.0, 2.0, 4.0] and np.allclose(lag.get_ydata(), [0.9, 0.7, 0.5])
+    without = pd.DataFrame(rows).drop(columns=["lag_energy_fraction", "flap_energy_fraction"])
+    assert mode_composition({"eigenvalues": without}) is None
