@@ -28,7 +28,9 @@ Built from the ``hover`` and ``geometry`` artifacts only. Tables (tidy CSV):
   0.20 over both surfaces (0.06 without it)
 
 Measured data are read from the CSV files named by ``hover.reference_cp`` / ``hover.reference_thrust``
-(paths relative to the repository root; lines starting with # are provenance comments).
+(paths relative to the repository root; lines starting with # are provenance comments), matched to each
+collective by ``theta_c_deg`` and, where the file has an ``M_tip`` column, to ``hover.tip_mach`` (rows of
+another rotor speed are left out).
 """
 
 from __future__ import annotations
@@ -79,11 +81,26 @@ def reference_digests(hover_cfg: dict[str, Any]) -> dict[str, str]:
     return out
 
 
+#: measured rows count for the study's operating point when their M_tip is within this of hover.tip_mach
+#: (the Caradonna-Tung tables print M_tip to 3 decimals)
+TIP_MACH_MATCH = 0.005
+
+
 def read_reference(hover_cfg: dict[str, Any]) -> tuple[pd.DataFrame | None, pd.DataFrame | None]:
+    """(measured Cp, measured C_T) of the study's operating point, or None where no file is named.
+
+    Rows are later matched to each collective by ``theta_c_deg``.  A file that also has an ``M_tip`` column
+    (the report's tables at several rotor speeds) keeps only the rows within TIP_MACH_MATCH of
+    ``hover.tip_mach``: another tip Mach number is another test condition, not data for this one."""
     frames = []
+    tip_mach = hover_cfg.get("tip_mach")
     for name in ("reference_cp", "reference_thrust"):
         path = resolve(hover_cfg.get(name))
-        frames.append(pd.read_csv(path, comment="#") if path is not None and path.is_file() else None)
+        frame = pd.read_csv(path, comment="#") if path is not None and path.is_file() else None
+        if frame is not None and "M_tip" in frame.columns and tip_mach is not None:
+            frame = frame[np.abs(frame["M_tip"].astype(float) - float(tip_mach)) <= TIP_MACH_MATCH]
+            frame = frame.reset_index(drop=True)
+        frames.append(frame)
     return frames[0], frames[1]
 
 

@@ -371,6 +371,52 @@ def test_hover_study_tables_figures_and_compressibility(tmp_path):
     assert "blade_velocity" not in report and "phasing" not in report and "n_chordwise=8" in report
 
 
+def test_hover_study_matches_measured_data_by_collective_and_tip_mach(tmp_path):
+    """Measured files with several collectives and rotor speeds (as the report's tables are): each computed
+    collective gets the rows of its own theta_c_deg at the study's hover.tip_mach; a collective without data
+    gets none.  The second collective and the other speed are synthetic copies of the 8 deg table (plumbing,
+    not physics): 5 deg with Cp x 0.6, and 8 deg at M_tip 0.877 with Cp x 3, which must not be used."""
+    from pipeline.app import compose_config
+
+    cp8 = pd.read_csv(REFERENCE / "caradonna_tung_1981_cp_table17_theta8_1250rpm_M0439.csv", comment="#")
+    cp5 = cp8.assign(theta_c_deg=5, Cp=0.6 * cp8["Cp"])
+    fast = cp8.assign(omega_rpm=2500, M_tip=0.877, Cp=3.0 * cp8["Cp"])
+    pd.concat([fast, cp8, cp5]).to_csv(tmp_path / "cp.csv", index=False)
+    ct = pd.read_csv(REFERENCE / "caradonna_tung_1981_thrust_CT_theta8.csv", comment="#")
+    extra = pd.DataFrame([{"theta_c_deg": 8, "M_tip": 0.877, "CT": 0.9}, {"theta_c_deg": 5, "M_tip": 0.439,
+                                                                            "CT": 0.002}])
+    pd.concat([extra.iloc[[0]], ct, extra.iloc[[1]]]).to_csv(tmp_path / "ct.csv", index=False)
+    outputs = tmp_path / "outputs"
+    cfg = compose_config([f"paths.root={outputs}", "cluster=sync", "+study=caradonna_tung", "aero.n_chordwise=8",
+                          "aero.n_spanwise=6", "solver.dpsi_deg=15", "wake.revolutions=1",
+                          "hover.wake_models=[prescribed]", "wake.prescribed_rollup=false", "wake.far_revolutions=0",
+                          "sweep.pitch_deg=[5,8,10]", f"hover.reference_cp={tmp_path / 'cp.csv'}",
+                          f"hover.reference_thrust={tmp_path / 'ct.csv'}"])
+    run_study(cfg)
+    folder = outputs / "studies" / "caradonna_tung"
+    thrust = pd.read_csv(folder / "thrust.csv")
+    measured = thrust.groupby("pitch_deg")["measured_thrust_coefficient"].first()
+    assert measured.loc[5.0] == 0.002 and measured.loc[8.0] == pytest.approx(0.00459) and np.isnan(measured.loc[10.0])
+    error = pd.read_csv(folder / "pressure_error.csv")
+    assert set(error["pitch_deg"]) == {5.0, 8.0}
+    taps = error.groupby(["pitch_deg", "compressibility"])["n_taps"].sum()
+    assert (taps == len(cp8)).all()                      # one table per collective, the fast one left out
+    # the 2-D potential floor follows each collective's own taps: the 5 deg loading is 0.6 of the 8 deg one
+    floor = error[(error["compressibility"] == "none") & (error["surface"] == "lower")].set_index(
+        ["pitch_deg", "r_over_R"])["rms_error_2d_potential"]
+    assert floor.loc[(5.0, 0.68)] != pytest.approx(floor.loc[(8.0, 0.68)], rel=1e-3)
+    # the same 8 deg errors as with the shipped single-condition file (the synthetic rows change nothing there)
+    ref = compose_config([f"paths.root={tmp_path / 'ref'}", "cluster=sync", "+study=caradonna_tung",
+                          "aero.n_chordwise=8", "aero.n_spanwise=6", "solver.dpsi_deg=15", "wake.revolutions=1",
+                          "hover.wake_models=[prescribed]", "wake.prescribed_rollup=false", "wake.far_revolutions=0",
+                          "sweep.pitch_deg=[8]"])
+    run_study(ref)
+    single = pd.read_csv(tmp_path / "ref" / "studies" / "caradonna_tung" / "pressure_error.csv")
+    columns = ["r_over_R", "surface", "compressibility", "n_taps", "rms_error", "rms_error_2d_potential"]
+    pd.testing.assert_frame_equal(error[error["pitch_deg"] == 8.0][columns].reset_index(drop=True),
+                                  single[columns].reset_index(drop=True))
+
+
 def test_panel_flutter_search_brackets_on_the_grid_then_brent(monkeypatch):
     """The 3-D flutter stage on a closed-form stand-in for the chain: Re s(lag) = 0.01 (theta - 7.3 deg)."""
     import rotorcore.aeroelastic3d as a3d
