@@ -549,8 +549,20 @@ def _validate(obj: Config) -> Config:
             fail("hover.tip_mach", f"must lie in [0, 1), got {hover.tip_mach!r}")
         if not (_finite(hover.precone_deg) and abs(hover.precone_deg) <= 15.0):
             fail("hover.precone_deg", f"must be a precone angle within +-15 deg, got {hover.precone_deg!r}")
+        if isinstance(hover.n_blades, bool) or not isinstance(hover.n_blades, int) or hover.n_blades < 1:
+            fail("hover.n_blades", f"must be an integer >= 1, got {hover.n_blades!r}")
+        if not (_finite(hover.chord_over_R) and hover.chord_over_R > 0.0):
+            fail("hover.chord_over_R", f"must be a finite number > 0, got {hover.chord_over_R!r}")
+        solidity = hover.n_blades * hover.chord_over_R / math.pi
+        if solidity >= 1.0:
+            fail("hover.chord_over_R", f"{hover.chord_over_R!r} with {hover.n_blades} blades is a solidity of "
+                 f"{solidity:.3f} >= 1: not a rotor")
         if not hover.stations or any(not 0.0 < r < 1.0 for r in hover.stations):
             fail("hover.stations", f"must be a non-empty list of r/R in (0, 1), got {list(hover.stations)}")
+        cutout = obj.aero.root_cutout
+        if cutout is not None and _finite(cutout) and any(r <= cutout for r in hover.stations):
+            fail("hover.stations", f"every station must lie outboard of the root cut-out (aero.root_cutout = "
+                 f"{cutout:g} R): got {list(hover.stations)}")
         if not hover.wake_models or any(w not in ("free", "prescribed") for w in hover.wake_models):
             fail("hover.wake_models", f"must list 'free' and/or 'prescribed', got {list(hover.wake_models)}")
         for name in ("n_chordwise", "n_spanwise", "root_cutout"):
