@@ -118,6 +118,7 @@ class WakeConfig:
     prescribed_rollup: Optional[bool] = None
     rollup_station: Optional[str] = None
     min_thrust_coefficient: Optional[float] = None
+    blade_clearance: Optional[float] = None
 
 
 @dataclass
@@ -613,7 +614,8 @@ _PANEL_SETTING_KEYS = {"n_chord": "aero.n_chordwise", "n_span": "aero.n_spanwise
                        "last_row_margin": "wake.last_row_margin", "free_wake_rollup": "wake.free_wake_rollup_deg",
                        "min_wake_thrust": "wake.min_thrust_coefficient", "free_wake_relaxation": "wake.relaxation",
                        "last_row_factor": "wake.last_row_decay", "blend_age": "wake.near_wake_blend_deg",
-                       "free_wake_iterations": "wake.free_wake_iterations", "free_wake_stop": "wake.free_wake_stop"}
+                       "free_wake_iterations": "wake.free_wake_iterations", "free_wake_stop": "wake.free_wake_stop",
+                       "blade_clearance": "wake.blade_clearance"}
 
 
 def _check_panel_settings(obj: Config, fail) -> None:

@@ -367,8 +367,8 @@ def write_hover_figures(tables, study_dir: Path, hover_cfg: dict[str, Any],
     for ax in axes[-1]:
         ax.set_xlabel("wake age ψ_w [deg]")
     fig.suptitle("Wake geometry of blade 0: contraction and descent of the tip vortex (solid) and root vortex "
-                 "(dotted) lines (paper Fig 4)\nsteps: markers kept 0.15 chord clear of the blade surfaces (e.g. at "
-                 "wake age 180°, passing the next of two blades)", fontsize=10)
+                 "(dotted) lines (paper Fig 4)\nsteps: markers kept wake.blade_clearance chords clear of the blade surfaces "
+                 "(e.g. at wake age 180°, passing the next of two blades)", fontsize=10)
     save(fig, "wake_geometry")
     return files
 

@@ -12,6 +12,7 @@ free_wake_iterations: 24      # sweep cap (converged: C_T change < 0.5 % over 3 
 free_wake_stop: step          # step: each of those 3 changes < 0.5 % | window: C_T spans < 0.5 % over them (rejects a slow drift)
 free_wake_rollup_deg: 15.0    # free wake: outboard lines roll up onto one tip vortex with this e-folding age (null: off)
 far_revolutions: 20.0         # steady far wake beyond the dynamic wake (steady solution only)
-prescribed_rollup: true       # Betz roll-up of the prescribed wake's outboard lines (0.15 c blade clearance)
+prescribed_rollup: true       # Betz roll-up of the prescribed wake's outboard lines (kept blade_clearance from the blades)
 rollup_station: integer       # integer | smooth: fractional self-consistent roll-up station, wake smooth in pitch (README)
 min_thrust_coefficient: 2.5e-4  # floor on the wake geometry's C_T (null: none); lets the 3-D chain run near 0 deg (README)
+blade_clearance: 0.15         # chords the hover wake's markers are kept from the blade surfaces (roll-up prescribed and free wake)

@@ -10,6 +10,7 @@ free_wake_iterations: 24      # used by the free wake only
 free_wake_stop: step          # used by the free wake only
 free_wake_rollup_deg: 15.0    # used by the free wake only
 far_revolutions: 20.0         # steady far wake beyond the dynamic wake (steady solution only)
-prescribed_rollup: true       # Betz roll-up of the prescribed wake's outboard lines (0.15 c blade clearance)
+prescribed_rollup: true       # Betz roll-up of the prescribed wake's outboard lines (kept blade_clearance from the blades)
 rollup_station: integer       # integer | smooth: fractional self-consistent roll-up station, wake smooth in pitch (README)
 min_thrust_coefficient: 2.5e-4  # floor on the wake geometry's C_T (null: none); lets the 3-D chain run near 0 deg (README)
+blade_clearance: 0.15         # chords the hover wake's markers are kept from the blade surfaces (roll-up prescribed and free wake)

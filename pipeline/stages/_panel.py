@@ -38,7 +38,7 @@ PANEL_MODULES = ("pipeline.stages._panel", "rotorcore.aero.panel_aero", "rotorco
 WAKE_FIELDS = ("kind", "revolutions", "near_wake_blend_deg", "last_row_decay", "last_row_margin",
                "free_wake_iterations", "free_wake_rollup_deg",
                "far_revolutions", "core_radius_over_chord", "relaxation", "prescribed_rollup",
-               "rollup_station", "min_thrust_coefficient", "free_wake_stop")
+               "rollup_station", "min_thrust_coefficient", "free_wake_stop", "blade_clearance")
 
 
 def wake_subset(wake: Mapping[str, Any], kind: str | None = None) -> dict[str, Any]:
@@ -81,7 +81,8 @@ def panel_settings(config: Mapping[str, Any]):
                              ("relaxation", "free_wake_relaxation", float),
                              ("prescribed_rollup", "prescribed_rollup", bool),
                              ("rollup_station", "rollup_station", str),
-                             ("free_wake_stop", "free_wake_stop", str)):
+                             ("free_wake_stop", "free_wake_stop", str),
+                             ("blade_clearance", "blade_clearance", float)):
         if wake.get(key) is not None:
             kw[field] = cast(wake[key])
     return PanelSettings(**kw)

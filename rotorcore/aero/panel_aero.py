@@ -72,11 +72,16 @@ class PanelSettings:
         the circulation peak drawn onto their vorticity centroid, ``wake.roll_up_lines``); None = off.  Without
         it the Table-1 rotor's free wake never settles (C_T 0.0023-0.0037 between sweeps at 8 deg)
     prescribed_rollup : Betz roll-up of the outboard trailed lines onto the tip vortex in the prescribed wake
-        (with 0.15 c blade clearance); plain Landgrebe puts C-T C_T about 50 % high even with the far wake
+        (with ``blade_clearance``); plain Landgrebe puts C-T C_T about 50 % high even with the far wake
     rollup_station : "integer" (default) or "smooth": how that roll-up's first tip-law station is found
         (``bem.hover_prescribed_wake``); "smooth" makes the wake, and every load and root on it, continuously
         differentiable in the collective (the integer station jumps, e.g. 8 -> 7 between 12 and 13 deg on the
         Table-1 rotor, and the first torsion root with it)
+    blade_clearance : distance [chords] the hover wake's markers are kept from the blade chord surfaces
+        (``wake.keep_clear_of_blades``: the roll-up prescribed wake and every free-wake sweep), 0.15 by default;
+        it makes the steps in a trailed line where it passes a blade, and near zero thrust, where the wake lies
+        in the rotor plane, it is felt in C_T (Caradonna-Tung free wake at 2 deg: 0.00079 with 0.15 c, 0.00071
+        with 0.02 c)
     min_wake_thrust : floor on the C_T the prescribed wake's geometry is built with (``bem.hover_prescribed_wake``;
         the free wake's start wake).  0 (default here) = off.  Without it the wake of a rotor near zero thrust
         lies in the rotor plane, the next blade runs through the returning sheet, and the wake-only system is
@@ -103,6 +108,7 @@ class PanelSettings:
     prescribed_rollup: bool = True
     rollup_station: str = "integer"
     min_wake_thrust: float = 0.0
+    blade_clearance: float = 0.15
 
     def __post_init__(self):
         if self.wake_model not in ("free", "prescribed"):
@@ -137,6 +143,8 @@ class PanelSettings:
         if self.free_wake_stop not in bem.FREE_WAKE_STOP_RULES:
             raise ValueError(f"PanelSettings.free_wake_stop must be one of {', '.join(bem.FREE_WAKE_STOP_RULES)}, "
                              f"got {self.free_wake_stop!r}")
+        if not (math.isfinite(self.blade_clearance) and 0.0 < self.blade_clearance <= 1.0):
+            raise ValueError(f"PanelSettings.blade_clearance must lie in (0, 1] chords, got {self.blade_clearance!r}")
         if not self.blend_age > 0.0:        # also rejects nan; 0 would divide the blend weight by zero
             raise ValueError(f"PanelSettings.blend_age must be > 0 deg, got {math.degrees(self.blend_age)!r} deg")
 
@@ -167,7 +175,7 @@ def hover_wake(params: RotorParameters, settings: PanelSettings, pitch: float,
     """Steady hover of the rigid pitched rotor with the configured wake (the wake the aeroelastic model freezes);
     precone [rad] as ``rigid_surface``."""
     surf = rigid_surface(params, settings, pitch, precone)
-    rollup = dict(rollup=True, clearance=0.15) if settings.prescribed_rollup else {}
+    rollup = dict(rollup=True, clearance=settings.blade_clearance) if settings.prescribed_rollup else {}
     if settings.wake_model == "prescribed":
         return bem.hover_prescribed_wake(surf, solidity=params.solidity, dpsi=settings.dpsi,
                                          n_revolutions=settings.n_revolutions,
@@ -181,7 +189,8 @@ def hover_wake(params: RotorParameters, settings: PanelSettings, pitch: float,
                                far_revolutions=settings.far_revolutions,
                                core_radius=settings.core_radius_over_chord * params.chord_over_R,
                                relaxation=settings.free_wake_relaxation, rollup_age=settings.free_wake_rollup,
-                               min_wake_thrust=settings.min_wake_thrust, station=settings.rollup_station)
+                               min_wake_thrust=settings.min_wake_thrust, station=settings.rollup_station,
+                               clearance=settings.blade_clearance)
 
 
 @dataclass(frozen=True)
