@@ -79,9 +79,10 @@ class PanelSettings:
         Table-1 rotor, and the first torsion root with it)
     blade_clearance : distance [chords] the hover wake's markers are kept from the blade chord surfaces
         (``wake.keep_clear_of_blades``: the roll-up prescribed wake and every free-wake sweep), 0.15 by default;
-        it makes the steps in a trailed line where it passes a blade, and near zero thrust, where the wake lies
-        in the rotor plane, it is felt in C_T (Caradonna-Tung free wake at 2 deg: 0.00079 with 0.15 c, 0.00071
-        with 0.02 c)
+        a numerical safeguard (a wake panel through a collocation point ruins the solution).  It makes the steps
+        in a trailed line where it passes a blade, and where the returning tip vortex passes the next blade
+        closer than it (Caradonna-Tung below about 6 deg) it decides C_T: at 5 deg 0.00211 / 0.00252 (free) and
+        0.00167 / 0.00235 (prescribed) with 0.15 / 0.05 c; from 8 deg up < 0.1 % (README)
     min_wake_thrust : floor on the C_T the prescribed wake's geometry is built with (``bem.hover_prescribed_wake``;
         the free wake's start wake).  0 (default here) = off.  Without it the wake of a rotor near zero thrust
         lies in the rotor plane, the next blade runs through the returning sheet, and the wake-only system is
