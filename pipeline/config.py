@@ -550,14 +550,6 @@ def _validate(obj: Config) -> Config:
             fail("hover.tip_mach", f"must lie in [0, 1), got {hover.tip_mach!r}")
         if not (_finite(hover.precone_deg) and abs(hover.precone_deg) <= 15.0):
             fail("hover.precone_deg", f"must be a precone angle within +-15 deg, got {hover.precone_deg!r}")
-        if isinstance(hover.n_blades, bool) or not isinstance(hover.n_blades, int) or hover.n_blades < 1:
-            fail("hover.n_blades", f"must be an integer >= 1, got {hover.n_blades!r}")
-        if not (_finite(hover.chord_over_R) and hover.chord_over_R > 0.0):
-            fail("hover.chord_over_R", f"must be a finite number > 0, got {hover.chord_over_R!r}")
-        solidity = hover.n_blades * hover.chord_over_R / math.pi
-        if solidity >= 1.0:
-            fail("hover.chord_over_R", f"{hover.chord_over_R!r} with {hover.n_blades} blades is a solidity of "
-                 f"{solidity:.3f} >= 1: not a rotor")
         if not hover.stations or any(not 0.0 < r < 1.0 for r in hover.stations):
             fail("hover.stations", f"must be a non-empty list of r/R in (0, 1), got {list(hover.stations)}")
         cutout = obj.aero.root_cutout
@@ -579,11 +571,12 @@ def _validate(obj: Config) -> Config:
         from rotorcore.structure.beam import BladeModel
     except ImportError:  # physics package not importable: the stages will say so when they run
         return obj
-    for label, rotor in rotor_variants(obj):
+    def rotor_parameters(fields: dict, where: str, fallback: str | None = None) -> None:
+        """RotorParameters' own checks, failing under ``where.<field>`` (``fallback`` for a check of several
+        fields, e.g. the solidity)."""
         try:
-            RotorParameters(**rotor)
+            RotorParameters(**fields)
         except (TypeError, ValueError) as exc:
-            where = "rotor" if not obj.sweep.configurations else f"sweep.configurations[{label}]"
             message = str(exc).removeprefix("RotorParameters.")
             name = message.split(" ", 1)[0]
             if name in RotorConfig.__dataclass_fields__:
@@ -591,7 +584,17 @@ def _validate(obj: Config) -> Config:
                 if rest.startswith(" ="):  # "omega_w = 0.9: why" reads best kept whole
                     raise ConfigError(f"{where}.{name}{rest}") from None
                 where, message = f"{where}.{name}", rest.lstrip(" :")
+            elif fallback is not None:
+                where = fallback
             fail(where, message)
+
+    for label, rotor in rotor_variants(obj):
+        where = "rotor" if not obj.sweep.configurations else f"sweep.configurations[{label}]"
+        rotor_parameters(rotor, where, fallback="rotor.chord_over_R")   # the solidity: chord x blades
+    if StudyPart.hover in obj.parts:
+        # the rigid hover rotor (pipeline.stages._panel.rigid_rotor): its blade count and chord
+        rotor_parameters({"n_blades": obj.hover.n_blades, "chord_over_R": obj.hover.chord_over_R}, "hover",
+                         fallback="hover.chord_over_R")
     # the Galerkin sizes, by the blade model's own checks (one blade model, tens of ms, on the first rotor)
     st = obj.structure
     try:

@@ -169,6 +169,7 @@ def _run_cli(tmp_path, *args):
     (["+study=caradonna_tung", "hover.pitch_deg=[-1]"], "hover.pitch_deg"),
     (["+study=caradonna_tung", "hover.n_blades=0"], "hover.n_blades"),   # was a failed geometry task, exit 1
     (["+study=caradonna_tung", "hover.n_blades=4", "hover.chord_over_R=0.9"], "hover.chord_over_R"),  # solidity > 1
+    (["+study=smoke", "rotor.chord_over_R=2"], "rotor.chord_over_R:"),  # solidity > 1, named by the chord
     (["+study=caradonna_tung", "hover.stations=[0.05,0.5]"], "hover.stations"),  # inside the 0.1 R root cut-out
 ])
 def test_malformed_override_exits_nonzero_in_one_line_and_writes_nothing(tmp_path, args, fragment):
