@@ -2,7 +2,9 @@ import os
 
 # The suite's matrices are small, so BLAS threads only oversubscribe the cores the dask-worker tests use
 # (2 cores, test_panel_aeroelastic + test_pipeline_local_cluster back to back: 53-55 s with 2 BLAS threads,
-# 32-40 s with 1; the whole README test command 7:19 uncapped, 6:00 capped). A cap the user set wins.
+# 32-40 s with 1; the whole suite in one process 7:19 uncapped, 6:00 capped, at the time). The README's command runs
+# two pytest-xdist processes, one per core, so one BLAS thread each is all the cores there are. A cap the user
+# set wins.
 # This runs before numpy is first imported (pytest loads this file before any test module).
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
