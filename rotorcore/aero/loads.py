@@ -140,7 +140,11 @@ def interpolate_sections(surface: LiftingSurface, values: np.ndarray, stations: 
 def chordwise_cp(surface: LiftingSurface, cp: np.ndarray, blade: int, station: float, upper: bool,
                  chord_fraction: np.ndarray) -> np.ndarray:
     """Cp (m,) at chord fractions on one surface of one blade at a spanwise station: linear in x/c within each
-    bracketing strip (panel midpoints), then linear between the two strip midpoints."""
+    bracketing strip (panel midpoints), then linear between the two strip midpoints.
+
+    Chord fractions ahead of the surface's first panel midpoint (x/c < 0.0063 at 28 chordwise panels, 0.0016 at
+    56) or behind its last take that panel's Cp: no value is extrapolated.  So x/c = 0 gets a different Cp on
+    each surface (the first upper and the first lower panel's), not the flow at the nose itself."""
     mids = surface.strip_mid
     j1 = int(np.clip(np.searchsorted(mids, station), 1, surface.n_span - 1))
     j0 = j1 - 1
