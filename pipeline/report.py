@@ -160,6 +160,7 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
             zeta = np.atleast_1d(art.arrays["damping_ratio"])
             energy = np.asarray(art.arrays.get("energy_fractions", np.full((s.size, 3), np.nan)),
                                 dtype=float).reshape(s.size, 3)
+            wake_states = int(art.meta["n_wake_states"]) if "n_wake_states" in art.meta else None
             for i in range(s.size):
                 eig_rows.append({**point, "pitch_deg": labels["pitch_deg"], "method": labels["method"],
                                  "n_modes": labels["n_modes"],
@@ -167,7 +168,8 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
                                  "real_per_rev": float(s[i].real), "imag_per_rev": float(s[i].imag),
                                  "damping_ratio": float(zeta[i]), "order": int(order[i]),
                                  **{f"{family}_energy_fraction": float(energy[i, k])
-                                    for k, family in enumerate(("lag", "flap", "torsion"))}})
+                                    for k, family in enumerate(("lag", "flap", "torsion"))},
+                                 "n_wake_states": wake_states})
         elif task.stage == "flutter":
             crit = float(art.arrays["critical_pitch"])
             flutter_rows.append({**point, "method": labels["method"], "n_modes": labels["n_modes"],

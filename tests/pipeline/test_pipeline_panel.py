@@ -198,6 +198,13 @@ def test_mrom_with_every_wake_mode_reproduces_the_direct_roots(run):
     direct = eig[eig["method"] == "direct"].set_index(["mode", "order"])
     full = eig[(eig["method"] == "mrom") & (eig["n_modes"] == 10000)].set_index(["mode", "order"])
     assert len(full) == len(direct)
+    # the state count each row's wake has: the whole wake for direct and for MROM-10000 (labelled with the number
+    # asked for), the 4 modes kept (a conjugate pair is never split, so 4 or 5) for MROM-4
+    states = eig.groupby(["method", "n_modes"])["n_wake_states"].agg(["min", "max"])
+    assert (states["min"] == states["max"]).all()
+    n_wake = int(states.loc[("direct", 0), "min"])
+    assert n_wake > 100 and int(states.loc[("mrom", 10000), "min"]) == n_wake
+    assert int(states.loc[("mrom", 4), "min"]) in (4, 5)
     for key, row in direct.iterrows():
         assert full.loc[key, "real_per_rev"] == pytest.approx(row["real_per_rev"], abs=1e-6)
         assert full.loc[key, "imag_per_rev"] == pytest.approx(row["imag_per_rev"], abs=1e-6)

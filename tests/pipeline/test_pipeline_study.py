@@ -75,6 +75,7 @@ def test_smoke_tables_against_analytic_limits(smoke):
     assert -first.loc["lag", "real_per_rev"] == pytest.approx(profile, rel=0.1)
     assert np.allclose(eig["damping_ratio"], -eig["real_per_rev"] / np.hypot(eig["real_per_rev"],
                                                                              eig["imag_per_rev"]))
+    assert eig["n_wake_states"].isna().all()  # strip theory has no wake states (the column stays empty)
     # kinetic-energy shares of each root's mode shape: rows sum to 1; at zero pitch (soft in-plane blade, the
     # bending directions far apart in frequency) each first root lives mostly in its own family
     shares = eig[["lag_energy_fraction", "flap_energy_fraction", "torsion_energy_fraction"]].to_numpy()
