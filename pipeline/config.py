@@ -595,17 +595,37 @@ def _validate(obj: Config) -> Config:
         # the rigid hover rotor (pipeline.stages._panel.rigid_rotor): its blade count and chord
         rotor_parameters({"n_blades": obj.hover.n_blades, "chord_over_R": obj.hover.chord_over_R}, "hover",
                          fallback="hover.chord_over_R")
-    # the Galerkin sizes, by the blade model's own checks (one blade model, tens of ms, on the first rotor)
+    # the Galerkin sizes and the frequency calibration, by the blade model's own checks (one blade model per
+    # rotor of the sweep, about 20 ms each): e.g. an omega_phi below what the centrifugal field alone gives
     st = obj.structure
-    try:
-        BladeModel(RotorParameters(**rotor_variants(obj)[0][1]), n_lag=st.n_lag, n_flap=st.n_flap,
-                   n_torsion=st.n_torsion, n_gauss=st.n_gauss)
-    except ValueError as exc:
-        message = str(exc)
-        if not message.startswith("BladeModel."):
-            raise
-        field, _, why = message.removeprefix("BladeModel.").partition(" ")
-        fail(f"structure.{field}", why)
+    for label, rotor in rotor_variants(obj):
+        try:
+            BladeModel(RotorParameters(**rotor), n_lag=st.n_lag, n_flap=st.n_flap, n_torsion=st.n_torsion,
+                       n_gauss=st.n_gauss)
+        except ValueError as exc:
+            message = str(exc)
+            if message.startswith("BladeModel."):
+                field, _, why = message.removeprefix("BladeModel.").partition(" ")
+                fail(f"structure.{field}", why)
+            name = message.split(" ", 1)[0]
+            where = "rotor" if not obj.sweep.configurations else f"sweep.configurations[{label}]"
+            if name in RotorConfig.__dataclass_fields__ and message[len(name):].startswith(" ="):
+                if name == "omega_v" and obj.sweep.omega_v:
+                    where = "sweep"
+                raise ConfigError(f"{where}.{message}") from None
+            # a bending frequency at or below the one the Ritz model has with zero stiffness (lag 0.048/rev,
+            # flap 1.0012/rev; RotorParameters checks only the exact 0 and 1): the calibration has no bracket
+            from rotorcore.structure.modes import bending_eigen, bending_operators
+            ops = bending_operators()
+            for key, in_plane in (("omega_v", True), ("omega_w", False)):
+                floor = math.sqrt(max(float(bending_eigen(ops, 0.0, in_plane)[0][0]), 0.0))
+                if key in rotor and rotor[key] <= floor * (1 + 1e-9):
+                    at = "sweep" if key == "omega_v" and obj.sweep.omega_v else where
+                    raise ConfigError(f"{at}.{key} = {rotor[key]:g}/rev is not reachable: the blade's Ritz model "
+                                      f"gives {floor:.6f}/rev with zero stiffness; choose a larger {key}") from None
+            frequencies = ", ".join(f"{k}={rotor[k]:g}" for k in ("omega_v", "omega_w", "omega_phi") if k in rotor)
+            fail("sweep.omega_v" if obj.sweep.omega_v else where,
+                 f"the blade model cannot be built for {frequencies}: {message}")
     return obj
 
 

@@ -53,6 +53,12 @@ def test_study_values_and_command_line_precedence(compose):
     ("mrom.band_nodes=1", "mrom.band_nodes"),
     ("mrom.root_matched_basis=eigen", "mrom.root_matched_basis"),
     ("sweep.configurations=[{label:a,structural_coupling:1.5}]", "sweep.configurations[0].structural_coupling"),
+    # below what the blade's frequency calibration can reach (the blade model's own checks, per rotor)
+    ("rotor.omega_phi=0.5", "rotor.omega_phi = 0.5/rev is not reachable"),   # centrifugal field alone: 1.58
+    ("rotor.omega_v=0.03", "rotor.omega_v = 0.03/rev is not reachable"),     # Ritz model, zero stiffness: 0.048
+    ("rotor.omega_w=1.0005", "rotor.omega_w = 1.0005/rev is not reachable"), # Ritz model, zero stiffness: 1.0012
+    ("sweep.omega_v=[0.7,0.01]", "sweep.omega_v = 0.01/rev is not reachable"),
+    ("sweep.configurations=[{label:a,omega_phi:1.2}]", "sweep.configurations[a].omega_phi = 1.2/rev"),
 ])
 def test_out_of_range_values_name_the_key(compose, override, fragment):
     with pytest.raises(ConfigError) as info:
