@@ -215,8 +215,11 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
     cpu_rows = [{"stage": s, "method": m, "n_modes": n, **v, "aero_model": a} for (s, m, n, a), v in cpu.items()]
     _ratios_to_direct(cpu_rows, direct_cpu)
     _range_states(flutter_rows, eig_rows)
+    eigenvalues = _frame(eig_rows, EIGEN_COLUMNS)
+    if "n_wake_states" in eigenvalues:   # an integer column, empty for strip theory (not 384.0 beside NaN)
+        eigenvalues["n_wake_states"] = eigenvalues["n_wake_states"].astype("Int64")
     return {"equilibrium": _frame(eq_rows, EQUILIBRIUM_COLUMNS),
-            "eigenvalues": _frame(eig_rows, EIGEN_COLUMNS),
+            "eigenvalues": eigenvalues,
             "flutter_boundary": _frame(flutter_rows, FLUTTER_COLUMNS),
             "time_response": _frame(response_rows, RESPONSE_COLUMNS),
             "cpu_time": _frame(cpu_rows, CPU_COLUMNS),
