@@ -624,8 +624,7 @@ def _validate(obj: Config) -> Config:
                     raise ConfigError(f"{at}.{key} = {rotor[key]:g}/rev is not reachable: the blade's Ritz model "
                                       f"gives {floor:.6f}/rev with zero stiffness; choose a larger {key}") from None
             frequencies = ", ".join(f"{k}={rotor[k]:g}" for k in ("omega_v", "omega_w", "omega_phi") if k in rotor)
-            fail("sweep.omega_v" if obj.sweep.omega_v else where,
-                 f"the blade model cannot be built for {frequencies}: {message}")
+            fail(where, f"the blade model cannot be built for {frequencies}: {message}")
     return obj
 
 
