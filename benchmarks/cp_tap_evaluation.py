@@ -84,21 +84,18 @@ def cp_spline_2d(x_nodes, y_nodes, alpha, x_taps, upper):
 
 def cp_spline_rotor(surface, centroids, normals, mu, surface_velocity, reference_speed, blade, station, upper,
                     x_taps):
-    """The rotor analogue of ``cp_spline_2d``: per bracketing strip, cubic splines in arc length along its row of
+    """The rotor analogue of ``cp_spline_2d``: per strip, cubic splines in arc length along its row of
     centroids of mu, the position, the in-surface velocity across the row and the kinematic velocity; at each
-    tap q = (d mu/ds - V_b . t) t + q_across, p_bar = (|V_b|^2 - |q|^2) / 2; then linear between the strips."""
+    tap q = (d mu/ds - V_b . t) t + q_across, p_bar = (|V_b|^2 - |q|^2) / 2; then linear between the strip
+    midpoints, as ``loads.chordwise_cp``."""
     vref = np.broadcast_to(np.asarray(reference_speed, dtype=float), (surface.n_blades, surface.n_span))
     g = loads.surface_gradient(surface, centroids, normals, mu)
     vn = np.einsum("ij,ij->i", surface_velocity, normals)
     q = g - (surface_velocity - vn[:, None] * normals)
-    mids = surface.strip_mid
-    j1 = int(np.clip(np.searchsorted(mids, station), 1, surface.n_span - 1))
-    j0 = j1 - 1
-    w = float(np.clip((station - mids[j0]) / (mids[j1] - mids[j0]), 0.0, 1.0))
     idx = surface.surface_index(blade)
     half = surface.n_chord // 2
-    out = []
-    for j in (j0, j1):
+    per_strip = []
+    for j in range(surface.n_span):
         row = idx[j]
         c = centroids[row]
         s = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(c, axis=0), axis=1))]
@@ -115,8 +112,9 @@ def cp_spline_rotor(surface, centroids, normals, mu, surface_velocity, reference
         q_t = CubicSpline(s, mu[row])(at, 1) / d_len - np.einsum("ij,ij->i", v_at, d_pos) / d_len
         q_b = CubicSpline(s, np.einsum("ij,ij->i", q[row], across))(at)
         p = 0.5 * (np.einsum("ij,ij->i", v_at, v_at) - q_t**2 - q_b**2)
-        out.append(p / (0.5 * vref[blade, j] ** 2))
-    return (1.0 - w) * out[0] + w * out[1]
+        per_strip.append(p / (0.5 * vref[blade, j] ** 2))
+    per_strip = np.asarray(per_strip)                       # (n_span, taps); linear in span, held at the ends
+    return np.array([np.interp(station, surface.strip_mid, per_strip[:, i]) for i in range(per_strip.shape[1])])
 
 
 def main(argv=None):
