@@ -22,6 +22,7 @@ CONFIG_DIR = (Path(__file__).resolve().parent.parent / "conf").as_posix()
 EXIT_BAD_CONFIG = 2
 EXIT_FAILED = 1
 EXIT_UNCONVERGED = 3        # the study ran to the end, but some equilibrium points did not converge
+EXIT_INTERRUPTED = 130      # Ctrl-C (SIGINT): 128 + 2, as a shell reports it
 
 log = logging.getLogger("pipeline")
 
@@ -125,9 +126,23 @@ def _shown_path(path: str) -> str:
         return path
 
 
-def _job(cfg: DictConfig) -> None:
+def run_interruptible(config: Config, **kwargs):
+    """``pipeline.run.run_study(config, **kwargs)``; on Ctrl-C (KeyboardInterrupt) one line saying what is kept
+    and how to resume, and exit status 130 instead of a traceback.  Every artifact finished before the
+    interrupt is complete in the cache (written to a temporary file, then renamed); the one being written is
+    not, and no tables or report of this run are written."""
     from .run import run_study
 
+    try:
+        return run_study(config, **kwargs)
+    except KeyboardInterrupt:
+        cache = _shown_path(str(Path(config.paths.root) / "cache"))
+        print(f"interrupted: study {config.study_name} stopped; every result finished before is kept in {cache}, "
+              "and the same command resumes from there", file=sys.stderr)
+        raise SystemExit(EXIT_INTERRUPTED) from None
+
+
+def _job(cfg: DictConfig) -> None:
     try:
         config = validate(cfg)
     except Exception as exc:    # reached only when a command-line flag skipped the precheck (e.g. -cd DIR)
@@ -139,7 +154,7 @@ def _job(cfg: DictConfig) -> None:
         print(format_plan_status(plan_status(config)))
         return
     try:
-        manifest = run_study(config)
+        manifest = run_interruptible(config)
     except Exception as exc:
         if os.environ.get("PIPELINE_DEBUG"):
             raise

@@ -75,13 +75,15 @@ class SyncExecutor:
 class DaskExecutor:
     """Wraps a ``distributed.Client``; dependencies are passed as futures so dask orders the tasks."""
 
-    def __init__(self, client, cluster=None):
-        from ._worker_logging import QuietTaskFailures
+    def __init__(self, client, cluster=None, local: bool = False):
+        from ._worker_logging import IgnoreInterrupt, QuietTaskFailures
 
         self.client = client
         self.cluster = cluster
         # a stage's error is reported once by the run (pipeline.app); not also as the worker's "Compute Failed"
         client.register_plugin(QuietTaskFailures())
+        if local:   # workers in this process group: Ctrl-C is the run's to report (pipeline._worker_logging)
+            client.register_plugin(IgnoreInterrupt())
 
     @property
     def n_workers(self) -> int:
@@ -143,7 +145,7 @@ def make_executor(cluster: ClusterConfig):
                     os.environ.pop(name, None)
                 else:
                     os.environ[name] = value
-        return DaskExecutor(Client(local), local)
+        return DaskExecutor(Client(local), local, local=True)
     if kind is ClusterKind.address:
         return DaskExecutor(Client(cluster.address))
     if kind is ClusterKind.slurm:

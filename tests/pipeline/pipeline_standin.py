@@ -117,10 +117,9 @@ REGISTRY = {name: cls(name) for name, cls in _CLASSES.items()}
 
 
 if __name__ == "__main__":
-    from pipeline.app import compose_config
-    from pipeline.run import run_study
+    from pipeline.app import compose_config, run_interruptible
 
-    manifest = run_study(compose_config(sys.argv[1:]), registry=REGISTRY)
+    manifest = run_interruptible(compose_config(sys.argv[1:]), registry=REGISTRY)   # as python -m pipeline
     print(f"{manifest['n_computed']} computed, {manifest['n_cached']} cached")
 
 

@@ -19,6 +19,12 @@ def _trim_env():
     return os.environ.get("MALLOC_TRIM_THRESHOLD_")
 
 
+def _sigint_disposition():
+    import signal
+
+    return "ignored" if signal.getsignal(signal.SIGINT) is signal.SIG_IGN else "handled"
+
+
 def test_local_cluster_runs_sweep_on_two_single_threaded_workers(compose, outputs, tmp_path):
     local_cfg = compose("+study=smoke", "cluster=local", "sweep.pitch_deg=[0,3,6,9]")
     parent = _trim_env()
@@ -32,6 +38,10 @@ def test_local_cluster_runs_sweep_on_two_single_threaded_workers(compose, output
         # wall time, benchmarks/worker_malloc_trim.py); one set for the run itself would be passed on
         # (and starting them leaves this process's environment as it was)
         assert set(executor.client.run(_trim_env).values()) == {parent} and _trim_env() == parent
+        # Ctrl-C signals the workers too (same process group): they ignore it and the run reports it once
+        # (pipeline._worker_logging.IgnoreInterrupt, pipeline.app.run_interruptible); this process still handles it
+        assert set(executor.client.run(_sigint_disposition).values()) == {"ignored"}
+        assert _sigint_disposition() == "handled"
         manifest = run_study(local_cfg, registry=REGISTRY, executor=executor)
     finally:
         executor.close()

@@ -19,10 +19,12 @@ PITCHES = "[0,1,2,3,4,5,6,7,8,9,10,11]"
 
 def _start(outputs: Path, sleep: str) -> subprocess.Popen:
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(REPO), str(HERE)]), "STANDIN_SLEEP": sleep}
+    # SIGINT as at a terminal (a child of a background job would inherit it ignored)
     return subprocess.Popen([sys.executable, str(HERE / "pipeline_standin.py"), "+study=smoke",
                              "cluster=sync", f"paths.root={outputs}", f"sweep.pitch_deg={PITCHES}",
                              "sweep.response_pitch_deg=[]", "sweep.flutter_modes=[]"],
-                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
 
 
 def _finished_equilibria(cache: Path) -> set[str]:
@@ -79,3 +81,29 @@ def test_two_runs_computing_the_same_keys_at_once_leave_valid_artifacts(tmp_path
     assert not list((outputs / "cache").glob("*/.*.tmp"))
     manifest = read_manifest(outputs, "smoke")
     assert {e["status"] for e in manifest["stages"]} <= {"computed", "cached"}
+
+
+def test_ctrl_c_stops_with_one_line_exit_130_and_keeps_what_finished(tmp_path):
+    """Ctrl-C (SIGINT) mid-sweep: no traceback, one line saying what is kept and how to resume, status 130
+    (pipeline.app.run_interruptible, which `python -m pipeline` and the stand-in runner both go through);
+    every artifact on disk is complete and no tables are written."""
+    outputs = tmp_path / "outputs"
+    cache = outputs / "cache"
+    proc = _start(outputs, sleep="0.4")
+    deadline = time.monotonic() + 120
+    while len(_finished_equilibria(cache)) < 2:
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline, "the sweep did not start"
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert lines[-1].startswith("interrupted: study smoke stopped;") and "resumes" in lines[-1], err
+    store = ArtifactStore(cache)
+    finished = _finished_equilibria(cache)
+    assert 2 <= len(finished) < 12
+    for key in finished:
+        assert store.probe("equilibrium", key) == ("ok", "")
+    assert not (outputs / "studies" / "smoke" / "eigenvalues.csv").exists()
