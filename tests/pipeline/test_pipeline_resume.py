@@ -31,15 +31,21 @@ def _finished_equilibria(cache: Path) -> set[str]:
     return {p.stem for p in (cache / "equilibrium").glob("*.h5")} if (cache / "equilibrium").exists() else set()
 
 
-def test_sigkill_mid_sweep_then_resume(tmp_path):
-    outputs = tmp_path / "outputs"
-    cache = outputs / "cache"
+def _started_part_way(outputs: Path, n_finished: int) -> subprocess.Popen:
+    """A slow stand-in sweep, returned once n_finished of its 12 equilibria are in the cache."""
     proc = _start(outputs, sleep="0.4")
     deadline = time.monotonic() + 120
-    while len(_finished_equilibria(cache)) < 3:
+    while len(_finished_equilibria(outputs / "cache")) < n_finished:
         assert proc.poll() is None, proc.communicate()
         assert time.monotonic() < deadline, "the sweep did not start"
         time.sleep(0.05)
+    return proc
+
+
+def test_sigkill_mid_sweep_then_resume(tmp_path):
+    outputs = tmp_path / "outputs"
+    cache = outputs / "cache"
+    proc = _started_part_way(outputs, 3)
     proc.send_signal(signal.SIGKILL)
     proc.wait(30)
     assert proc.returncode == -signal.SIGKILL
@@ -89,12 +95,7 @@ def test_ctrl_c_stops_with_one_line_exit_130_and_keeps_what_finished(tmp_path):
     every artifact on disk is complete and no tables are written."""
     outputs = tmp_path / "outputs"
     cache = outputs / "cache"
-    proc = _start(outputs, sleep="0.4")
-    deadline = time.monotonic() + 120
-    while len(_finished_equilibria(cache)) < 2:
-        assert proc.poll() is None, proc.communicate()
-        assert time.monotonic() < deadline, "the sweep did not start"
-        time.sleep(0.05)
+    proc = _started_part_way(outputs, 2)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
