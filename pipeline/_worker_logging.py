@@ -3,9 +3,10 @@ only with a dask executor).
 
 A stage that raises inside a task becomes a ``pipeline.sweep.TaskFailed`` naming the stage and the sweep point;
 the run reports it as its one error line and writes its traceback to the run's log file (``pipeline.app``).
-dask's worker would also log every such failure as a multi-line "Compute Failed" block on the console. The
-filter drops exactly those records: a compute failure of any other exception type, and every other worker
-message, is logged as before.
+dask's worker would also log every such failure as a multi-line "Compute Failed" block on the console, and a
+one-line warning for each running task that a worker close cancels (the run closes the cluster once it has
+reported a failure or an interrupt). The filters drop exactly those records: a compute failure of any other
+exception type, and every other worker message, is logged as before.
 
 Ctrl-C at a terminal signals the whole foreground process group, the local cluster's worker processes
 included; each would print its own KeyboardInterrupt traceback while the run stops them anyway.  Local workers
@@ -39,15 +40,35 @@ class _DropReportedTaskFailures(logging.Filter):
         return not is_reported_task_failure(record)
 
 
+#: the worker's task state machine: it warns once per running task that a worker close cancels
+STATE_MACHINE_LOGGER = "distributed.worker.state_machine"
+
+
+def is_close_cancellation(record: logging.LogRecord) -> bool:
+    """True for distributed's "Async instruction for <task> ended with CancelledError" warning, which it logs
+    only when a worker is closed while a task runs (distributed.worker_state_machine): here, when the run closes
+    the cluster after Ctrl-C or a failure it has already reported."""
+    message = record.getMessage()
+    return message.startswith("Async instruction for") and message.endswith("ended with CancelledError")
+
+
+class _DropCloseCancellations(logging.Filter):
+    def filter(self, record: logging.LogRecord) -> bool:
+        return not is_close_cancellation(record)
+
+
 class QuietTaskFailures(WorkerPlugin):
-    """Adds the filter to each worker's ``distributed.worker`` logger (once per worker process)."""
+    """Adds the filters to each worker's ``distributed.worker`` and task-state-machine loggers (once per worker
+    process)."""
 
     name = "rotor-mrom-quiet-task-failures"
 
     def setup(self, worker) -> None:
-        logger = logging.getLogger(WORKER_LOGGER)
-        if not any(isinstance(f, _DropReportedTaskFailures) for f in logger.filters):
-            logger.addFilter(_DropReportedTaskFailures())
+        for name, kind in ((WORKER_LOGGER, _DropReportedTaskFailures),
+                           (STATE_MACHINE_LOGGER, _DropCloseCancellations)):
+            logger = logging.getLogger(name)
+            if not any(isinstance(f, kind) for f in logger.filters):
+                logger.addFilter(kind())
 
 
 class IgnoreInterrupt(WorkerPlugin):

@@ -99,3 +99,19 @@ def test_a_stage_error_on_the_workers_is_reported_once_not_as_dask_compute_faile
     assert is_reported_task_failure(record(repr(TaskFailed("linearize at pitch_deg=4: x"))))
     assert not is_reported_task_failure(record(ValueError("a bug outside a stage")))
     assert not is_reported_task_failure(record(repr(ValueError("a bug outside a stage"))))
+
+
+def test_the_close_cancellation_warning_alone_is_dropped():
+    """distributed's warning for a task that a worker close cancels (after an interrupt or a reported failure)
+    is dropped; another state-machine warning is kept."""
+    import logging
+
+    from pipeline._worker_logging import STATE_MACHINE_LOGGER, is_close_cancellation
+
+    def warning(message):
+        return logging.LogRecord(STATE_MACHINE_LOGGER, logging.WARNING, __file__, 0, message, (), None)
+
+    assert is_close_cancellation(warning("Async instruction for <Task cancelled name=\"execute('eigen-1')\" "
+                                         "coro=<Worker.execute() done>> ended with CancelledError"))
+    assert not is_close_cancellation(warning("Async instruction for <Task> ended with ValueError"))
+    assert not is_close_cancellation(warning("Compute Failed"))
