@@ -91,7 +91,9 @@ def read_reference(hover_cfg: dict[str, Any]) -> tuple[pd.DataFrame | None, pd.D
 
     Rows are later matched to each collective by ``theta_c_deg``.  A file that also has an ``M_tip`` column
     (the report's tables at several rotor speeds) keeps only the rows within TIP_MACH_MATCH of
-    ``hover.tip_mach``: another tip Mach number is another test condition, not data for this one."""
+    ``hover.tip_mach``: another tip Mach number is another test condition, not data for this one.  A row with no
+    M_tip value is left out too (the shipped C_T file's figure-6 and -14 rows: the 1250 rpm value of figure 4,
+    0.00459, is the one kept)."""
     frames = []
     tip_mach = hover_cfg.get("tip_mach")
     for name in ("reference_cp", "reference_thrust"):
