@@ -154,7 +154,9 @@ def build(tables: dict[str, pd.DataFrame], config: dict[str, Any] | None = None)
             rows.append(_row("flutter onset, first lag root, omega 1.2 / 1.15 / 2.5", 11.0,
                              "flutter occurs at a collective pitch angle of 11 deg (Figs. 9-10)", crit, "deg",
                              "flutter_boundary.csv critical_pitch_deg, panel3d direct"
-                             + ("" if math.isfinite(crit) else f" (none: {state} over the swept{span})")))
+                             + ("" if math.isfinite(crit) else f" (none: {state} over the swept{span})")
+                             + (" (a jump of Re s across zero, not a crossing: onset_kind)"
+                                if "onset_kind" in onset and onset["onset_kind"].iloc[0] == "jump" else "")))
     cpu = tables.get("cpu_time")
     if cpu is not None and not cpu.empty and "march_ratio_to_direct" in cpu:
         march = cpu[(cpu["stage"] == "response") & (cpu["aero_model"] == "panel3d")]

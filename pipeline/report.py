@@ -28,7 +28,7 @@ from .plan import Plan
 from .stages import is_available
 from .store import ArtifactStore, CorruptArtifact, atomic_write_bytes
 
-REPORT_VERSION = 9
+REPORT_VERSION = 10
 STAMP = "report.stamp.json"
 
 EQUILIBRIUM_COLUMNS = ["aero_model", "omega_v", "omega_w", "omega_phi", "pitch_deg", "tip_lag", "tip_flap",
@@ -175,7 +175,7 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
             flutter_rows.append({**point, "method": labels["method"], "n_modes": labels["n_modes"],
                                  "mode": labels["mode"],
                                  "critical_pitch_deg": math.degrees(crit) if math.isfinite(crit) else math.nan,
-                                 "configuration": labels["configuration"]})
+                                 "configuration": labels["configuration"], **_onset_columns(art.meta)})
         elif task.stage == "response" and is_available(art):
             psi = art.arrays["psi"]
             frame = {"pitch_deg": labels["pitch_deg"], "method": labels["method"],
@@ -225,6 +225,19 @@ def build_tables(plan: Plan, store: ArtifactStore) -> dict[str, pd.DataFrame]:
             "cpu_time": _frame(cpu_rows, CPU_COLUMNS),
             "response_fit": _frame(_response_fit_rows(histories, eig_rows), RESPONSE_FIT_COLUMNS),
             "reduced_wake_error": _frame(_reduced_wake_rows(eig_rows, response_rows), REDUCED_ERROR_COLUMNS)}
+
+
+def _onset_columns(meta: Mapping[str, Any]) -> dict[str, Any]:
+    """How the 3-D flutter search found its onset (``pipeline.stages.flutter``): ``onset_kind`` "crossing" or
+    "jump" (Re s jumps across zero: a critical pitch, but no root passes through neutral stability), empty when
+    no onset was found and for strip theory; the narrowest bracket the search holds [deg] and Re s at its ends
+    [per rev]; ``search_note``, the search's reason when it found no onset or a jump."""
+    bracket = list(meta.get("onset_bracket_deg", [math.nan, math.nan]))
+    real = list(meta.get("onset_real_per_rev", [math.nan, math.nan]))
+    return {"onset_kind": str(meta.get("onset_kind", "")),
+            "onset_bracket_low_deg": float(bracket[0]), "onset_bracket_high_deg": float(bracket[1]),
+            "real_below_per_rev": float(real[0]), "real_above_per_rev": float(real[1]),
+            "search_note": str(meta.get("reason", ""))}
 
 
 def _range_states(flutter_rows, eig_rows) -> None:
@@ -726,7 +739,17 @@ def _markdown(study_name: str, tables: dict[str, pd.DataFrame], figure_files: li
                   "Critical collective pitch (empty: no zero crossing of the damping in the swept range; "
                   "`swept_range_state` then says whether that root is stable or unstable at every swept pitch).",
                   "", _md_table(flutter, ["aero_model", "configuration", "omega_v", "omega_w", "omega_phi", "method",
-                                          "n_modes", "mode", "critical_pitch_deg", "swept_range_state"]), ""]
+                                          "n_modes", "mode", "critical_pitch_deg", "swept_range_state"]
+                                    + (["onset_kind"] if "onset_kind" in flutter else [])), ""]
+        stopped = flutter["critical_pitch_deg"].isna() & flutter["onset_bracket_low_deg"].notna() \
+            if "onset_bracket_low_deg" in flutter else False      # a search that lost its root in the bracket
+        noted = flutter[(flutter["onset_kind"] == "jump") | stopped] if "onset_kind" in flutter else flutter.iloc[:0]
+        if len(noted):
+            parts += ["Onsets that are not a continuous zero crossing, and searches that stopped "
+                      "(`onset_kind`, `search_note` in `flutter_boundary.csv`):", ""]
+            parts += [f"- {r.aero_model} omega {r.omega_v:g} / {r.omega_w:g} / {r.omega_phi:g}, {r.method} "
+                      f"{int(r.n_modes)}, {r.mode}: {r.search_note}" for r in noted.itertuples()]
+            parts.append("")
     fit = tables.get("response_fit")
     if fit is not None and len(fit):
         worst = fit.loc[fit.groupby(["pitch_deg", "method", "n_modes"])["real_rel_error"].idxmax()]

@@ -11,7 +11,17 @@ method on the pitch then evaluates the whole chain (hover wake, equilibrium, lin
 that pitch's rigid geometry, roots) inside the bracket until the pitch is known to pitch_xtol_deg.
 
 Dataset ``critical_pitch`` [rad] is NaN when the mode stays on one side of neutral stability over the whole
-bracket (``meta["found"] = False``); panel runs also store ``grid_pitch`` [rad] and ``grid_real`` [per rev].
+bracket (``meta["found"] = False``); panel runs also store ``grid_pitch`` [rad] and ``grid_real`` [per rev],
+and, once Brent has run, ``evaluated_pitch`` / ``evaluated_real``.
+
+Panel runs say in their meta how the onset was found: ``onset_bracket_deg`` (the narrowest pitch bracket of
+the sign change the search holds) and ``onset_real_per_rev`` (Re s at its ends), and ``onset_kind``:
+"crossing" when Re s goes through zero continuously, "jump" when it jumps across zero inside that bracket (see
+``onset_kind``): the model itself changes there, e.g. the prescribed wake's roll-up rule (its first tip-law
+station) and with it the wake-only spectrum and the modes a reduced wake keeps, or the continuation lands on
+another root. A jump's critical pitch is where that model turns unstable, to pitch_xtol_deg, but no root
+passes through neutral stability there; ``reason`` says so.  When the root continuation loses the root at a pitch inside the bracket, the search stops there:
+``critical_pitch`` is NaN, ``reason`` names the pitch and the bracket so far (no study-wide failure).
 """
 
 from __future__ import annotations
@@ -88,7 +98,8 @@ class FlutterStage:
         low, high, f_low, f_high = bracket
         if f_high == 0.0:
             return StageOutput(arrays={**arrays, "critical_pitch": np.asarray(math.radians(high))},
-                               meta={"found": True, "n_evaluations": 0})
+                               meta={"found": True, "n_evaluations": 0, "onset_kind": "crossing",
+                                     "onset_bracket_deg": [high, high], "onset_real_per_rev": [0.0, 0.0]})
         evaluated: dict[float, float] = {low: f_low, high: f_high}
         n_modes = int(config["n_modes"]) if config["method"] != "direct" else None
 
@@ -104,19 +115,77 @@ class FlutterStage:
             space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis,
                                int(config.get("rotor", {}).get("n_blades", 1)))
             # only the family's first root is needed (it is followed on its own, as in the full set)
-            roots_arrays, meta = roots_output(panel_roots(lin, blade, space, roots=[(family, 1)]))
+            try:
+                found_roots = panel_roots(lin, blade, space, roots=[(family, 1)])
+            except RuntimeError as exc:    # the continuation in the coupling lost the root
+                raise _RootLost(pitch_deg, str(exc)) from exc
+            roots_arrays, meta = roots_output(found_roots)
             value = first_root_real(roots_arrays["s"], meta["mode"], roots_arrays["order"], family)
             if not math.isfinite(value):
                 raise RuntimeError(f"flutter search: no {family} root at {pitch_deg:.4g} deg")
             evaluated[pitch_deg] = value
             return value
 
-        crit = brentq(real_part, low, high, xtol=float(config["pitch_xtol_deg"]))
-        order = sorted(evaluated)
-        return StageOutput(arrays={**arrays, "critical_pitch": np.asarray(math.radians(crit)),
-                                   "evaluated_pitch": np.radians(order),
-                                   "evaluated_real": np.asarray([evaluated[p] for p in order])},
-                           meta={"found": True, "n_evaluations": len(evaluated) - 2})
+        def searched() -> dict:
+            order = sorted(evaluated)
+            return {"evaluated_pitch": np.radians(order),
+                    "evaluated_real": np.asarray([evaluated[p] for p in order])}
+
+        try:
+            crit = brentq(real_part, low, high, xtol=float(config["pitch_xtol_deg"]))
+        except _RootLost as exc:
+            lo, hi = sign_change(evaluated, low, high)
+            note = (f"{exc.message} at {exc.pitch_deg:.4g} deg inside the bracket; the onset lies in "
+                    f"[{lo:.4g}, {hi:.4g}] deg (Re s {evaluated[lo]:+.4f} -> {evaluated[hi]:+.4f} per rev)")
+            return StageOutput(arrays={**arrays, "critical_pitch": np.asarray(math.nan), **searched()},
+                               meta={"found": False, "reason": note, "n_evaluations": len(evaluated) - 2,
+                                     "onset_kind": "", "onset_bracket_deg": [lo, hi],
+                                     "onset_real_per_rev": [evaluated[lo], evaluated[hi]]})
+        if evaluated.get(crit) == 0.0:      # Brent landed on the zero itself
+            lo = hi = crit
+        else:
+            lo, hi = sign_change(evaluated, low, high, near=crit)
+        kind = onset_kind(evaluated[lo], evaluated[hi], f_low, f_high)
+        meta = {"found": True, "n_evaluations": len(evaluated) - 2, "onset_kind": kind,
+                "onset_bracket_deg": [lo, hi], "onset_real_per_rev": [evaluated[lo], evaluated[hi]]}
+        if kind == "jump":
+            meta["reason"] = (f"Re s jumps from {evaluated[lo]:+.4f} to {evaluated[hi]:+.4f} per rev between "
+                              f"{lo:.4g} and {hi:.4g} deg: the root does not cross zero continuously (the model "
+                              f"changes between them, e.g. the prescribed wake's roll-up station and with it the "
+                              f"modes a reduced wake keeps, or the continuation lands on another root)")
+        return StageOutput(arrays={**arrays, "critical_pitch": np.asarray(math.radians(crit)), **searched()},
+                           meta=meta)
+
+
+class _RootLost(Exception):
+    def __init__(self, pitch_deg: float, message: str):
+        super().__init__(f"{message} at {pitch_deg:g} deg")
+        self.pitch_deg, self.message = pitch_deg, message
+
+
+#: a final bracket holding more than this share of the grid bracket's change in Re s is a jump, not a crossing
+JUMP_SHARE = 0.5
+
+
+def sign_change(evaluated: dict[float, float], low: float, high: float, near: float | None = None):
+    """The adjacent pair (p1, p2) of evaluated pitches in [low, high] with Re s < 0 at p1 and >= 0 at p2 -- the
+    narrowest bracket the search holds -- nearest ``near`` (default: the first such pair)."""
+    pts = sorted(p for p in evaluated if low <= p <= high)
+    pairs = [(a, b) for a, b in zip(pts, pts[1:]) if evaluated[a] < 0.0 <= evaluated[b]]
+    if not pairs:
+        return low, high
+    if near is None:
+        return pairs[0]
+    return min(pairs, key=lambda ab: min(abs(ab[0] - near), abs(ab[1] - near)))
+
+
+def onset_kind(f_lo: float, f_hi: float, f_low: float, f_high: float) -> str:
+    """``"crossing"`` when Re s changes continuously through zero, ``"jump"`` when the final bracket (a few
+    pitch_xtol_deg wide) holds more than JUMP_SHARE of the change over the grid bracket (1-2 deg wide): a
+    smooth root puts a share of about the bracket's width ratio there (0.01-0.02; a square-root branch near a
+    root collision 0.1-0.15), a discontinuity nearly all of it."""
+    change = f_high - f_low
+    return "jump" if change > 0.0 and (f_hi - f_lo) > JUMP_SHARE * change else "crossing"
 
 
 STAGE = FlutterStage()

@@ -464,6 +464,61 @@ def test_panel_flutter_search_brackets_on_the_grid_then_brent(monkeypatch):
     assert not out.meta["found"] and math.isnan(float(out.arrays["critical_pitch"]))
 
 
+@pytest.mark.parametrize("case", ["linear", "square_root", "jump", "lost"])
+def test_panel_flutter_search_tells_a_crossing_from_a_jump_and_reports_a_lost_root(monkeypatch, case):
+    """Re s(lag) on closed-form stand-ins for the chain: a linear crossing and a square-root branch (a root
+    collision just below the zero, the steepest smooth case) are "crossing"s; a step across zero (a reduced
+    wake keeping other modes above 7.3 deg) is a "jump" at 7.3 deg with its two values; a continuation that
+    loses the root inside the bracket stops the search with the narrowed bracket and no onset."""
+    import rotorcore.aeroelastic3d as a3d
+
+    from pipeline.stages import flutter
+    from pipeline.store import Artifact
+
+    def real(p):
+        if case == "square_root":       # zero at 6.9 + 0.0625 deg, infinite slope at 6.9 deg
+            return -0.05 + 0.2 * math.sqrt(max(p - 6.9, 0.0))
+        if case == "jump":
+            return -0.1 - 0.01 * (7.3 - p) if p < 7.3 else 0.4 + 0.01 * (p - 7.3)
+        return 0.01 * (p - 7.3) + 0.001 * (p - 7.3) ** 2
+
+    class Root:
+        def __init__(self, s):
+            self.s, self.z, self.mode, self.order, self.iterations = s, np.exp(s), "lag", 1, 1
+
+    monkeypatch.setattr(flutter, "equilibrium_chain", lambda config, p, **kw: (None, p, None))
+    monkeypatch.setattr(flutter, "wake_space", lambda lin, *a: lin)
+
+    def fake_roots(lin, blade, space, roots=None):
+        if case == "lost" and 7.2 < space < 7.4:
+            raise RuntimeError("lost the lag #1 root at coupling 0.8500")
+        return [Root(complex(real(space), 0.7))]
+
+    monkeypatch.setattr(a3d, "panel_roots", fake_roots)
+    grid = [0.0, 5.0, 10.0, 15.0]
+    eigen = {f"eigen@{p:g}": Artifact("eigen", "k", arrays={"s": np.array([real(p) + 0.7j]), "order": np.array([1])},
+                                      meta={"mode": ["lag"]}) for p in grid}
+    xtol = 1e-3
+    expected_zero = 6.9625 if case == "square_root" else 7.3
+    config = {"aero": {"model": "panel3d"}, "mode": "lag", "method": "direct", "n_modes": 0,
+              "static_correction": False, "pitch_grid_deg": grid, "pitch_xtol_deg": xtol}
+    out = flutter.STAGE.compute(config, eigen)
+    low, high = out.meta["onset_bracket_deg"]
+    below, above = out.meta["onset_real_per_rev"]
+    assert 5.0 <= low < expected_zero < high <= 10.0 and below < 0.0 <= above
+    assert (below, above) == (real(low), real(high))
+    if case == "lost":
+        assert not out.meta["found"] and math.isnan(float(out.arrays["critical_pitch"]))
+        assert out.meta["onset_kind"] == "" and "lost the lag #1 root" in out.meta["reason"]
+        assert high - low < 5.0                                  # narrowed by what was evaluated before
+        return
+    crit = math.degrees(float(out.arrays["critical_pitch"]))
+    assert out.meta["found"] and high - low <= 4 * xtol and low <= crit <= high
+    assert crit == pytest.approx(expected_zero, abs=2 * xtol)
+    assert out.meta["onset_kind"] == ("jump" if case == "jump" else "crossing")
+    assert ("jumps from -0.1000 to +0.4000" in out.meta.get("reason", "")) == (case == "jump")
+
+
 def test_mrom_convergence_is_exact_with_every_mode_and_static_correction_is_exact_at_zero_frequency(run):
     from pipeline.mrom_report import MROM_FIGURES, MROM_TABLES
 
