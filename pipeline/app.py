@@ -21,7 +21,8 @@ from .config import Config, ConfigError, register_schema, validate
 CONFIG_DIR = (Path(__file__).resolve().parent.parent / "conf").as_posix()
 EXIT_BAD_CONFIG = 2
 EXIT_FAILED = 1
-EXIT_UNCONVERGED = 3        # the study ran to the end, but some equilibrium points did not converge
+EXIT_UNCONVERGED = 3        # the study ran to the end, but some equilibrium points did not converge, or some
+                            # flutter searches lost their root inside the bracket
 EXIT_INTERRUPTED = 130      # Ctrl-C (SIGINT): 128 + 2, as a shell reports it
 
 log = logging.getLogger("pipeline")
@@ -166,15 +167,23 @@ def _job(cfg: DictConfig) -> None:
     print(f"study {config.study_name}: {manifest['n_computed']} computed, {manifest['n_cached']} cached; "
           f"tables and figures in {Path(config.paths.root) / 'studies' / config.study_name}")
     failed = manifest.get("unconverged_equilibria") or []
-    if failed:
+    stopped = manifest.get("stopped_flutter_searches") or []
+    if failed or stopped:
         from .report import describe_point
 
-        shown = failed[:_SHOWN_FAILURES]
-        more = f"; and {len(failed) - len(shown)} more" if len(failed) > len(shown) else ""
-        print(f"error: study {config.study_name}: {len(failed)} equilibrium point(s) did not converge (converged = "
-              f"False in equilibrium.csv, listed in report.md; raise solver.equilibrium_max_iter or lower "
-              f"solver.continuation_step_deg): "
-              + "; ".join(f"{describe_point(p)}: {p['reason']}" for p in shown) + more, file=sys.stderr)
+        def listed(points):
+            shown = points[:_SHOWN_FAILURES]
+            more = f"; and {len(points) - len(shown)} more" if len(points) > len(shown) else ""
+            return "; ".join(f"{describe_point(p)}: {p['reason']}" for p in shown) + more
+
+        if failed:
+            print(f"error: study {config.study_name}: {len(failed)} equilibrium point(s) did not converge (converged "
+                  f"= False in equilibrium.csv, listed in report.md; raise solver.equilibrium_max_iter or lower "
+                  f"solver.continuation_step_deg): " + listed(failed), file=sys.stderr)
+        if stopped:
+            print(f"error: study {config.study_name}: {len(stopped)} flutter search(es) lost the root inside the "
+                  f"bracket (empty critical_pitch_deg and search_note in flutter_boundary.csv, listed in report.md; "
+                  f"the roots on the pitch grid are not affected): " + listed(stopped), file=sys.stderr)
         raise SystemExit(EXIT_UNCONVERGED)
 
 

@@ -357,8 +357,15 @@ def flutter_boundary(tables):
         label = (f"{config}: " if show_config else "") + f"{mode} mode, ω_w={omega_w:g}, ω_φ={omega_phi:g}"
         if show_model:
             label += f", {model} {method}" + (f"-{int(n_modes)}" if method in _METHOD_NAMES else "")
-        ax.plot(group["omega_v"], group["critical_pitch_deg"], marker=markers.get(mode, "o"),
-                ls="-" if len(group) > 1 else "none", label=label)
+        line, = ax.plot(group["omega_v"], group["critical_pitch_deg"], marker=markers.get(mode, "o"),
+                        ls="-" if len(group) > 1 else "none", label=label)
+        if "onset_kind" in group:        # a jump of Re s across zero: open marker (README, flutter search)
+            jumps = group[group["onset_kind"] == "jump"]
+            ax.plot(jumps["omega_v"], jumps["critical_pitch_deg"], ls="none", marker=markers.get(mode, "o"),
+                    mfc="white", mec=line.get_color(), mew=1.5)
+    if "onset_kind" in found and (found["onset_kind"] == "jump").any():
+        ax.plot([], [], ls="none", marker="o", mfc="white", mec="0.3", mew=1.5,
+                label="open marker: Re s jumps across zero there (onset_kind = jump), no continuous crossing")
     if len(found):
         # the points that never cross say as much as the ones that do: name them in the legend
         # (per configuration, aero model and wake method: a reduced wake may miss a crossing the direct one has)

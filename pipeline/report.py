@@ -527,10 +527,31 @@ def unconverged_equilibria(plan: Plan, store: ArtifactStore) -> list[dict[str, A
     return out
 
 
+def stopped_flutter_searches(plan: Plan, store: ArtifactStore) -> list[dict[str, Any]]:
+    """The 3-D flutter searches that stopped inside their bracket because the root continuation lost the root
+    (``search_stopped`` in the flutter artifact; empty critical pitch): per search its point labels, method,
+    n_modes, mode and the search's ``reason`` (the pitch and the bracket so far), in plan order."""
+    out = []
+    for task in plan.by_stage("flutter"):
+        try:
+            art = store.read(task.stage, task.key)
+        except (OSError, CorruptArtifact):
+            continue
+        if art.meta.get("search_stopped"):
+            out.append({**{name: task.labels.get(name) for name in _POINT},
+                        **{name: task.labels.get(name) for name in ("method", "n_modes", "mode")},
+                        "reason": str(art.meta.get("reason", "no reason stored"))})
+    return out
+
+
 def describe_point(point: Mapping[str, Any]) -> str:
     """One sweep point as the tables label it, e.g. ``strip2d, rotor, omega_v=0.7, pitch_deg=4``."""
     parts = [str(point[k]) for k in ("aero_model", "configuration") if point.get(k) not in (None, "")]
     parts += [f"{k}={point[k]:g}" for k in ("omega_v", "pitch_deg") if isinstance(point.get(k), (int, float))]
+    if point.get("method") not in (None, ""):
+        parts.append(f"{point['method']}" + (f" {point['n_modes']}" if point.get("method") != "direct" else ""))
+    if point.get("mode") not in (None, ""):
+        parts.append(f"{point['mode']}")
     return ", ".join(parts)
 
 

@@ -21,7 +21,8 @@ the sign change the search holds) and ``onset_real_per_rev`` (Re s at its ends),
 station) and with it the wake-only spectrum and the modes a reduced wake keeps, or the continuation lands on
 another root. A jump's critical pitch is where that model turns unstable, to pitch_xtol_deg, but no root
 passes through neutral stability there; ``reason`` says so.  When the root continuation loses the root at a pitch inside the bracket, the search stops there:
-``critical_pitch`` is NaN, ``reason`` names the pitch and the bracket so far (no study-wide failure).
+``critical_pitch`` is NaN, ``search_stopped`` is True, ``reason`` names the pitch and the bracket so far (the
+study runs to the end, lists it, and exits with status 3 as for an unconverged equilibrium).
 """
 
 from __future__ import annotations
@@ -138,7 +139,8 @@ class FlutterStage:
             note = (f"{exc.message} at {exc.pitch_deg:.4g} deg inside the bracket; the onset lies in "
                     f"[{lo:.4g}, {hi:.4g}] deg (Re s {evaluated[lo]:+.4f} -> {evaluated[hi]:+.4f} per rev)")
             return StageOutput(arrays={**arrays, "critical_pitch": np.asarray(math.nan), **searched()},
-                               meta={"found": False, "reason": note, "n_evaluations": len(evaluated) - 2,
+                               meta={"found": False, "search_stopped": True, "reason": note,
+                                     "n_evaluations": len(evaluated) - 2,
                                      "onset_kind": "", "onset_bracket_deg": [lo, hi],
                                      "onset_real_per_rev": [evaluated[lo], evaluated[hi]]})
         if evaluated.get(crit) == 0.0:      # Brent landed on the zero itself

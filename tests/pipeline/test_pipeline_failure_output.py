@@ -62,3 +62,38 @@ def test_pipeline_debug_raises_the_original_error(tmp_path, monkeypatch):
     monkeypatch.setenv("PIPELINE_DEBUG", "1")
     with pytest.raises(RuntimeError, match="linearize at pitch_deg=4.0"):
         app._job(_raw_config(tmp_path))
+
+
+def test_a_flutter_search_that_lost_its_root_is_listed_and_the_run_exits_3(tmp_path, monkeypatch, capsys):
+    """The flutter stage's ``search_stopped`` artifacts are what the manifest lists (a search that found a jump
+    or nothing is not), and a run with one ends with one error line per kind and exit status 3."""
+    from types import SimpleNamespace
+
+    from pipeline.report import stopped_flutter_searches
+    from pipeline.store import ArtifactStore
+
+    store = ArtifactStore(tmp_path / "cache")
+    labels = {"aero_model": "panel3d", "configuration": "rotor", "omega_v": 1.2, "omega_w": 1.15, "omega_phi": 2.5,
+              "method": "mrom", "n_modes": 4}
+    metas = {"a": {"found": False, "search_stopped": True, "reason": "lost the flap #1 root at coupling 0.8477"},
+             "b": {"found": True, "onset_kind": "jump", "reason": "Re s jumps"},
+             "c": {"found": False, "reason": "no stable-to-unstable crossing on the pitch grid"}}
+    tasks = []
+    for key, meta in metas.items():
+        store.write("flutter", key, {"critical_pitch": 0.0}, config={}, stage_version=1, meta=meta)
+        tasks.append(SimpleNamespace(stage="flutter", key=key, labels={**labels, "mode": {"a": "flap"}.get(key, "lag")}))
+    plan = SimpleNamespace(by_stage=lambda stage: tasks if stage == "flutter" else [])
+    stopped = stopped_flutter_searches(plan, store)
+    assert stopped == [{**labels, "mode": "flap", "reason": metas["a"]["reason"]}]
+
+    monkeypatch.setattr(run, "run_study", lambda config: {"n_computed": 3, "n_cached": 0,
+                                                         "unconverged_equilibria": [],
+                                                         "stopped_flutter_searches": stopped})
+    with pytest.raises(SystemExit) as stop:
+        app._job(_raw_config(tmp_path))
+    assert stop.value.code == app.EXIT_UNCONVERGED
+    err = [line for line in capsys.readouterr().err.splitlines() if line.startswith("error: ")]
+    assert err == ["error: study smoke: 1 flutter search(es) lost the root inside the bracket (empty "
+                   "critical_pitch_deg and search_note in flutter_boundary.csv, listed in report.md; the roots on "
+                   "the pitch grid are not affected): panel3d, rotor, omega_v=1.2, mrom 4, flap: lost the flap #1 "
+                   "root at coupling 0.8477"]

@@ -510,6 +510,7 @@ def test_panel_flutter_search_tells_a_crossing_from_a_jump_and_reports_a_lost_ro
     if case == "lost":
         assert not out.meta["found"] and math.isnan(float(out.arrays["critical_pitch"]))
         assert out.meta["onset_kind"] == "" and "lost the lag #1 root" in out.meta["reason"]
+        assert out.meta["search_stopped"]
         assert high - low < 5.0                                  # narrowed by what was evaluated before
         return
     crit = math.degrees(float(out.arrays["critical_pitch"]))
@@ -517,6 +518,7 @@ def test_panel_flutter_search_tells_a_crossing_from_a_jump_and_reports_a_lost_ro
     assert crit == pytest.approx(expected_zero, abs=2 * xtol)
     assert out.meta["onset_kind"] == ("jump" if case == "jump" else "crossing")
     assert ("jumps from -0.1000 to +0.4000" in out.meta.get("reason", "")) == (case == "jump")
+    assert "search_stopped" not in out.meta
 
 
 def test_mrom_convergence_is_exact_with_every_mode_and_static_correction_is_exact_at_zero_frequency(run):
