@@ -20,9 +20,10 @@ the sign change the search holds) and ``onset_real_per_rev`` (Re s at its ends),
 ``onset_kind``): the model itself changes there, e.g. the prescribed wake's roll-up rule (its first tip-law
 station) and with it the wake-only spectrum and the modes a reduced wake keeps, or the continuation lands on
 another root. A jump's critical pitch is where that model turns unstable, to pitch_xtol_deg, but no root
-passes through neutral stability there; ``reason`` says so.  When the root continuation loses the root at a pitch inside the bracket, the search stops there:
-``critical_pitch`` is NaN, ``search_stopped`` is True, ``reason`` names the pitch and the bracket so far (the
-study runs to the end, lists it, and exits with status 3 as for an unconverged equilibrium).
+passes through neutral stability there; ``reason`` says so.  When the root continuation loses the root at a
+pitch inside the bracket, the search stops there: ``critical_pitch`` is NaN, ``search_stopped`` is True,
+``reason`` names the pitch and the bracket so far (the study runs to the end, lists it, and exits with status
+3 as for an unconverged equilibrium).
 """
 
 from __future__ import annotations
