@@ -5,7 +5,7 @@
 # (bracket on the pitch grid, then Brent on the pitch). The 2-D strip roots are computed alongside
 # (compare_strip2d). The grid is 0 deg to 15 deg in 1 deg steps, then 2 deg steps to 25 deg: at the paper's
 # omega_v = 1.2 this model's lag onset is 21.4 deg (the paper's 11 deg), and it falls with omega_v.
-# About 8 min cold on 2 cores. Add the balanced-truncation wake with "sweep.methods=[direct,mrom,balanced]".
+# About 10 min cold on 2 cores (9:56 measured 2026-12-24). Add the balanced-truncation wake with "sweep.methods=[direct,mrom,balanced]".
 # For the 2-D flutter boundary alone:
 #   python -m pipeline +study=flutter_boundary aero=strip2d "sweep.methods=[direct]" \
 #       "sweep.omega_v=[0.7,0.9,1.1,1.2,1.3,1.5]" sweep.compare_strip2d=false
