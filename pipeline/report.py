@@ -515,31 +515,28 @@ def unconverged_equilibria(plan: Plan, store: ArtifactStore) -> list[dict[str, A
     equilibrium.csv): per point its labels (aero_model, configuration, omega_v, omega_w, omega_phi, pitch_deg)
     and the solver's ``reason``, in plan order.  Their downstream stages (linearisation, roots, response) have
     nothing to rest on and are absent from the tables."""
-    out = []
-    for task in plan.by_stage("equilibrium"):
-        try:
-            art = store.read(task.stage, task.key)
-        except (OSError, CorruptArtifact):
-            continue
-        if not is_available(art):
-            out.append({**{name: task.labels.get(name) for name in _POINT}, "pitch_deg": task.labels.get("pitch_deg"),
-                        "reason": str(art.meta.get("reason", "no reason stored"))})
-    return out
+    return _listed_tasks(plan, store, "equilibrium", lambda art: not is_available(art), ("pitch_deg",))
 
 
 def stopped_flutter_searches(plan: Plan, store: ArtifactStore) -> list[dict[str, Any]]:
     """The 3-D flutter searches that stopped inside their bracket because the root continuation lost the root
     (``search_stopped`` in the flutter artifact; empty critical pitch): per search its point labels, method,
     n_modes, mode and the search's ``reason`` (the pitch and the bracket so far), in plan order."""
+    return _listed_tasks(plan, store, "flutter", lambda art: bool(art.meta.get("search_stopped")),
+                         ("method", "n_modes", "mode"))
+
+
+def _listed_tasks(plan: Plan, store: ArtifactStore, stage: str, picked, labels) -> list[dict[str, Any]]:
+    """The stored results of ``stage`` for which ``picked(artifact)`` holds, in plan order: the point labels,
+    the task's ``labels`` and the artifact's ``reason``.  Missing or corrupt artifacts are skipped."""
     out = []
-    for task in plan.by_stage("flutter"):
+    for task in plan.by_stage(stage):
         try:
             art = store.read(task.stage, task.key)
         except (OSError, CorruptArtifact):
             continue
-        if art.meta.get("search_stopped"):
-            out.append({**{name: task.labels.get(name) for name in _POINT},
-                        **{name: task.labels.get(name) for name in ("method", "n_modes", "mode")},
+        if picked(art):
+            out.append({**{name: task.labels.get(name) for name in (*_POINT, *labels)},
                         "reason": str(art.meta.get("reason", "no reason stored"))})
     return out
 
