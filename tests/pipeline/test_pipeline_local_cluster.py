@@ -26,8 +26,13 @@ def _sigint_disposition():
 
 
 def test_local_cluster_runs_sweep_on_two_single_threaded_workers(compose, outputs, tmp_path):
+    import signal
+
     local_cfg = compose("+study=smoke", "cluster=local", "sweep.pitch_deg=[0,3,6,9]")
     parent = _trim_env()
+    # as in a terminal: this process handles Ctrl-C (a shell starting a job in the background, e.g. `cmd &` in a
+    # script, hands it SIGINT ignored, which its workers would inherit whatever the executor does)
+    inherited = signal.signal(signal.SIGINT, signal.default_int_handler)
     executor = make_executor(local_cfg.cluster)
     try:
         info = executor.client.scheduler_info()["workers"]
@@ -45,6 +50,7 @@ def test_local_cluster_runs_sweep_on_two_single_threaded_workers(compose, output
         manifest = run_study(local_cfg, registry=REGISTRY, executor=executor)
     finally:
         executor.close()
+        signal.signal(signal.SIGINT, inherited)
     assert set(statuses(manifest)["eigen"]) == {"computed"}
     sync_out = tmp_path / "sync"
     sync_cfg = compose("+study=smoke", "sweep.pitch_deg=[0,3,6,9]", f"paths.root={sync_out}")
