@@ -21,8 +21,8 @@ from .config import Config, ConfigError, register_schema, validate
 CONFIG_DIR = (Path(__file__).resolve().parent.parent / "conf").as_posix()
 EXIT_BAD_CONFIG = 2
 EXIT_FAILED = 1
-EXIT_UNCONVERGED = 3        # the study ran to the end, but some equilibrium points did not converge, or some
-                            # flutter searches lost their root inside the bracket
+EXIT_UNCONVERGED = 3        # the study ran to the end, but some equilibrium points did not converge, or the
+                            # root continuation lost a root (a flutter search inside its bracket, an eigen point)
 EXIT_INTERRUPTED = 130      # Ctrl-C (SIGINT): 128 + 2, as a shell reports it
 
 log = logging.getLogger("pipeline")
@@ -168,7 +168,8 @@ def _job(cfg: DictConfig) -> None:
           f"tables and figures in {Path(config.paths.root) / 'studies' / config.study_name}")
     failed = manifest.get("unconverged_equilibria") or []
     stopped = manifest.get("stopped_flutter_searches") or []
-    if failed or stopped:
+    lost = manifest.get("lost_roots") or []
+    if failed or stopped or lost:
         from .report import describe_point
 
         def listed(points):
@@ -184,6 +185,9 @@ def _job(cfg: DictConfig) -> None:
             print(f"error: study {config.study_name}: {len(stopped)} flutter search(es) lost the root inside the "
                   f"bracket (empty critical_pitch_deg and search_note in flutter_boundary.csv, listed in report.md; "
                   f"the roots on the pitch grid are not affected): " + listed(stopped), file=sys.stderr)
+        if lost:
+            print(f"error: study {config.study_name}: structural roots lost by the continuation at {len(lost)} eigen "
+                  f"point(s) (absent from eigenvalues.csv, listed in report.md): " + listed(lost), file=sys.stderr)
         raise SystemExit(EXIT_UNCONVERGED)
 
 

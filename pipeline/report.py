@@ -436,7 +436,8 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
     if sharpe_lines:
         head, sep, tail = text.partition("## Figures")
         text = head + "\n".join(sharpe_lines) + "\n" + sep + tail
-    unstable = (_unconverged_equilibrium_lines(plan, store) + _unstable_wakes(plan, store)
+    unstable = (_unconverged_equilibrium_lines(plan, store) + _lost_root_lines(plan, store)
+                + _unstable_wakes(plan, store)
                 + _unconverged_wakes(plan, store) + _rollup_station_steps(plan, store))
     if unstable:
         head, sep, tail = text.partition("## Figures")
@@ -526,9 +527,22 @@ def stopped_flutter_searches(plan: Plan, store: ArtifactStore) -> list[dict[str,
                          ("method", "n_modes", "mode"))
 
 
-def _listed_tasks(plan: Plan, store: ArtifactStore, stage: str, picked, labels) -> list[dict[str, Any]]:
+def lost_roots(plan: Plan, store: ArtifactStore) -> list[dict[str, Any]]:
+    """The 3-D eigen results with structural roots the continuation lost (``lost_roots`` in the eigen
+    artifact; those roots are absent from eigenvalues.csv): per result its point labels, pitch_deg, method,
+    n_modes and a ``reason`` naming each lost root, in plan order."""
+    def reason(art):           # the continuation's message names the root; any other gets the root in front
+        return "; ".join(r["reason"] if f"{r['mode']} #{r['order']}" in r["reason"]
+                         else f"{r['mode']} #{r['order']}: {r['reason']}" for r in art.meta["lost_roots"])
+
+    return _listed_tasks(plan, store, "eigen", lambda art: bool(art.meta.get("lost_roots")),
+                         ("pitch_deg", "method", "n_modes"), reason=reason)
+
+
+def _listed_tasks(plan: Plan, store: ArtifactStore, stage: str, picked, labels, reason=None) -> list[dict[str, Any]]:
     """The stored results of ``stage`` for which ``picked(artifact)`` holds, in plan order: the point labels,
-    the task's ``labels`` and the artifact's ``reason``.  Missing or corrupt artifacts are skipped."""
+    the task's ``labels`` and ``reason(artifact)`` (default the artifact's ``reason``).  Missing or corrupt
+    artifacts are skipped."""
     out = []
     for task in plan.by_stage(stage):
         try:
@@ -537,7 +551,7 @@ def _listed_tasks(plan: Plan, store: ArtifactStore, stage: str, picked, labels) 
             continue
         if picked(art):
             out.append({**{name: task.labels.get(name) for name in (*_POINT, *labels)},
-                        "reason": str(art.meta.get("reason", "no reason stored"))})
+                        "reason": reason(art) if reason else str(art.meta.get("reason", "no reason stored"))})
     return out
 
 
@@ -560,6 +574,18 @@ def _unconverged_equilibrium_lines(plan: Plan, store: ArtifactStore) -> list[str
             f"{len(points)} of {len(plan.by_stage('equilibrium'))} equilibrium solutions failed (rows with "
             "converged = False in equilibrium.csv; no roots or responses there). Raise "
             "solver.equilibrium_max_iter or lower solver.continuation_step_deg, or leave the pitch out.", "",
+            *[f"- {describe_point(p)}: {p['reason']}" for p in points], ""]
+
+
+def _lost_root_lines(plan: Plan, store: ArtifactStore) -> list[str]:
+    points = lost_roots(plan, store)
+    if not points:
+        return []
+    return ["## Warning: structural roots lost by the continuation", "",
+            f"At {len(points)} of {len(plan.by_stage('eigen'))} eigen points the continuation in the coupling "
+            "(rotorcore.coupled.track_structural_roots) lost a root; that root is absent from eigenvalues.csv "
+            "there, the others are computed as usual (so far seen only with reduced wakes on coarse wakes; "
+            "compare the direct wake at the same point).", "",
             *[f"- {describe_point(p)}: {p['reason']}" for p in points], ""]
 
 

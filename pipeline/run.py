@@ -20,7 +20,8 @@ from .cluster import make_executor
 from .cache import to_plain
 from .config import Config
 from .plan import build_plan
-from .report import report_is_current, report_key, stopped_flutter_searches, unconverged_equilibria, write_report
+from .report import (lost_roots, report_is_current, report_key, stopped_flutter_searches, unconverged_equilibria,
+                     write_report)
 from .stages import Stage, default_registry
 from .store import ArtifactStore, atomic_write_bytes, clean_stale_temporaries
 from .sweep import run_plan
@@ -75,6 +76,7 @@ def run_study(cfg: Config, registry: Mapping[str, Stage] | None = None, executor
         "skipped_stages": plan.skipped,
         "unconverged_equilibria": unconverged_equilibria(plan, store),
         "stopped_flutter_searches": stopped_flutter_searches(plan, store),
+        "lost_roots": lost_roots(plan, store),
     }
     _write_json(out / "manifest.json", manifest)
     log.info("study %s: %d computed, %d cached -> %s", cfg.study_name, manifest["n_computed"],

@@ -11,8 +11,9 @@ Strip model: the fields of ``rotorcore.stability.Roots``. Panel model: the struc
 discrete-time system (paper Eqs. 13-19) from ``rotorcore.aeroelastic3d.panel_roots``, labelled by
 continuation from the structure alone (``StructuralRoot.mode``), with the multipliers ``z`` and the
 iteration counts; the wake is direct (full) or the MROM on the leading n_modes of the rigid-geometry basis.
-Method root_matched also stores its reduced wake (``_wakes.ROOT_MATCHED_ARRAYS``), which the response stage
-reuses.
+A root the continuation loses (a poor reduced wake on a coarse wake) is left out and named, with the
+reason, in ``meta["lost_roots"]``; the run lists it and exits with status 3.  Method root_matched also
+stores its reduced wake (``_wakes.ROOT_MATCHED_ARRAYS``), which the response stage reuses.
 """
 
 from __future__ import annotations
@@ -58,15 +59,35 @@ class EigenStage:
             else:
                 space = wake_space(lin, config["method"], config["n_modes"], config["static_correction"], basis,
                                    int(config["rotor"]["n_blades"]))
-            roots = panel_roots(lin, blade, space)
+            roots, lost = _followed_roots(panel_roots, lin, blade, space)
             arrays, meta = roots_output(roots)
             arrays["energy_fractions"] = root_energy_fractions(lin, blade, roots)
+            if lost:
+                meta["lost_roots"] = lost
             return StageOutput(arrays={**arrays, **extra}, meta={**meta, "n_wake_states": int(space.A.shape[0])})
         if config["method"] != "direct":
             raise NotImplementedError(f"method={config['method']} needs aero=panel3d")
         blade, _ = blade_and_aero(config)
         lin = codec.to_dataclass(LinearSystem, upstream["linearize"])
         return codec.from_dataclass(eigenanalysis(lin, blade))
+
+
+def _followed_roots(panel_roots, lin, blade, space):
+    """Every structural root by continuation in the coupling; when the continuation loses one (RuntimeError),
+    each root is followed on its own (the same values: ``panel_roots`` follows each on its own anyway) and the
+    lost ones are returned apart, as [{"mode", "order", "reason"}].  Raises when none is left."""
+    try:
+        return panel_roots(lin, blade, space), []
+    except RuntimeError as first:
+        roots, lost = [], []
+        for mode, order in zip(lin.structure_roots.mode, lin.structure_roots.order):
+            try:
+                roots += panel_roots(lin, blade, space, roots=[(str(mode), int(order))])
+            except RuntimeError as exc:
+                lost.append({"mode": str(mode), "order": int(order), "reason": str(exc)})
+        if not roots:
+            raise first
+        return roots, lost
 
 
 STAGE = EigenStage()

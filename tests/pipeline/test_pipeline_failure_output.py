@@ -65,8 +65,9 @@ def test_pipeline_debug_raises_the_original_error(tmp_path, monkeypatch):
 
 
 def test_a_flutter_search_that_lost_its_root_is_listed_and_the_run_exits_3(tmp_path, monkeypatch, capsys):
-    """The flutter stage's ``search_stopped`` artifacts are what the manifest lists (a search that found a jump
-    or nothing is not), and a run with one ends with one error line per kind and exit status 3."""
+    """The flutter stage's ``search_stopped`` artifacts and the eigen results with ``lost_roots`` are what the
+    manifest lists (a search that found a jump or nothing is not, nor a complete eigen result), and a run
+    with them ends with one error line per kind and exit status 3."""
     from types import SimpleNamespace
 
     from pipeline.report import stopped_flutter_searches
@@ -86,9 +87,21 @@ def test_a_flutter_search_that_lost_its_root_is_listed_and_the_run_exits_3(tmp_p
     stopped = stopped_flutter_searches(plan, store)
     assert stopped == [{**labels, "mode": "flap", "reason": metas["a"]["reason"]}]
 
+    from pipeline.report import lost_roots
+
+    lost_root = {"found": True, "lost_roots": [{"mode": "flap", "order": 1, "reason": "lost the flap #1 root"},
+                                               {"mode": "lag", "order": 2, "reason": "refinement stalled"}]}
+    store.write("eigen", "e1", {"s": [0.0]}, config={}, stage_version=1, meta=lost_root)
+    store.write("eigen", "e2", {"s": [0.0]}, config={}, stage_version=1, meta={"mode": ["lag"]})
+    eigen_tasks = [SimpleNamespace(stage="eigen", key=k, labels={**labels, "pitch_deg": 1.876}) for k in ("e1", "e2")]
+    plan = SimpleNamespace(by_stage=lambda stage: {"flutter": tasks, "eigen": eigen_tasks}.get(stage, []))
+    lost = lost_roots(plan, store)
+    assert lost == [{**labels, "pitch_deg": 1.876, "reason": "lost the flap #1 root; lag #2: refinement stalled"}]
+
     monkeypatch.setattr(run, "run_study", lambda config: {"n_computed": 3, "n_cached": 0,
                                                          "unconverged_equilibria": [],
-                                                         "stopped_flutter_searches": stopped})
+                                                         "stopped_flutter_searches": stopped,
+                                                         "lost_roots": lost})
     with pytest.raises(SystemExit) as stop:
         app._job(_raw_config(tmp_path))
     assert stop.value.code == app.EXIT_UNCONVERGED
@@ -96,4 +109,7 @@ def test_a_flutter_search_that_lost_its_root_is_listed_and_the_run_exits_3(tmp_p
     assert err == ["error: study smoke: 1 flutter search(es) lost the root inside the bracket (empty "
                    "critical_pitch_deg and search_note in flutter_boundary.csv, listed in report.md; the roots on "
                    "the pitch grid are not affected): panel3d, rotor, omega_v=1.2, mrom 4, flap: lost the flap #1 "
-                   "root at coupling 0.8477"]
+                   "root at coupling 0.8477",
+                   "error: study smoke: structural roots lost by the continuation at 1 eigen point(s) (absent from "
+                   "eigenvalues.csv, listed in report.md): panel3d, rotor, omega_v=1.2, pitch_deg=1.876, mrom 4: "
+                   "lost the flap #1 root; lag #2: refinement stalled"]
