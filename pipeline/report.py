@@ -436,8 +436,7 @@ def write_report(plan: Plan, store: ArtifactStore, study_dir: Path, study_name: 
     if sharpe_lines:
         head, sep, tail = text.partition("## Figures")
         text = head + "\n".join(sharpe_lines) + "\n" + sep + tail
-    unstable = (_unconverged_equilibrium_lines(plan, store) + _lost_root_lines(plan, store)
-                + _unstable_wakes(plan, store)
+    unstable = (_failure_lines(plan, store) + _unstable_wakes(plan, store)
                 + _unconverged_wakes(plan, store) + _rollup_station_steps(plan, store))
     if unstable:
         head, sep, tail = text.partition("## Figures")
@@ -566,27 +565,25 @@ def describe_point(point: Mapping[str, Any]) -> str:
     return ", ".join(parts)
 
 
-def _unconverged_equilibrium_lines(plan: Plan, store: ArtifactStore) -> list[str]:
-    points = unconverged_equilibria(plan, store)
-    if not points:
-        return []
-    return ["## Warning: equilibrium not converged", "",
-            f"{len(points)} of {len(plan.by_stage('equilibrium'))} equilibrium solutions failed (rows with "
-            "converged = False in equilibrium.csv; no roots or responses there). Raise "
-            "solver.equilibrium_max_iter or lower solver.continuation_step_deg, or leave the pitch out.", "",
-            *[f"- {describe_point(p)}: {p['reason']}" for p in points], ""]
-
-
-def _lost_root_lines(plan: Plan, store: ArtifactStore) -> list[str]:
-    points = lost_roots(plan, store)
-    if not points:
-        return []
-    return ["## Warning: structural roots lost by the continuation", "",
-            f"At {len(points)} of {len(plan.by_stage('eigen'))} eigen points the continuation in the coupling "
-            "(rotorcore.coupled.track_structural_roots) lost a root; that root is absent from eigenvalues.csv "
-            "there, the others are computed as usual (so far seen only with reduced wakes on coarse wakes; "
-            "compare the direct wake at the same point).", "",
-            *[f"- {describe_point(p)}: {p['reason']}" for p in points], ""]
+def _failure_lines(plan: Plan, store: ArtifactStore) -> list[str]:
+    """report.md warning sections for the points that did not converge or lost a root (each with
+    describe_point and its reason); empty when there are none."""
+    kinds = ((unconverged_equilibria, "equilibrium", "equilibrium not converged",
+              "{n} of {total} equilibrium solutions failed (rows with converged = False in equilibrium.csv; no "
+              "roots or responses there). Raise solver.equilibrium_max_iter or lower solver.continuation_step_deg, "
+              "or leave the pitch out."),
+             (lost_roots, "eigen", "structural roots lost by the continuation",
+              "At {n} of {total} eigen points the continuation in the coupling "
+              "(rotorcore.coupled.track_structural_roots) lost a root; that root is absent from eigenvalues.csv "
+              "there, the others are computed as usual (so far seen only with reduced wakes on coarse wakes; "
+              "compare the direct wake at the same point)."))
+    lines: list[str] = []
+    for reader, stage, title, text in kinds:
+        points = reader(plan, store)
+        if points:
+            lines += [f"## Warning: {title}", "", text.format(n=len(points), total=len(plan.by_stage(stage))), "",
+                      *[f"- {describe_point(p)}: {p['reason']}" for p in points], ""]
+    return lines
 
 
 def _unconverged_wakes(plan: Plan, store: ArtifactStore) -> list[str]:

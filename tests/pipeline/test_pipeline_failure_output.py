@@ -97,6 +97,12 @@ def test_a_flutter_search_that_lost_its_root_is_listed_and_the_run_exits_3(tmp_p
     plan = SimpleNamespace(by_stage=lambda stage: {"flutter": tasks, "eigen": eigen_tasks}.get(stage, []))
     lost = lost_roots(plan, store)
     assert lost == [{**labels, "pitch_deg": 1.876, "reason": "lost the flap #1 root; lag #2: refinement stalled"}]
+    from pipeline.report import _failure_lines
+
+    section = _failure_lines(plan, store)
+    assert section[0] == "## Warning: structural roots lost by the continuation"
+    assert section[2].startswith("At 1 of 2 eigen points") and section[4] == (
+        "- panel3d, rotor, omega_v=1.2, pitch_deg=1.876, mrom 4: lost the flap #1 root; lag #2: refinement stalled")
 
     monkeypatch.setattr(run, "run_study", lambda config: {"n_computed": 3, "n_cached": 0,
                                                          "unconverged_equilibria": [],
