@@ -613,16 +613,6 @@ def _validate(obj: Config) -> Config:
                 if name == "omega_v" and obj.sweep.omega_v:
                     where = "sweep"
                 raise ConfigError(f"{where}.{message}") from None
-            # a bending frequency at or below the one the Ritz model has with zero stiffness (lag 0.048/rev,
-            # flap 1.0012/rev; RotorParameters checks only the exact 0 and 1): the calibration has no bracket
-            from rotorcore.structure.modes import bending_eigen, bending_operators
-            ops = bending_operators()
-            for key, in_plane in (("omega_v", True), ("omega_w", False)):
-                floor = math.sqrt(max(float(bending_eigen(ops, 0.0, in_plane)[0][0]), 0.0))
-                if key in rotor and rotor[key] <= floor * (1 + 1e-9):
-                    at = "sweep" if key == "omega_v" and obj.sweep.omega_v else where
-                    raise ConfigError(f"{at}.{key} = {rotor[key]:g}/rev is not reachable: the blade's Ritz model "
-                                      f"gives {floor:.6f}/rev with zero stiffness; choose a larger {key}") from None
             frequencies = ", ".join(f"{k}={rotor[k]:g}" for k in ("omega_v", "omega_w", "omega_phi") if k in rotor)
             fail(where, f"the blade model cannot be built for {frequencies}: {message}")
     return obj

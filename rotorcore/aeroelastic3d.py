@@ -258,12 +258,14 @@ def _resolvent(lin, space):
 
 
 def panel_roots(lin: PanelLinearModel, blade, space: WakeStateSpace, coupling_steps: int = 10,
-                roots=None) -> list[StructuralRoot]:
+                roots=None, lost: list | None = None) -> list[StructuralRoot]:
     """Structural roots of the coupled system, labelled by continuation from the structure alone
     (coupling 0 -> 1, ``coupled.track_structural_roots``); s per rev.
     roots : (mode, order) pairs to compute, e.g. [("lag", 1)] (default: every structural root).  Each root
     is followed on its own, so a subset gives the same values as the full set.  Raises ValueError for a pair
-    the blade does not have."""
+    the blade does not have.  A root the continuation loses raises RuntimeError, or with ``lost`` (a list) is
+    left out and appended to it as (mode, order, message) while the others are kept
+    (``coupled.track_structural_roots``)."""
     resolvent = _resolvent(lin, space)
     sr = lin.structure_roots
     select = None
@@ -276,7 +278,8 @@ def panel_roots(lin: PanelLinearModel, blade, space: WakeStateSpace, coupling_st
                              f"{', '.join(f'{m} {o}' for m, o in have)}")
         select = [i for i, pair in enumerate(have) if pair in wanted]
     return track_structural_roots(coupling_family(lin.structure, lin.loads, space, lin.dpsi),
-                                  lambda _sys: resolvent, sr, lin.dpsi, n_steps=coupling_steps, select=select)
+                                  lambda _sys: resolvent, sr, lin.dpsi, n_steps=coupling_steps, select=select,
+                                  lost=lost)
 
 
 def root_energy_fractions(lin: PanelLinearModel, blade, roots) -> np.ndarray:

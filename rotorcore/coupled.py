@@ -343,7 +343,7 @@ def refine_root(system: CoupledSystem, resolvent, z0: complex, tol: float = 1e-1
 
 
 def track_structural_roots(build, resolvent_of, structure_roots, dpsi: float, n_steps: int = 10,
-                           tol: float = 1e-12, select=None, path_tol: float = 1e-8):
+                           tol: float = 1e-12, select=None, path_tol: float = 1e-8, lost: list | None = None):
     """Structural roots of the coupled system, identified by continuation in the aerodynamic coupling.
 
     build(alpha) -> CoupledSystem with every panel-load term scaled by alpha; resolvent_of(system) -> the
@@ -355,6 +355,9 @@ def track_structural_roots(build, resolvent_of, structure_roots, dpsi: float, n_
     alpha = 1; a step that does not converge, or jumps too far from the last root, is halved.
     select : indices into ``structure_roots`` to follow (default all; each root is followed on its own, so a
     subset gives the same roots).  Returns a list of StructuralRoot, in the order of ``structure_roots``.
+    A root the continuation loses (the step halved below 1e-4) raises RuntimeError naming it and the coupling
+    reached; with ``lost`` (a list) it is left out instead, (mode, order, message) appended to ``lost``, and
+    the other roots are followed on the same systems.
     """
     h = dpsi
     out = []
@@ -373,6 +376,7 @@ def track_structural_roots(build, resolvent_of, structure_roots, dpsi: float, n_
         alpha, step, total_it = 0.0, 1.0 / n_steps, 0
         sys_, res = system_at(0.0)
         z, vec, it = refine_root(sys_, res, z, path_tol)
+        failure = None
         while alpha < 1.0 - 1e-12:
             a_next = min(1.0, round(alpha + step, 12))
             sys_, res = system_at(a_next)
@@ -388,7 +392,13 @@ def track_structural_roots(build, resolvent_of, structure_roots, dpsi: float, n_
             else:
                 step *= 0.5
                 if step < 1e-4:
-                    raise RuntimeError(f"lost the {mode} #{order} root at coupling {alpha:.4f}")
+                    failure = f"lost the {mode} #{order} root at coupling {alpha:.4f}"
+                    break
+        if failure is not None:
+            if lost is None:
+                raise RuntimeError(failure)
+            lost.append((str(mode), int(order), failure))
+            continue
         out.append(StructuralRoot(z=complex(z), s=complex(np.log(z) / h), mode=mode, order=int(order),
                                   vector=vec, iterations=total_it))
     return out

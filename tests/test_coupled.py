@@ -209,6 +209,55 @@ def test_root_subset_and_resolvent_memo(setup):
         assert abs(got.z - ref.z) < 1e-12
 
 
+def test_a_lost_root_raises_or_is_left_out_while_the_others_are_kept(setup, monkeypatch):
+    """A root whose continuation fails (here: every refinement of the second root above coupling 0.5 fails)
+    raises RuntimeError naming it; with ``lost`` it is left out and named, the others are the same roots as
+    without the failure, and each coupling's system is built once for all roots."""
+    from rotorcore import coupled
+    from rotorcore.stability import eigenanalysis
+    blade, structure, wake, aero = setup
+    h = math.radians(5)
+    roots0 = eigenanalysis(structure, blade)
+    space = DirectWake(wake).state_space()
+    res = coupled.shifted_wake_resolvent(wake)
+    family = coupled.coupling_family(structure, aero, space, h)
+    full = coupled.track_structural_roots(family, lambda _s: res, roots0, h)
+
+    built, coupling_of = [], {}
+
+    def build(a):
+        system = family(a)
+        built.append(a)
+        coupling_of[id(system)] = a
+        return system
+
+    images = (1 + roots0.s * h / 2) / (1 - roots0.s * h / 2)
+    target, following = 1, [None]
+    refine = coupled.refine_root
+
+    def failing_refine(system, resolvent, z0, tol=1e-12):
+        a = coupling_of[id(system)]
+        if a == 0.0:
+            following[0] = int(np.argmin(np.abs(images - z0)))
+        if following[0] == target and a > 0.5:
+            raise RuntimeError("no convergence")
+        return refine(system, resolvent, z0, tol)
+
+    monkeypatch.setattr(coupled, "refine_root", failing_refine)
+    name = f"lost the {roots0.mode[target]} #{roots0.order[target]} root at coupling 0.5000"
+    with pytest.raises(RuntimeError, match=name):
+        coupled.track_structural_roots(build, lambda _s: res, roots0, h)
+    built.clear()
+    lost = []
+    kept = coupled.track_structural_roots(build, lambda _s: res, roots0, h, lost=lost)
+    assert lost == [(str(roots0.mode[target]), int(roots0.order[target]), name)]
+    others = [r for i, r in enumerate(full) if i != target]
+    assert [(r.mode, r.order) for r in kept] == [(r.mode, r.order) for r in others]
+    for got, ref in zip(kept, others):
+        assert abs(got.z - ref.z) < 1e-12
+    assert len(built) == len(set(built))
+
+
 def test_root_energy_fractions_of_the_coupled_roots_use_the_strip_models_measure(setup):
     """With the aerodynamic coupling off, the coupled discrete-time roots are the Crank-Nicolson images of the
     structure's, with the same mode shapes: their kinetic-energy shares (``root_energy_fractions``, from the

@@ -114,6 +114,18 @@ def test_unreachable_frequencies_are_rejected():
         RotorParameters(n_blades=0)
 
 
+@pytest.mark.parametrize("in_plane, name, floor", [(True, "omega_v", 0.048467), (False, "omega_w", 1.001174)])
+def test_bending_below_the_ritz_floor_is_rejected_by_name(in_plane, name, floor):
+    """Between the exact zero-stiffness frequency (lag 0, flap 1/rev) and the Ritz basis's own (it keeps some
+    stiffness), the calibration has no bracket: the message names the frequency and the floor, instead of
+    scipy's "f(a) and f(b) must have different signs"."""
+    assert np.sqrt(modes.bending_eigen(modes.bending_operators(), 0.0, in_plane)[0][0]) == pytest.approx(floor,
+                                                                                                        abs=1e-6)
+    with pytest.raises(ValueError, match=rf"{name} = {floor - 0.0004:g}/rev is not reachable.*{floor:.6f}/rev"):
+        modes.calibrate_bending_stiffness(floor - 0.0004, in_plane)
+    assert modes.calibrate_bending_stiffness(floor + 0.0004, in_plane) > 0
+
+
 def test_derived_parameters():
     p = RotorParameters()
     assert p.solidity == pytest.approx(0.05, rel=1e-12)

@@ -85,7 +85,9 @@ def root_matched(lin, basis, n_modes: int, static_correction: bool, n_blades: in
                            static_correction=bool(static_correction))
     if not rm.converged:
         raise RuntimeError(f"root_matched wake: the interpolation points did not settle in {rm.iterations} "
-                           f"iterations (last change {rm.changes[-1]:.1e}); use method balanced or mrom here")
+                           f"iterations (last change {rm.changes[-1]:.1e}); try fewer n_modes than {int(n_modes)} "
+                           f"(the interpolation directions grow nearly dependent on the balanced ones), or "
+                           f"method balanced or mrom here")
     return rm
 
 

@@ -73,21 +73,14 @@ class EigenStage:
 
 
 def _followed_roots(panel_roots, lin, blade, space):
-    """Every structural root by continuation in the coupling; when the continuation loses one (RuntimeError),
-    each root is followed on its own (the same values: ``panel_roots`` follows each on its own anyway) and the
-    lost ones are returned apart, as [{"mode", "order", "reason"}].  Raises when none is left."""
-    try:
-        return panel_roots(lin, blade, space), []
-    except RuntimeError as first:
-        roots, lost = [], []
-        for mode, order in zip(lin.structure_roots.mode, lin.structure_roots.order):
-            try:
-                roots += panel_roots(lin, blade, space, roots=[(str(mode), int(order))])
-            except RuntimeError as exc:
-                lost.append({"mode": str(mode), "order": int(order), "reason": str(exc)})
-        if not roots:
-            raise first
-        return roots, lost
+    """Every structural root by continuation in the coupling; a root the continuation loses is left out and
+    returned apart, as [{"mode", "order", "reason"}], while the others are kept (``panel_roots(..., lost=)``:
+    one resolvent and one coupled family for all).  Raises RuntimeError when none is left."""
+    missed = []
+    roots = panel_roots(lin, blade, space, lost=missed)
+    if not roots and missed:
+        raise RuntimeError("; ".join(reason for _, _, reason in missed))
+    return roots, [{"mode": mode, "order": order, "reason": reason} for mode, order, reason in missed]
 
 
 STAGE = EigenStage()

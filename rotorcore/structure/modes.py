@@ -147,8 +147,8 @@ def _calibrate(frequency_sq_of, target: float, name: str, lower_bound: float) ->
     target_sq = target ** 2
     if target_sq <= lower_bound * (1 + 1e-12):
         raise ValueError(
-            f"{name} = {target:g}/rev is not reachable: with zero stiffness the centrifugal field alone "
-            f"gives {np.sqrt(max(lower_bound, 0.0)):.6f}/rev; choose a larger {name}")
+            f"{name} = {target:g}/rev is not reachable: with zero stiffness the blade's Ritz model gives "
+            f"{np.sqrt(max(lower_bound, 0.0)):.6f}/rev; choose a larger {name}")
 
     def g(log_s):
         return frequency_sq_of(np.exp(log_s)) - target_sq
@@ -162,7 +162,9 @@ def _calibrate(frequency_sq_of, target: float, name: str, lower_bound: float) ->
 def calibrate_bending_stiffness(target_frequency: float, in_plane: bool, ops: RitzOperators | None = None) -> float:
     """EI* such that the lowest rotating bending frequency is ``target_frequency`` /rev."""
     ops = ops or bending_operators()
-    zero = 0.0 if in_plane else 1.0   # EI* -> 0: a root-hinged string, omega^2 = 1 (lag: 1 - 1)
+    # EI* -> 0: a root-hinged string, omega^2 = 1 (lag: 1 - 1) exactly, but the Ritz basis (clamped
+    # polynomials) keeps some stiffness of its own: lag 0.048467/rev, flap 1.0012/rev at zero EI*
+    zero = bending_eigen(ops, 0.0, in_plane)[0][0]
     name = "omega_v" if in_plane else "omega_w"
     return _calibrate(lambda s: bending_eigen(ops, s, in_plane)[0][0], target_frequency, name, zero)
 

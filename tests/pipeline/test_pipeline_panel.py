@@ -863,8 +863,8 @@ def test_zero_collective_3d_lag_root_converges_to_the_profile_drag_root_of_strip
 
 
 def test_eigen_stage_keeps_the_roots_the_continuation_did_not_lose():
-    """``eigen._followed_roots``: when the continuation loses one root, every other root is followed on its own
-    and kept, and the lost one is named with its reason; when it loses all, the first error is raised."""
+    """``eigen._followed_roots``: when the continuation loses one root, the others are kept and the lost one is
+    named with its reason (in one ``panel_roots`` call); when it loses all, the stage fails naming them."""
     from types import SimpleNamespace
 
     from pipeline.stages import eigen
@@ -872,13 +872,20 @@ def test_eigen_stage_keeps_the_roots_the_continuation_did_not_lose():
     pairs = [("lag", 1), ("flap", 1), ("torsion", 1)]
     lin = SimpleNamespace(structure_roots=SimpleNamespace(mode=[m for m, _ in pairs], order=[o for _, o in pairs]))
 
-    def fake_panel_roots(lost):
-        def panel_roots(lin, blade, space, roots=None):
-            asked = roots or pairs
-            for mode, order in asked:
-                if (mode, order) in lost:
+    calls = []
+
+    def fake_panel_roots(failing):
+        def panel_roots(lin, blade, space, roots=None, lost=None):
+            calls.append(roots)
+            kept = []
+            for mode, order in roots or pairs:
+                if (mode, order) not in failing:
+                    kept.append(SimpleNamespace(mode=mode, order=order))
+                elif lost is None:
                     raise RuntimeError(f"lost the {mode} #{order} root at coupling 0.8500")
-            return [SimpleNamespace(mode=m, order=o) for m, o in asked]
+                else:
+                    lost.append((mode, order, f"lost the {mode} #{order} root at coupling 0.8500"))
+            return kept
         return panel_roots
 
     roots, lost = eigen._followed_roots(fake_panel_roots(set()), lin, None, None)
@@ -886,5 +893,6 @@ def test_eigen_stage_keeps_the_roots_the_continuation_did_not_lose():
     roots, lost = eigen._followed_roots(fake_panel_roots({("flap", 1)}), lin, None, None)
     assert [(r.mode, r.order) for r in roots] == [("lag", 1), ("torsion", 1)]
     assert lost == [{"mode": "flap", "order": 1, "reason": "lost the flap #1 root at coupling 0.8500"}]
-    with pytest.raises(RuntimeError, match="lost the lag #1 root"):
+    assert calls == [None, None]        # every root in one call, none followed again on its own
+    with pytest.raises(RuntimeError, match="lost the lag #1 root.*lost the torsion #1 root"):
         eigen._followed_roots(fake_panel_roots(set(pairs)), lin, None, None)
