@@ -131,3 +131,41 @@ def test_landgrebe_far_wake_continues_the_laws_with_its_own_step():
     fc = w.far_corners()
     assert fc.shape == (2 * 5 * 54, 4, 3) and np.all(_area_vectors(fc)[:, 2] > 0)
     np.testing.assert_allclose(fc.reshape(10, 54, 4, 3)[:, 0, 0], w.markers[:, -1, :-1].reshape(10, 3))
+
+
+def test_kutta_fraction_shortens_the_kutta_panel_and_shifts_every_row_by_the_same_age():
+    """wake.kutta_fraction f: markers at ages dpsi (0, f, 1 + f, ...), so the Kutta panel spans f dpsi and
+    every wake row one step, (r + f .. r + 1 + f) dpsi; the far wake starts at the last dynamic marker.  The
+    free-wake sweep integrates the same ages: with no induced velocity it gives back the rigid wake whose
+    markers sit at azimuth -age, the first step f dpsi long."""
+    from rotorcore.aero.wake import WakeGeometry, convect_markers, marker_ages
+
+    s = rotor_blades(collective=np.deg2rad(8.0), n_chord=8, n_span=5)
+    ct, sig, dpsi, f = 0.005, 0.05, np.deg2rad(10.0), 0.25
+    w = landgrebe_hover_wake(s.te_points, thrust_coefficient=ct, solidity=sig, dpsi=dpsi, n_revolutions=2,
+                             far_revolutions=1, kutta_fraction=f)
+    plain = landgrebe_hover_wake(s.te_points, thrust_coefficient=ct, solidity=sig, dpsi=dpsi, n_revolutions=2)
+    assert w.kutta_fraction == f and w.n_rows == plain.n_rows == 72
+    np.testing.assert_allclose(w.ages, dpsi * np.r_[0.0, f + np.arange(73)], rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(plain.ages, dpsi * np.arange(74))
+    np.testing.assert_array_equal(marker_ages(dpsi, 72), plain.ages)
+    tip = w.markers[0, :, -1]
+    az = np.unwrap(np.arctan2(tip[:, 1], tip[:, 0]))
+    np.testing.assert_allclose(az - az[0], -w.ages, atol=1e-12)
+    np.testing.assert_allclose(np.hypot(tip[:, 0], tip[:, 1]) / np.hypot(*tip[0, :2]),
+                               0.78 + 0.22 * np.exp(-(0.145 + 27 * ct) * w.ages), rtol=1e-12)
+    np.testing.assert_array_equal(w.far_markers[:, 0], w.markers[:, -1])
+    # Kutta panel: f dpsi of arc at the tip; rows one dpsi
+    kutta_arc = np.linalg.norm(w.kutta_corners().reshape(2, 5, 4, 3)[0, -1, 2] - w.markers[0, 0, -1])
+    row_arc = np.linalg.norm(w.markers[0, 2, -1] - w.markers[0, 1, -1])
+    assert kutta_arc / row_arc == pytest.approx(f, rel=0.02)
+    # the relaxation sweep with zero induced velocity: markers back at azimuth -age (no z change, flat lines)
+    flat = WakeGeometry(markers=np.repeat(s.te_points[:, None], 74, axis=1), dpsi=dpsi, kutta_fraction=f)
+    swept = convect_markers(flat, np.zeros_like(flat.markers), relaxation=1.0)
+    tip = swept.markers[0, :, -1]
+    np.testing.assert_allclose(np.unwrap(np.arctan2(tip[:, 1], tip[:, 0])) - np.arctan2(tip[0, 1], tip[0, 0]),
+                               -flat.ages, atol=1e-12)
+    assert swept.kutta_fraction == f
+    for bad in (0.0, 1.5, float("nan")):
+        with pytest.raises(ValueError, match="kutta_fraction"):
+            WakeGeometry(markers=flat.markers, dpsi=dpsi, kutta_fraction=bad)

@@ -16,3 +16,4 @@ prescribed_rollup: true       # Betz roll-up of the prescribed wake's outboard l
 rollup_station: integer       # integer | smooth: fractional self-consistent roll-up station, wake smooth in pitch (README)
 min_thrust_coefficient: 2.5e-4  # floor on the wake geometry's C_T (null: none); lets the 3-D chain run near 0 deg (README)
 blade_clearance: 0.15         # chords the hover wake's markers are kept from the blade surfaces (roll-up prescribed and free wake)
+kutta_fraction: 1.0           # Kutta panel span / time step, (0, 1]: 1 plain lattice (default); 0.25 Katz-Plotkin, converges faster in dpsi (README)

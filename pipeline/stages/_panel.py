@@ -38,7 +38,8 @@ PANEL_MODULES = ("pipeline.stages._panel", "rotorcore.aero.panel_aero", "rotorco
 WAKE_FIELDS = ("kind", "revolutions", "near_wake_blend_deg", "last_row_decay", "last_row_margin",
                "free_wake_iterations", "free_wake_rollup_deg",
                "far_revolutions", "core_radius_over_chord", "relaxation", "prescribed_rollup",
-               "rollup_station", "min_thrust_coefficient", "free_wake_stop", "blade_clearance")
+               "rollup_station", "min_thrust_coefficient", "free_wake_stop", "blade_clearance",
+               "kutta_fraction")
 
 
 def wake_subset(wake: Mapping[str, Any], kind: str | None = None) -> dict[str, Any]:
@@ -82,7 +83,8 @@ def panel_settings(config: Mapping[str, Any]):
                              ("prescribed_rollup", "prescribed_rollup", bool),
                              ("rollup_station", "rollup_station", str),
                              ("free_wake_stop", "free_wake_stop", str),
-                             ("blade_clearance", "blade_clearance", float)):
+                             ("blade_clearance", "blade_clearance", float),
+                             ("kutta_fraction", "kutta_fraction", float)):
         if wake.get(key) is not None:
             kw[field] = cast(wake[key])
     return PanelSettings(**kw)
@@ -103,7 +105,8 @@ def rigid_precone(rotor: Mapping[str, Any]) -> float:
 
 
 def wake_arrays(wake) -> dict[str, np.ndarray]:
-    out = {"markers": np.asarray(wake.markers), "dpsi": np.asarray(float(wake.dpsi))}
+    out = {"markers": np.asarray(wake.markers), "dpsi": np.asarray(float(wake.dpsi)),
+           "kutta_fraction": np.asarray(float(getattr(wake, "kutta_fraction", 1.0)))}
     far = getattr(wake, "far_markers", None)
     if far is not None:
         out["far_markers"] = np.asarray(far)
@@ -113,7 +116,8 @@ def wake_arrays(wake) -> dict[str, np.ndarray]:
 def wake_from_arrays(arrays: Mapping[str, np.ndarray]):
     from rotorcore.aero.wake import WakeGeometry
 
-    kw = {"markers": np.array(arrays["markers"]), "dpsi": float(arrays["dpsi"])}
+    kw = {"markers": np.array(arrays["markers"]), "dpsi": float(arrays["dpsi"]),
+          "kutta_fraction": float(arrays["kutta_fraction"]) if "kutta_fraction" in arrays else 1.0}
     if "far_markers" in arrays:
         kw["far_markers"] = np.array(arrays["far_markers"])
     return WakeGeometry(**kw)

@@ -68,7 +68,7 @@ def assemble_panel_system(surface: LiftingSurface, wake: WakeGeometry, *,
                           last_row_factor: float = 1.0 - 1e-4, far_field_factor: float = 5.0) -> PanelModel:
     """Influence matrices of paper Eq. (1): A11 = [[C, C^K], [-D, I]], A12 = [[C^W], [0]], S.
 
-    Kutta panel of strip s = blade * n_span + j is the wake age panel 0..dpsi behind the trailing edge; its strength
+    Kutta panel of strip s = blade * n_span + j is the wake age panel 0..f dpsi behind the trailing edge; its strength
     is mu_upperTE - mu_lowerTE of that strip.  Returns a PanelModel; sizes n_body = surface.n_panels,
     n_strips = surface.n_blades * surface.n_span, n_wake = n_strips * wake.n_rows.
     A far wake (``wake.far_markers``) adds its doublet influence, summed per strip, to the steady columns
@@ -317,7 +317,8 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
                           rollup: bool = False, clearance: float | None = None, far_revolutions: float = 0.0,
                           far_dpsi: float | None = None, rollup_age: float | None = None,
                           min_wake_thrust: float = 0.0, station: str = "integer",
-                          station_tolerance: float = 2e-3, station_iterations: int = 12) -> HoverSolution:
+                          station_tolerance: float = 2e-3, station_iterations: int = 12,
+                          kutta_fraction: float = 1.0) -> HoverSolution:
     """Steady hover with the Landgrebe prescribed wake whose C_T equals the panel C_T on it (a fixed point).
 
     The wake is a function of its C_T, C_w; the panel solution on it gives C_T(C_w).  The fixed point
@@ -365,6 +366,7 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
     unstable (Table-1 rotor at 0 deg: max |z| 1.020 / 1.0019 / 1.0006 / 0.9997 at a wake C_T of 1e-6 / 1e-4 /
     1.5e-4 / 2e-4; at 2.5e-4 only the accumulated last-row multipliers remain near 1, which
     ``rotorcore.mrom.stabilise_last_row`` handles); the floor gives it the descent of a lightly loaded rotor.
+    kutta_fraction (default 1, the plain lattice): the Kutta panel's age span over dpsi (``wake.WakeGeometry``).
     Angles in rad, C_T = T / (rho pi R^2 (Omega R)^2).
     """
     if not (np.isfinite(min_wake_thrust) and 0.0 <= min_wake_thrust < PRESCRIBED_MAX_THRUST):
@@ -382,7 +384,8 @@ def hover_prescribed_wake(surface: LiftingSurface, *, solidity: float, dpsi: flo
         wake = landgrebe_hover_wake(surface.te_points, thrust_coefficient=c_wake, solidity=solidity, dpsi=dpsi,
                                     n_revolutions=n_revolutions, constants=cst, first_tip_station=tip,
                                     far_revolutions=far_revolutions, far_dpsi=far_dpsi,
-                                    rollup_age=rollup_age if rollup else None, blend=blend)
+                                    rollup_age=rollup_age if rollup else None, blend=blend,
+                                    kutta_fraction=kutta_fraction)
         if clearance is not None:
             wake = keep_clear_of_blades(wake, surface, clearance * surface.chord)
         out = (*_steady_hover_on(surface, wake, last_row_factor), c_wake)     # state[7]: the wake's C_T
@@ -572,7 +575,7 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
                     far_revolutions: float = 0.0, converged_sweeps: int = 3,
                     start: str = "far", rollup_age: float | None = np.deg2rad(15.0),
                     min_wake_thrust: float = 0.0, station: str = "integer",
-                    stop_rule: str = "step") -> HoverSolution:
+                    stop_rule: str = "step", kutta_fraction: float = 1.0) -> HoverSolution:
     """Steady hover with a free wake relaxed in the rotating frame (THEORY §4.3), started (unless ``initial``
     is given) from the roll-up Landgrebe wake with the same clearance.  start = "far" (default): that wake
     iterated on C_T with its far_revolutions of steady far wake; start = "extended": iterated without far wake,
@@ -596,6 +599,7 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
     (``wake.roll_up_lines``: Betz roll-up into one free tip vortex).  It needs a start wake with a roll-up
     station (``rollup_station`` not None) and has no effect otherwise.  Without it the Table-1 rotor's wake
     never settled (8 deg: C_T 0.0023-0.0037 from sweep to sweep; with it 0.00337 in 8 sweeps).
+    kutta_fraction: as ``hover_prescribed_wake`` (the start wake's, kept by the relaxation).
     station: how the start wake's roll-up station is found (``hover_prescribed_wake``); "smooth" also blends
     the lines next to the fractional station into the roll-up group (``wake.roll_up_lines`` blend=True).
     start = "extended" rebuilds its start wake at the integer station argmax(mu_K) + 1 either way.
@@ -620,12 +624,14 @@ def hover_free_wake(surface: LiftingSurface, *, solidity: float, dpsi: float = n
         start = hover_prescribed_wake(surface, solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions,
                                       last_row_factor=last_row_factor, rollup=True, clearance=clearance,
                                       far_revolutions=far_revolutions if mode == "far" else 0.0,
-                                      min_wake_thrust=min_wake_thrust, station=station)
+                                      min_wake_thrust=min_wake_thrust, station=station,
+                                      kutta_fraction=kutta_fraction)
         if far_revolutions > 0.0 and mode == "extended":
             tip = int(np.argmax(start.solution.mu_kutta[:surface.n_span])) + 1
             w = landgrebe_hover_wake(surface.te_points, thrust_coefficient=start.thrust_coefficient,
                                      solidity=solidity, dpsi=dpsi, n_revolutions=n_revolutions,
-                                     first_tip_station=tip, far_revolutions=far_revolutions)
+                                     first_tip_station=tip, far_revolutions=far_revolutions,
+                                     kutta_fraction=kutta_fraction)
             w = keep_clear_of_blades(w, surface, clearance * surface.chord)
             out = _steady_hover_on(surface, w, last_row_factor)
             start = HoverSolution(*out, (out[5],))

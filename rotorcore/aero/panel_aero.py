@@ -88,6 +88,9 @@ class PanelSettings:
         lies in the rotor plane, the next blade runs through the returning sheet, and the wake-only system is
         unstable (Table-1 rotor at 0 / 0.5 deg: max |z| 1.020 / 1.003); the pipeline's default 2.5e-4, just below
         the Table-1 rotor's 2.7e-4 at 1 deg, lets the 3-D chain run from 0 deg and leaves 1 deg and up unchanged
+    kutta_fraction : the Kutta panel's wake-age span over dpsi, in (0, 1] (``wake.WakeGeometry``): the
+        vorticity shed in the last step sits that fraction of a step behind the trailing edge.  1 (default) is
+        the plain lattice; 0.25 follows Katz & Plotkin and converges faster in dpsi (README, "Time step")
     """
 
     n_chord: int = 28
@@ -110,6 +113,7 @@ class PanelSettings:
     rollup_station: str = "integer"
     min_wake_thrust: float = 0.0
     blade_clearance: float = 0.15
+    kutta_fraction: float = 1.0
 
     def __post_init__(self):
         if self.wake_model not in ("free", "prescribed"):
@@ -146,6 +150,8 @@ class PanelSettings:
                              f"got {self.free_wake_stop!r}")
         if not (math.isfinite(self.blade_clearance) and 0.0 < self.blade_clearance <= 1.0):
             raise ValueError(f"PanelSettings.blade_clearance must lie in (0, 1] chords, got {self.blade_clearance!r}")
+        if not (isinstance(self.kutta_fraction, (int, float)) and 0.0 < self.kutta_fraction <= 1.0):
+            raise ValueError(f"PanelSettings.kutta_fraction must lie in (0, 1], got {self.kutta_fraction!r}")
         if not self.blend_age > 0.0:        # also rejects nan; 0 would divide the blend weight by zero
             raise ValueError(f"PanelSettings.blend_age must be > 0 deg, got {math.degrees(self.blend_age)!r} deg")
 
@@ -183,7 +189,8 @@ def hover_wake(params: RotorParameters, settings: PanelSettings, pitch: float,
                                          last_row_factor=settings.last_row_factor,
                                          far_revolutions=settings.far_revolutions,
                                          min_wake_thrust=settings.min_wake_thrust,
-                                         station=settings.rollup_station, **rollup)
+                                         station=settings.rollup_station,
+                                         kutta_fraction=settings.kutta_fraction, **rollup)
     return bem.hover_free_wake(surf, solidity=params.solidity, dpsi=settings.dpsi,
                                n_revolutions=settings.n_revolutions, last_row_factor=settings.last_row_factor,
                                max_iterations=settings.free_wake_iterations, stop_rule=settings.free_wake_stop,
@@ -191,7 +198,7 @@ def hover_wake(params: RotorParameters, settings: PanelSettings, pitch: float,
                                core_radius=settings.core_radius_over_chord * params.chord_over_R,
                                relaxation=settings.free_wake_relaxation, rollup_age=settings.free_wake_rollup,
                                min_wake_thrust=settings.min_wake_thrust, station=settings.rollup_station,
-                               clearance=settings.blade_clearance)
+                               clearance=settings.blade_clearance, kutta_fraction=settings.kutta_fraction)
 
 
 @dataclass(frozen=True)

@@ -3,9 +3,11 @@
 Nondimensionalisation: lengths by R, time by 1/Omega (wake age psi_w in rad), velocities by Omega R.
 The wake is a lattice of markers trailed from each blade's trailing-edge stations:
 
-    markers[k, a, j] : blade k, wake age a * dpsi (a = 0 is the trailing edge), station j = 0..n_span
+    markers[k, a, j] : blade k, wake age ages[a] (a = 0 is the trailing edge), station j = 0..n_span
 
-Panel (k, a, j) spans ages a..a+1 and stations j..j+1.  Age panel a = 0 is the Kutta panel of strip
+with ages = dpsi * (0, f, 1 + f, 2 + f, ...) (``WakeGeometry.ages``; f = ``kutta_fraction``, 1 by default:
+the plain lattice, ages a * dpsi).  Panel (k, a, j) spans ages[a]..ages[a+1] and stations j..j+1.  Age
+panel a = 0 is the Kutta panel of strip
 (k, j); age panel a = r + 1 is wake row r of the shared contract (``rotorcore.aero.discrete.WakeLayout``:
 wake index = strip * n_rows + row, strip = k * n_span + j).  The wake is steady in the rotating frame, so
 its panels never move during a time march; only the strengths shift (THEORY.md §4.2).
@@ -32,11 +34,27 @@ class WakeGeometry:
 
     far_markers : None or (n_blades, n_far + 1, n_span + 1, 3), the steady far-wake continuation; its first
     age is the last dynamic marker (``markers[:, -1]``).
+    kutta_fraction : f in (0, 1], the Kutta panel's age span over dpsi: the vorticity shed in the last step
+    sits f dpsi behind the trailing edge and wake row r spans ages (r + f .. r + 1 + f) dpsi.  1 (default) is
+    the plain lattice; Katz & Plotkin (§13.8) put the newest shed vortex 0.2-0.3 of the step behind the
+    edge, which removes most of the plain lattice's phase lead of the unsteady lift at a coarse step
+    (tests/test_wing.py: 6.9 -> 1.4 deg at U dt = 0.8 c, k = 0.0625).
     """
 
     markers: np.ndarray
     dpsi: float
     far_markers: np.ndarray | None = None
+    kutta_fraction: float = 1.0
+
+    def __post_init__(self):
+        f = self.kutta_fraction
+        if not (isinstance(f, (int, float)) and 0.0 < f <= 1.0):
+            raise ValueError(f"WakeGeometry.kutta_fraction must lie in (0, 1], got {f!r}")
+
+    @property
+    def ages(self) -> np.ndarray:
+        """(n_rows + 2,) wake age [rad] of each marker row: dpsi * (0, f, 1 + f, ...)."""
+        return marker_ages(self.dpsi, self.markers.shape[1] - 2, self.kutta_fraction)
 
     @property
     def n_far_rows(self) -> int:
@@ -48,7 +66,8 @@ class WakeGeometry:
         with the displacement of the oldest dynamic marker so that it stays attached."""
         if far_markers is None and self.far_markers is not None:
             far_markers = self.far_markers + (markers[:, -1] - self.markers[:, -1])[:, None]
-        return WakeGeometry(markers=markers, dpsi=self.dpsi, far_markers=far_markers)
+        return WakeGeometry(markers=markers, dpsi=self.dpsi, far_markers=far_markers,
+                            kutta_fraction=self.kutta_fraction)
 
     @property
     def n_blades(self) -> int:
@@ -74,7 +93,7 @@ class WakeGeometry:
         return np.swapaxes(quad, 1, 2)                        # (nb, ns, n_age_panels, 4, 3)
 
     def kutta_corners(self) -> np.ndarray:
-        """(n_strips, 4, 3) corners of the Kutta panels (age 0..dpsi), strip = blade * n_span + j."""
+        """(n_strips, 4, 3) corners of the Kutta panels (age 0..f dpsi), strip = blade * n_span + j."""
         return self._panels(slice(0, 2)).reshape(-1, 4, 3)
 
     def wake_corners(self) -> np.ndarray:
@@ -92,6 +111,11 @@ class WakeGeometry:
     def all_corners(self) -> np.ndarray:
         """(n_strips * (n_rows + 1), 4, 3): Kutta panel followed by its rows, strip-major."""
         return self._panels(slice(None)).reshape(-1, 4, 3)
+
+
+def marker_ages(dpsi: float, n_rows: int, kutta_fraction: float = 1.0) -> np.ndarray:
+    """(n_rows + 2,) marker ages [rad] dpsi * (0, f, 1 + f, ..., n_rows + f) of a wake with n_rows rows."""
+    return dpsi * np.r_[0.0, kutta_fraction + np.arange(n_rows + 1)]
 
 
 @dataclass(frozen=True)
@@ -145,7 +169,7 @@ def landgrebe_hover_wake(te_points: np.ndarray, *, thrust_coefficient: float, so
                          constants: LandgrebeConstants = LandgrebeConstants(),
                          first_tip_station: float | None = None, far_revolutions: float = 0.0,
                          far_dpsi: float | None = None, rollup_age: float | None = None,
-                         blend: bool = False) -> WakeGeometry:
+                         blend: bool = False, kutta_fraction: float = 1.0) -> WakeGeometry:
     """Prescribed hover wake trailed from the trailing-edge stations te_points (n_blades, n_span + 1, 3).
 
     The blades turn towards +y (about +z), so in the rotating frame a marker of age psi_w sits at the azimuth of
@@ -159,10 +183,12 @@ def landgrebe_hover_wake(te_points: np.ndarray, *, thrust_coefficient: float, so
     each tip-law line keeps its own contracted radius.
     far_revolutions > 0 adds the steady far wake: the same laws continued for that many further revolutions
     with the age step far_dpsi (rad, default max(dpsi, 10 deg)).
+    kutta_fraction : the Kutta panel's span over dpsi (``WakeGeometry``): markers at the ages
+    ``marker_ages(dpsi, n_rows, kutta_fraction)``.
     """
     te = np.asarray(te_points, dtype=float)
     n_rows = int(round(2.0 * np.pi * n_revolutions / dpsi))
-    ages = dpsi * np.arange(n_rows + 2)
+    ages = marker_ages(dpsi, n_rows, kutta_fraction)
     kw = dict(thrust_coefficient=thrust_coefficient, solidity=solidity, twist_deg=twist_deg, constants=constants,
               first_tip_station=first_tip_station, rollup_age=rollup_age, blend=blend)
     markers = _landgrebe_markers(te, ages, **kw)
@@ -171,7 +197,7 @@ def landgrebe_hover_wake(te_points: np.ndarray, *, thrust_coefficient: float, so
         step = max(dpsi, np.deg2rad(10.0)) if far_dpsi is None else float(far_dpsi)
         n_far = max(1, int(round(2.0 * np.pi * far_revolutions / step)))
         far = _landgrebe_markers(te, ages[-1] + step * np.arange(n_far + 1), **kw)
-    return WakeGeometry(markers=markers, dpsi=float(dpsi), far_markers=far)
+    return WakeGeometry(markers=markers, dpsi=float(dpsi), far_markers=far, kutta_fraction=float(kutta_fraction))
 
 
 def _landgrebe_markers(te: np.ndarray, ages: np.ndarray, *, thrust_coefficient, solidity, twist_deg, constants,
@@ -266,11 +292,14 @@ def convect_markers(wake: WakeGeometry, marker_velocity: np.ndarray, *, relaxati
     n_age = m_old.shape[1]
     if free_ages is not None and free_ages < n_age:
         for a in range(free_ages, n_age):
-            vel[:, a] = _rotate_z(vel[:, free_ages - 1], -(a - free_ages + 1) * wake.dpsi)
-    h = wake.dpsi
+            span = (a - free_ages + 1) * wake.dpsi           # age from the last free marker to marker a
+            if free_ages == 1:
+                span -= (1.0 - wake.kutta_fraction) * wake.dpsi
+            vel[:, a] = _rotate_z(vel[:, free_ages - 1], -span)
     new = np.empty_like(m_old)
     new[:, 0] = m_old[:, 0]
     for a in range(n_age - 1):
+        h = wake.kutta_fraction * wake.dpsi if a == 0 else wake.dpsi      # age step of this marker interval
         step = 0.5 * h * (vel[:, a] + _rotate_z(vel[:, a + 1], h))
         new[:, a + 1] = _rotate_z(new[:, a] + step, -h)
     return wake.with_markers(m_old + relaxation * (new - m_old))
@@ -303,8 +332,7 @@ def roll_up_lines(wake: WakeGeometry, trailed_strength: np.ndarray, first_line: 
     m = wake.markers.copy()
     group = m[:, :, first:]
     centre = np.einsum("kajx,j->kax", group, g) / total
-    ages = wake.dpsi * np.arange(m.shape[1])
-    weight = np.maximum(np.exp(-ages / rollup_age), 1e-3)[None, :, None, None]
+    weight = np.maximum(np.exp(-wake.ages / rollup_age), 1e-3)[None, :, None, None]
     rolled = centre[:, :, None] + weight * (group - centre[:, :, None])
     part = share[first:][None, None, :, None]
     m[:, :, first:] = np.where(part == 1.0, rolled, group + part * (rolled - group))
@@ -318,8 +346,7 @@ def follow_trailing_edge(wake: WakeGeometry, te_points: np.ndarray, *, blend_age
     te_points : (n_blades, n_span + 1, 3) new trailing-edge points.
     """
     shift = np.asarray(te_points, dtype=float) - wake.markers[:, 0]
-    ages = wake.dpsi * np.arange(wake.markers.shape[1])
-    weight = np.clip(1.0 - ages / blend_age, 0.0, 1.0)
+    weight = np.clip(1.0 - wake.ages / blend_age, 0.0, 1.0)
     return wake.with_markers(wake.markers + weight[None, :, None, None] * shift[:, None])
 
 
@@ -336,7 +363,7 @@ def flat_wake(te_points: np.ndarray, *, direction: np.ndarray, row_length: float
     d = np.asarray(direction, dtype=float) / np.linalg.norm(direction)
     ages = row_length * np.r_[0.0, kutta_fraction + np.arange(n_rows + 1)]
     markers = te[:, None, :, :] + ages[None, :, None, None] * d
-    return WakeGeometry(markers=markers, dpsi=float(row_length))
+    return WakeGeometry(markers=markers, dpsi=float(row_length), kutta_fraction=float(kutta_fraction))
 
 
 def keep_clear_of_blades(wake: WakeGeometry, surface, clearance: float,

@@ -117,6 +117,8 @@ def test_wake_thrust_floor_reaches_the_panel_settings(compose):
     ("wake.near_wake_blend_deg=0", "wake.near_wake_blend_deg"),      # 0: the blend weight divides by zero
     ("wake.free_wake_stop=mean", "wake.free_wake_stop"),             # step | window
     ("wake.blade_clearance=0", "wake.blade_clearance"),              # (0, 1] chords
+    ("wake.kutta_fraction=0", "wake.kutta_fraction"),                # (0, 1]: the Kutta panel spans f dpsi
+    ("wake.kutta_fraction=1.5", "wake.kutta_fraction"),
     ("solver.dpsi_deg=45", "solver.dpsi_deg"),             # the panel model's wake step is at most 30 deg
 ])
 def test_impossible_panel_settings_name_their_config_key_before_anything_runs(compose, override, key):
