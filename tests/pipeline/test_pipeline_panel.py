@@ -611,6 +611,33 @@ def test_truncated_wake_drops_the_oldest_row_and_the_full_mrom_still_equals_dire
     assert abs(float(flap0["imag_per_rev"].iloc[0]) - direct.loc[("flap", 1), "imag_per_rev"]) > 1e-3
 
 
+def test_kutta_fraction_reaches_the_stored_wake_and_moves_the_direct_roots(run):
+    """wake.kutta_fraction=0.25: the geometry stage builds the wake with it and stores it (the later stages read
+    it back with the wake: marker ages dpsi (0, 0.25, 1.25, ...)), and the direct roots move against the plain
+    lattice's on the same rotor, while the MROM with every wake mode still reproduces them."""
+    from pipeline.plan import build_plan
+    from pipeline.stages import default_registry
+    from pipeline.stages._panel import wake_from_arrays
+
+    overrides = ("wake.kutta_fraction=0.25", "sweep.n_modes=[10000]", "sweep.response_pitch_deg=[]")
+    manifest = run_study(run["compose"](*overrides))
+    assert set(statuses(manifest)["geometry"]) == {"computed"}
+    plan = build_plan(run["compose"](*overrides), default_registry())
+    wake = wake_from_arrays(run["store"].read("geometry", plan.by_stage("geometry")[0].key).arrays)
+    assert wake.kutta_fraction == 0.25
+    np.testing.assert_allclose(wake.ages[:3], math.radians(15.0) * np.array([0.0, 0.25, 1.25]), atol=1e-15)
+    eig = pd.read_csv(run["outputs"] / "studies" / "smoke" / "eigenvalues.csv")
+    direct = eig[eig["method"] == "direct"].set_index(["mode", "order"])
+    full = eig[eig["method"] == "mrom"].set_index(["mode", "order"])
+    plain = run["tables"]["eigenvalues"]
+    plain = plain[plain["method"] == "direct"].set_index(["mode", "order"])
+    assert len(full) == len(direct) == len(plain) > 0
+    for key, row in direct.iterrows():
+        assert full.loc[key, "real_per_rev"] == pytest.approx(row["real_per_rev"], abs=1e-6), key
+    moved = (direct["real_per_rev"] - plain["real_per_rev"]).abs()
+    assert moved.max() > 1e-2, moved          # measured: first torsion root 0.052 per rev, first flap 0.022
+
+
 def test_report_warns_about_an_unstable_wake_only_system(run):
     """The coarse 1-revolution wake with decay 1e-3 and no adaptation (last_row_margin null) has |z| = 1.004
     (measured): report.md names the pitch and says what it affects."""
