@@ -90,7 +90,7 @@ class PanelSettings:
         the Table-1 rotor's 2.7e-4 at 1 deg, lets the 3-D chain run from 0 deg and leaves 1 deg and up unchanged
     kutta_fraction : the Kutta panel's wake-age span over dpsi, in (0, 1] (``wake.WakeGeometry``): the
         vorticity shed in the last step sits that fraction of a step behind the trailing edge.  1 (default) is
-        the plain lattice; 0.25 follows Katz & Plotkin and converges faster in dpsi (README, "Time step")
+        the plain lattice; 0.25 follows Katz & Plotkin and converges faster in dpsi (README, "Harmonic motion")
     """
 
     n_chord: int = 28
