@@ -10,8 +10,9 @@ Measured at 13 deg (2026-12-24), lag 1 / torsion 1 at 5 / 2.5 / 1.25 / 0.625 deg
   plain lattice (wake.kutta_fraction=1, the default): Re s -0.0622 / -0.0626 / -0.0638 / -0.0650 and
     -0.440 / -0.444 / -0.441 / -0.438, torsion frequency 2.164 / 2.181 / 2.201 / 2.220 per rev;
   wake.kutta_fraction=0.25: -0.0686 / -0.0723 / -0.0734 / -0.0726 and -0.369 / -0.352 / -0.352 / -0.371,
-    2.278 / 2.303 / 2.310 / 2.315 per rev (0.5: lag -0.0627 / -0.0653 / -0.0674 at 5 / 2.5 / 1.25 deg); at
-    0.625 deg its Betz roll-up station steps from 7 to 8, which moves the torsion damping by 0.02.
+    2.278 / 2.303 / 2.310 / 2.315 per rev (0.5: lag -0.0627 / -0.0653 / -0.0674 at 5 / 2.5 / 1.25 deg); its
+    torsion damping moves by 0.02 from 1.25 to 0.625 deg, with the integer roll-up station (7 -> 8) and with
+    wake.rollup_station=smooth (7.50 at both) alike: not explained.
 The plain lattice converges slowly in the step (its shed vorticity a whole step behind the trailing edge;
 tests/test_wing.py, Theodorsen), so its 5 deg roots are not step-converged: the lag root is more stable at a
 finer step, which still does not bring the flutter onset down to the paper's 11 deg.  Flap 1 moves by < 0.004.
