@@ -6,16 +6,18 @@ The paper marches at 0.25 deg; the pipeline's default is 5 deg.  For one pitch o
 (flutter_boundary properties; any Hydra overrides after the options) this builds the equilibrium and linear
 model at each step (the flutter stage's chain, ``pipeline.stages._wakes.equilibrium_chain``) and prints the
 lag 1, flap 1 and torsion 1 roots s [per rev] of the direct wake, with the wake size and the wall time.
-Measured at 13 deg (2026-12-24), lag 1 / torsion 1 at 5 / 2.5 / 1.25 / 0.625 deg:
-  plain lattice (wake.kutta_fraction=1, the default): Re s -0.0622 / -0.0626 / -0.0638 / -0.0650 and
-    -0.440 / -0.444 / -0.441 / -0.438, torsion frequency 2.164 / 2.181 / 2.201 / 2.220 per rev;
-  wake.kutta_fraction=0.25: -0.0686 / -0.0723 / -0.0734 / -0.0726 and -0.369 / -0.352 / -0.352 / -0.371,
-    2.278 / 2.303 / 2.310 / 2.315 per rev (0.5: lag -0.0627 / -0.0653 / -0.0674 at 5 / 2.5 / 1.25 deg); its
-    torsion damping moves by 0.02 from 1.25 to 0.625 deg, with the integer roll-up station (7 -> 8) and with
-    wake.rollup_station=smooth (7.50 at both) alike: not explained.
+Measured at 13 deg (2026-12-24), lag 1 / torsion 1 at 5 / 2.5 / 1.25 / 0.625 deg, with
+wake.blade_clearance=0.001 (the 0.15 c safeguard moves the blade's own near wake at fine steps: it checks every
+marker from the third on, and at 1.25 deg and below those lie within half a chord of the trailing edge; at
+5 deg it changes no root to 4 digits):
+  plain lattice (wake.kutta_fraction=1, the default): Re s -0.0622 / -0.0626 / -0.0640 / -0.0659 and
+    -0.440 / -0.444 / -0.441 / -0.433, torsion frequency 2.164 / 2.181 / 2.205 / 2.229 per rev;
+  wake.kutta_fraction=0.25: -0.0686 / -0.0725 / -0.0743 / -0.0748 and -0.369 / -0.350 / -0.342 / -0.343,
+    2.278 / 2.304 / 2.314 / 2.315 per rev.
 The plain lattice converges slowly in the step (its shed vorticity a whole step behind the trailing edge;
-tests/test_wing.py, Theodorsen), so its 5 deg roots are not step-converged: the lag root is more stable at a
-finer step, which still does not bring the flutter onset down to the paper's 11 deg.  Flap 1 moves by < 0.004.
+tests/test_wing.py, benchmarks/theodorsen_wing.py), so its 5 deg roots are not step-converged: the lag root is
+more stable at a finer step, which moves the flutter onset further from the paper's 11 deg.  Flap 1 moves by
+< 0.004 at 13 deg.
 BLAS threads are capped at one.
 """
 
