@@ -3,7 +3,7 @@
 
     python benchmarks/theodorsen_wing.py [--quick]
 
-Uses the frequency-domain solve of ``tests/test_wing.py`` (``_harmonic_lift``: the frozen-wake discrete system
+Uses the frequency-domain solve of ``tests/test_wing.py`` (``harmonic_lift``: the frozen-wake discrete system
 at z = exp(i omega dt)); aspect ratio 40, 24 spanwise panels, 2 % thick, U = 1, chord 1.
 1. Chordwise refinement (16 / 32 / 64 panels) at U dt = 0.1 c, the newest shed vortex 0.25 U dt behind the
    edge, a 30-chord wake, k = 0.1 / 0.25 / 0.5.
@@ -30,7 +30,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
 import numpy as np  # noqa: E402
-from test_wing import _harmonic_lift, theodorsen_lift  # noqa: E402
+from test_wing import harmonic_lift, theodorsen_lift  # noqa: E402
 
 
 def _row(label, lift):
@@ -48,12 +48,12 @@ def main(argv=None):
     t0 = time.perf_counter()
     print("1. chordwise refinement, U dt = 0.1 c, kutta_fraction 0.25 (|CL| ratio, phase lead deg)")
     for n in (16, 32) if args.quick else (16, 32, 64):
-        _row(f"{n} chordwise", _harmonic_lift((0.1, 0.25, 0.5), n_chord=n))
+        _row(f"{n} chordwise", harmonic_lift((0.1, 0.25, 0.5), n_chord=n))
     print("2. plain lattice against the quarter step, k = 0.0625, 32 chordwise")
     for dt in (0.8,) if args.quick else (0.8, 0.4, 0.2, 0.1):
         for f in (1.0, 0.25):
             _row(f"U dt = {dt:g} c, f = {f:g}",
-                 _harmonic_lift((0.0625,), dt=dt, wake_chords=120.0, kutta_fraction=f))
+                 harmonic_lift((0.0625,), dt=dt, wake_chords=120.0, kutta_fraction=f))
     print(f"({time.perf_counter() - t0:.0f} s)")
 
 

@@ -16,8 +16,9 @@ marker from the third on, and at 1.25 deg and below those lie within half a chor
     2.278 / 2.304 / 2.314 / 2.315 per rev.
 The plain lattice converges slowly in the step (its shed vorticity a whole step behind the trailing edge;
 tests/test_wing.py, benchmarks/theodorsen_wing.py), so its 5 deg roots are not step-converged: the lag root is
-more stable at a finer step, which moves the flutter onset further from the paper's 11 deg.  Flap 1 moves by
-< 0.004 at 13 deg.
+more stable at a finer step.  With the quarter step at 5 deg, closer to the step-converged roots, the
+flutter_boundary onsets come 1.1-1.3 deg later, further from the paper's 11 deg (README; the plain lattice at a
+finer step was not run through the flutter search).  Flap 1 moves by < 0.004 at 13 deg.
 BLAS threads are capped at one.
 """
 

@@ -120,7 +120,7 @@ def test_impulsive_start_initial_lift_ratio_plain_lattice():
     assert 0.45 < ratio[np.argmin(np.abs(s - 0.6))] < 0.65
 
 
-def _harmonic_lift(reduced_frequencies, *, aspect_ratio=40.0, n_chord=32, n_span=24, thickness_ratio=0.02,
+def harmonic_lift(reduced_frequencies, *, aspect_ratio=40.0, n_chord=32, n_span=24, thickness_ratio=0.02,
                    dt=0.1, wake_chords=30.0, kutta_fraction=0.25):
     """CL per unit amplitude of harmonic plunge (h / b, h up) and pitch about the quarter chord (rad, nose up),
     exp(i omega t), of the frozen-wake discrete system in the frequency domain: with every quantity x^n = x z^n,
@@ -179,7 +179,7 @@ def test_harmonic_plunge_and_pitch_follow_theodorsen_with_chordwise_refinement()
     span takes most (steady AR-40 slope 4.9 % below 2 pi by Helmbold), and 0.0 % at k = 0.5).  The bounds were
     set after these values were measured: they are a regression check with that margin, not a textbook tolerance."""
     ks = (0.1, 0.25, 0.5)
-    runs = {n: _harmonic_lift(ks, n_chord=n) for n in (16, 32, 64)}
+    runs = {n: harmonic_lift(ks, n_chord=n) for n in (16, 32, 64)}
     for key in runs[64]:
         ratio = {n: runs[n][key] / theodorsen_lift(*key) for n in runs}
         phase = {n: np.degrees(np.angle(r)) for n, r in ratio.items()}
@@ -196,6 +196,6 @@ def test_harmonic_plunge_and_pitch_follow_theodorsen_with_chordwise_refinement()
                    "U dt = 0.4 / 0.2 / 0.1 c (32 chordwise)")
 def test_harmonic_lift_phase_of_the_plain_lattice_at_the_rotors_step():
     key_plunge, key_pitch = ("plunge", 0.0625), ("pitch", 0.0625)
-    run = _harmonic_lift((0.0625,), dt=0.8, wake_chords=120.0, kutta_fraction=1.0)
+    run = harmonic_lift((0.0625,), dt=0.8, wake_chords=120.0, kutta_fraction=1.0)
     for key in (key_plunge, key_pitch):
         assert abs(np.degrees(np.angle(run[key] / theodorsen_lift(*key)))) < 2.0
