@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from rotorcore.aero import bem, panel_aero
+from rotorcore.aero import bem, geometry, panel_aero
 from rotorcore.aero.panel_aero import PanelSettings
-from rotorcore.aero.wake import keep_clear_of_blades
+from rotorcore.aero.wake import keep_clear_of_blades, landgrebe_hover_wake
 from rotorcore.params import RotorParameters
 
 
@@ -54,3 +54,31 @@ def test_the_prescribed_wake_keeps_its_markers_that_far_from_the_blades(clearanc
     assert np.max(np.abs(again.markers - wake.markers)) < 1e-12
     wider = keep_clear_of_blades(wake, surface, 2.0 * clearance * surface.chord)
     assert np.max(np.abs(wider.markers - wake.markers)) > 0.1 * clearance * surface.chord
+
+
+def test_a_blades_own_near_wake_is_not_lifted_but_other_wakes_are():
+    """At a fine step the third marker of a line lies just behind its own trailing edge (2 deg old: 0.14 c at 0.4 R).
+    The safeguard leaves a blade's own markers younger than half a revolution alone; the same point is cleared
+    when it is another blade's marker, or the blade's own marker a revolution old."""
+    surface = geometry.rotor_blades(n_blades=2, chord=0.1, root_cutout=0.2, n_chord=8, n_span=6,
+                                    collective=math.radians(8.0))
+    dpsi = math.radians(1.0)
+    wake = landgrebe_hover_wake(surface.te_points, thrust_coefficient=0.005, solidity=0.06, dpsi=dpsi,
+                                n_revolutions=1.5)
+    c, clearance, j = surface.chord, 0.15 * surface.chord, 2
+    qc, along, up = surface.quarter_chord[0, j], surface.section_chordwise[0, j], surface.section_normal[0, j]
+    behind_te = qc + 0.85 * c * along + 0.02 * c * up                  # 0.1 c behind blade 0's trailing edge
+    on_chord = qc + 0.25 * c * along + 0.02 * c * up                   # over blade 0's mid-chord
+    old = int(round(1.25 * 2 * math.pi / dpsi))                        # a marker 1.25 rev old
+    cases = {(0, 2, j): behind_te, (1, 2, j): behind_te, (0, old, j): on_chord, (1, old, j): on_chord}
+    m = wake.markers.copy()
+    for (k, a, line), point in cases.items():
+        m[k, a, line] = point
+    cleared = keep_clear_of_blades(wake.with_markers(m), surface, clearance).markers
+    height = {key: float((cleared[key] - qc) @ up) for key in cases}
+    assert np.array_equal(cleared[0, 2, j], behind_te), "blade 0's own near wake was moved"
+    for key in [(1, 2, j), (0, old, j), (1, old, j)]:
+        assert height[key] == pytest.approx(clearance, rel=1e-9), key
+    # the own-age limit is a parameter: with own_age = 0 the old index rule comes back
+    index_rule = keep_clear_of_blades(wake.with_markers(m), surface, clearance, own_age=0.0).markers
+    assert float((index_rule[0, 2, j] - qc) @ up) == pytest.approx(clearance, rel=1e-9)

@@ -367,12 +367,20 @@ def flat_wake(te_points: np.ndarray, *, direction: np.ndarray, row_length: float
 
 
 def keep_clear_of_blades(wake: WakeGeometry, surface, clearance: float,
-                         previous: WakeGeometry | None = None, margin: float | None = None) -> WakeGeometry:
-    """Numerical safeguard of the free-wake relaxation: markers (age >= 2) inside a blade's planform (widened by
-    ``clearance``) that come within ``clearance`` of its chord surface, or that crossed it since ``previous``,
-    are put back at that distance on the side they came from (the side in ``previous`` when given).  The
-    planform is widened chordwise by ``margin`` (default: half a chord) so that a panel between a marker
-    ahead of the leading edge and one under the blade cannot cut through it.
+                         previous: WakeGeometry | None = None, margin: float | None = None,
+                         own_age: float = np.pi) -> WakeGeometry:
+    """Numerical safeguard of the free-wake relaxation: markers (from the third of each line on) inside a
+    blade's planform (widened by ``clearance``) that come within ``clearance`` of its chord surface, or that
+    crossed it since ``previous``, are put back at that distance on the side they came from (the side in
+    ``previous`` when given).  The planform is widened chordwise by ``margin`` (default: half a chord) so that
+    a panel between a marker ahead of the leading edge and one under the blade cannot cut through it.
+
+    A blade's own markers younger than ``own_age`` (wake age in rad of azimuth, default half a revolution) are
+    not checked against that blade: they are its near wake, leaving the trailing edge, and a marker can meet
+    its own blade again only a revolution later.  (Before 2026-12-24 the rule was the marker index alone, so at
+    fine steps, where the third marker lies within half a chord behind the trailing edge, the safeguard lifted
+    each blade's own near wake 0.15 c off its chord plane.)  Markers of the other blades are checked at every
+    age from the third marker on: blade k's wake reaches the following blade at age 2 pi / n_blades.
 
     Far-wake markers (if any) are not checked: they move rigidly with the last dynamic marker of their line.
     (Checking them too was tried: at zero thrust the undescended far-wake revolutions coincide, and pushing
@@ -382,9 +390,12 @@ def keep_clear_of_blades(wake: WakeGeometry, surface, clearance: float,
     guarantee.  surface : geometry.LiftingSurface (strip quarter-chord points, section frames, span axes).
     """
     m = wake.markers.copy()
+    n_blades, n_ages, n_lines = m.shape[:3]
     pts = m[:, 2:].reshape(-1, 3)
     old = pts if previous is None else previous.markers[:, 2:].reshape(-1, 3)
     margin = 0.5 * surface.chord if margin is None else margin
+    owner = np.repeat(np.arange(n_blades), (n_ages - 2) * n_lines)
+    young = np.tile(np.repeat(wake.ages[2:] < own_age, n_lines), n_blades)
     for k in range(surface.n_blades):
         axis = surface.span_axis[k]
         span = pts @ axis
@@ -396,7 +407,7 @@ def keep_clear_of_blades(wake: WakeGeometry, surface, clearance: float,
         eta_old = np.einsum("ij,ij->i", old - qc, normal)
         side = np.where(eta_old >= 0.0, 1.0, -1.0)
         in_planform = inside_span & (xi > -0.25 * surface.chord - margin) & (xi < 0.75 * surface.chord + margin)
-        bad = in_planform & ((np.abs(eta) < clearance) | (np.sign(eta) != side))
+        bad = in_planform & ((np.abs(eta) < clearance) | (np.sign(eta) != side)) & ~((owner == k) & young)
         if np.any(bad):
             pts[bad] += ((side[bad] * clearance - eta[bad])[:, None]) * normal[bad]
     m[:, 2:] = pts.reshape(m[:, 2:].shape)
