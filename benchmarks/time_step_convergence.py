@@ -6,10 +6,10 @@ The paper marches at 0.25 deg; the pipeline's default is 5 deg.  For one pitch o
 (flutter_boundary properties; any Hydra overrides after the options) this builds the equilibrium and linear
 model at each step (the flutter stage's chain, ``pipeline.stages._wakes.equilibrium_chain``) and prints the
 lag 1, flap 1 and torsion 1 roots s [per rev] of the direct wake, with the wake size and the wall time.
-Measured at 13 deg (2026-12-24), lag 1 / torsion 1 at 5 / 2.5 / 1.25 / 0.625 deg, with
-wake.blade_clearance=0.001 (the 0.15 c safeguard moves the blade's own near wake at fine steps: it checks every
-marker from the third on, and at 1.25 deg and below those lie within half a chord of the trailing edge; at
-5 deg it changes no root to 4 digits):
+Measured at 13 deg (2026-12-24), lag 1 / torsion 1 at 5 / 2.5 / 1.25 / 0.625 deg, default 0.15 c blade
+clearance (the same to 4 digits as with the clearance's earlier index rule and wake.blade_clearance=0.001:
+that rule lifted each blade's own near wake at fine steps; ``keep_clear_of_blades`` now skips a blade's own
+markers younger than half a revolution):
   plain lattice (wake.kutta_fraction=1, the default): Re s -0.0622 / -0.0626 / -0.0640 / -0.0659 and
     -0.440 / -0.444 / -0.441 / -0.433, torsion frequency 2.164 / 2.181 / 2.205 / 2.229 per rev;
   wake.kutta_fraction=0.25: -0.0686 / -0.0725 / -0.0743 / -0.0748 and -0.369 / -0.350 / -0.342 / -0.343,

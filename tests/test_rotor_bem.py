@@ -394,7 +394,7 @@ def test_caradonna_tung_cp_at_056_chordwise_meets_the_rms_criterion_except_at_th
     assert free.thrust_coefficient == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
 
 
-@pytest.mark.xfail(strict=True, reason="prescribed roll-up 2 + 20 far: C_T = 0.00422, -8.0%; c_n -27, -18, -14, "
+@pytest.mark.xfail(strict=True, reason="prescribed roll-up 2 + 20 far: C_T = 0.00423, -7.9%; c_n -27, -18, -14, "
                    "+5, +18% at 0.50 ... 0.96 (inboard low, tip high); see report")
 def test_caradonna_tung_prescribed_wake_thrust_and_sectional_normal_force(caradonna_tung):
     h = caradonna_tung["hover"]
