@@ -287,9 +287,11 @@ def test_caradonna_tung_thrust_regression(caradonna_tung):
     5 deg; 3 sweeps below 0.5%), plain Landgrebe 2 rev without far wake (28 x 10, 10 deg).  History: at
     20 x 10 and 10 deg the prescribed value moved 0.004404 -> 0.0043865 when its C_T iteration became a
     bracketed fixed-point solve to 0.1 %; the fixture moved to the pipeline's 28 x 10 / 5 deg / core 0.05 c when
-    the free wake got its Betz roll-up (free 0.004732 at 20 x 10, 10 deg, core 0.1 c, no roll-up)."""
-    assert caradonna_tung["hover"].thrust_coefficient == pytest.approx(0.0042230, rel=3e-3)
-    assert caradonna_tung["free"].thrust_coefficient == pytest.approx(0.0047424, rel=3e-3)
+    the free wake got its Betz roll-up (free 0.004732 at 20 x 10, 10 deg, core 0.1 c, no roll-up); 0.0042230 /
+    0.0047424 -> 0.0042257 / 0.0047439 when the blade-clearance safeguard stopped lifting each blade's own near
+    wake (wake.keep_clear_of_blades, own_age)."""
+    assert caradonna_tung["hover"].thrust_coefficient == pytest.approx(0.0042257, rel=3e-3)
+    assert caradonna_tung["free"].thrust_coefficient == pytest.approx(0.0047439, rel=3e-3)
     assert caradonna_tung["plain"].thrust_coefficient == pytest.approx(0.007399, rel=3e-3)
 
 
@@ -315,19 +317,19 @@ def test_caradonna_tung_free_wake_converges_with_a_contracting_descending_tip_vo
 
 
 def test_caradonna_tung_thrust_within_5_percent(caradonna_tung):
-    """Free wake, 2 + 20 far, incompressible (the default; Prandtl-Glauert: next test): measured +3.3%."""
+    """Free wake, 2 + 20 far, incompressible (the default; Prandtl-Glauert: next test): measured +3.4%."""
     assert caradonna_tung["free"].thrust_coefficient == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
 
 
 @pytest.mark.xfail(strict=True, reason="free wake with Prandtl-Glauert on the section Mach number: C_T = 0.00507, "
-                   "+10.4% (incompressible +3.3%); see report")
+                   "+10.4% (incompressible +3.4%); see report")
 def test_caradonna_tung_thrust_with_prandtl_glauert_within_5_percent(caradonna_tung):
     ct_pg = _pg_thrust(caradonna_tung["free"], caradonna_tung["tip_mach"])
     assert ct_pg == pytest.approx(caradonna_tung["ct_meas"], rel=0.05)
 
 
 def test_caradonna_tung_sectional_normal_force(caradonna_tung):
-    """Free wake, incompressible: measured -2.3, -4.7, -1.7, +3.6, +11.5% at 0.50 ... 0.96 (targets 8%, 15%)."""
+    """Free wake, incompressible: measured -2.3, -4.7, -1.7, +3.7, +11.5% at 0.50 ... 0.96 (targets 8%, 15%)."""
     assert np.all(_cn_errors(caradonna_tung["free"], caradonna_tung["cp"]) <= CN_TOL)
 
 
@@ -385,7 +387,7 @@ def caradonna_tung_56_chordwise(caradonna_tung):
 def test_caradonna_tung_cp_at_056_chordwise_meets_the_rms_criterion_except_at_the_nose_tap(
         caradonna_tung, caradonna_tung_56_chordwise):
     """Resolving the leading edge: 56 chordwise panels give RMS 0.033 at 0.68 R and 0.059 at 0.80 R without the
-    nose tap (0.086 with it; 28 chordwise: 0.051 / 0.097 / 0.111), and C_T +4.6 % (28: +3.3 %)."""
+    nose tap (0.086 with it; 28 chordwise: 0.051 / 0.097 / 0.111), and C_T +4.5 % (28: +3.4 %)."""
     free = caradonna_tung_56_chordwise
     assert free.converged
     rms = _cp_rms(free, caradonna_tung["cp"], exclude=(NOSE_TAP,))

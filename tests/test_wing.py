@@ -121,7 +121,7 @@ def test_impulsive_start_initial_lift_ratio_plain_lattice():
 
 
 def harmonic_lift(reduced_frequencies, *, aspect_ratio=40.0, n_chord=32, n_span=24, thickness_ratio=0.02,
-                   dt=0.1, wake_chords=30.0, kutta_fraction=0.25):
+                  dt=0.1, wake_chords=30.0, kutta_fraction=0.25):
     """CL per unit amplitude of harmonic plunge (h / b, h up) and pitch about the quarter chord (rad, nose up),
     exp(i omega t), of the frozen-wake discrete system in the frequency domain: with every quantity x^n = x z^n,
     z = exp(i omega dt), the march's Phi_w^{n+1} = S Phi_w^n + P Phi_b^n gives Phi_w = (z I - S)^{-1} P Phi_b,

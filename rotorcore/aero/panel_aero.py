@@ -81,8 +81,9 @@ class PanelSettings:
         (``wake.keep_clear_of_blades``: the roll-up prescribed wake and every free-wake sweep), 0.15 by default;
         a numerical safeguard (a wake panel through a collocation point ruins the solution).  It makes the steps
         in a trailed line where it passes a blade, and where the returning tip vortex passes the next blade
-        closer than it (Caradonna-Tung below about 6 deg) it decides C_T: at 5 deg 0.00211 / 0.00252 (free) and
-        0.00167 / 0.00235 (prescribed) with 0.15 / 0.05 c; from 8 deg up < 0.1 % (README)
+        closer than it (Caradonna-Tung below about 6 deg) it decides C_T: at 5 deg 0.00211 / 0.00251 (free) and
+        0.00168 / 0.00235 (prescribed) with 0.15 / 0.05 c; from 8 deg up < 0.001 % (README).  A blade's own
+        markers younger than half a revolution are left alone (its near wake)
     min_wake_thrust : floor on the C_T the prescribed wake's geometry is built with (``bem.hover_prescribed_wake``;
         the free wake's start wake).  0 (default here) = off.  Without it the wake of a rotor near zero thrust
         lies in the rotor plane, the next blade runs through the returning sheet, and the wake-only system is
