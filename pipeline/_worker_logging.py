@@ -5,8 +5,11 @@ A stage that raises inside a task becomes a ``pipeline.sweep.TaskFailed`` naming
 the run reports it as its one error line and writes its traceback to the run's log file (``pipeline.app``).
 dask's worker would also log every such failure as a multi-line "Compute Failed" block on the console, and a
 one-line warning for each running task that a worker close cancels (the run closes the cluster once it has
-reported a failure or an interrupt). The filters drop exactly those records: a compute failure of any other
-exception type, and every other worker message, is logged as before.
+reported a failure or an interrupt), and, now and then when the run closes the cluster at its end (after a
+successful run too), a 40-line "Failed to communicate with scheduler during heartbeat" traceback: a heartbeat
+that was on its way when the worker began to close finds the worker's own connection pool closed. The filters
+drop exactly those records: a compute failure of any other exception type, a heartbeat failure of a worker that
+is running, and every other worker message, are logged as before.
 
 Ctrl-C at a terminal signals the whole foreground process group, the local cluster's worker processes
 included; each would print its own KeyboardInterrupt traceback while the run stops them anyway.  Local workers
@@ -19,6 +22,7 @@ from __future__ import annotations
 import logging
 import signal
 import threading
+import weakref
 
 from distributed.diagnostics.plugin import WorkerPlugin
 
@@ -57,9 +61,41 @@ class _DropCloseCancellations(logging.Filter):
         return not is_close_cancellation(record)
 
 
+#: distributed.worker.Worker.heartbeat's message when the heartbeat's connection fails (logged with its traceback)
+HEARTBEAT_FAILURE = "Failed to communicate with scheduler during heartbeat"
+#: worker states of a close under way (distributed.core.Status values)
+CLOSING_STATES = frozenset({"closing", "closing_gracefully", "closed", "failed"})
+
+
+def is_closing_heartbeat_failure(record: logging.LogRecord, worker_status) -> bool:
+    """True for the worker's heartbeat-failure record when the worker itself is closing (``worker_status`` a
+    ``distributed.core.Status`` or its value) or the failure is its connection pool's "ConnectionPool closing",
+    which only the worker's close raises.  A heartbeat failure of a running worker (a lost scheduler, a network
+    fault) is kept."""
+    if not (isinstance(record.msg, str) and record.msg.startswith(HEARTBEAT_FAILURE)):
+        return False
+    status = getattr(worker_status, "value", worker_status)
+    exc = record.exc_info[1] if record.exc_info else None
+    return status in CLOSING_STATES or (exc is not None and "ConnectionPool closing" in str(exc))
+
+
+class _DropClosingHeartbeatFailures(logging.Filter):
+    """Holds the workers of this process (one for a local cluster's worker process, several for in-process
+    workers); the record says which worker's heartbeat failed only in its traceback, so it is dropped when any
+    of them is closing."""
+
+    def __init__(self):
+        super().__init__()
+        self.workers = weakref.WeakSet()
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        statuses = [getattr(w, "status", None) for w in list(self.workers)] or [None]
+        return not any(is_closing_heartbeat_failure(record, status) for status in statuses)
+
+
 class QuietTaskFailures(WorkerPlugin):
     """Adds the filters to each worker's ``distributed.worker`` and task-state-machine loggers (once per worker
-    process)."""
+    process; the heartbeat filter also keeps each worker it was set up on, to read its status)."""
 
     name = "rotor-mrom-quiet-task-failures"
 
@@ -69,6 +105,12 @@ class QuietTaskFailures(WorkerPlugin):
             logger = logging.getLogger(name)
             if not any(isinstance(f, kind) for f in logger.filters):
                 logger.addFilter(kind())
+        logger = logging.getLogger(WORKER_LOGGER)
+        heartbeat = next((f for f in logger.filters if isinstance(f, _DropClosingHeartbeatFailures)), None)
+        if heartbeat is None:
+            heartbeat = _DropClosingHeartbeatFailures()
+            logger.addFilter(heartbeat)
+        heartbeat.workers.add(worker)
 
 
 class IgnoreInterrupt(WorkerPlugin):

@@ -121,3 +121,66 @@ def test_the_close_cancellation_warning_alone_is_dropped():
                                          "coro=<Worker.execute() done>> ended with CancelledError"))
     assert not is_close_cancellation(warning("Async instruction for <Task> ended with ValueError"))
     assert not is_close_cancellation(warning("Compute Failed"))
+
+
+def test_a_heartbeat_failure_is_dropped_only_while_the_worker_closes():
+    """The worker's "Failed to communicate with scheduler during heartbeat" traceback, which a heartbeat under
+    way when the run closes the cluster can print after a successful run, is dropped while the worker is
+    closing or when its cause is the worker's own closing connection pool; a running worker's is kept."""
+    import logging
+    import sys
+
+    from distributed.comm.core import CommClosedError
+    from distributed.core import Status
+
+    from pipeline._worker_logging import (WORKER_LOGGER, _DropClosingHeartbeatFailures,
+                                          is_closing_heartbeat_failure)
+
+    def error(message, exc=None):
+        info = None
+        if exc is not None:
+            try:
+                raise exc
+            except type(exc):
+                info = sys.exc_info()
+        return logging.LogRecord(WORKER_LOGGER, logging.ERROR, __file__, 0, message, (), info)
+
+    heartbeat = "Failed to communicate with scheduler during heartbeat."
+    lost = error(heartbeat, OSError("Timed out trying to connect to tcp://127.0.0.1:1"))
+    pool_closing = error(heartbeat, CommClosedError("ConnectionPool closing."))
+    assert is_closing_heartbeat_failure(lost, Status.closing)
+    assert is_closing_heartbeat_failure(lost, "closed")
+    assert not is_closing_heartbeat_failure(lost, Status.running)
+    assert is_closing_heartbeat_failure(pool_closing, Status.running)
+    assert not is_closing_heartbeat_failure(error("Compute Failed"), Status.closing)
+
+    class Worker:   # stands in for distributed.Worker (its status attribute)
+        status = Status.running
+
+    worker = Worker()
+    dropper = _DropClosingHeartbeatFailures()
+    dropper.workers.add(worker)
+    assert dropper.filter(lost) and not dropper.filter(pool_closing)
+    worker.status = Status.closing
+    assert not dropper.filter(lost) and dropper.filter(error("Unexpected exception during heartbeat."))
+
+
+def test_the_worker_plugin_installs_the_heartbeat_filter_on_every_worker(compose):
+    """On the local cluster each worker process's distributed.worker logger gets the filter, holding that
+    worker (so the filter can read its status)."""
+    cfg = compose("+study=smoke", "cluster=local")
+    executor = make_executor(cfg.cluster)
+    try:
+        held = executor.client.run(_heartbeat_filter_holds_this_worker)
+    finally:
+        executor.close()
+    assert len(held) == 2 and set(held.values()) == {True}, held
+
+
+def _heartbeat_filter_holds_this_worker(dask_worker):
+    import logging
+
+    from pipeline._worker_logging import WORKER_LOGGER, _DropClosingHeartbeatFailures
+
+    filters = [f for f in logging.getLogger(WORKER_LOGGER).filters if isinstance(f, _DropClosingHeartbeatFailures)]
+    return len(filters) == 1 and dask_worker in filters[0].workers
