@@ -346,18 +346,49 @@ _UNSTABLE_HINT = (" (an unconverged hover wake, or one lying close to the rotor 
                   "collective without a floor on the wake's C_T, min_wake_thrust)")
 
 
+class LastRowMarginError(ValueError):
+    """:func:`stabilise_last_row` could not bring the wake-only system inside |z| = ``target``: its largest |z|
+    near 1 was ``max_abs_multiplier`` at last-row decay ``decay``.  ``stable`` (|z| < 1) means the wake is stable
+    and only the margin is out of reach: a wake multiplier that the last row does not move lies between
+    ``target`` and 1."""
+
+    def __init__(self, message: str, max_abs_multiplier: float, decay: float, target: float):
+        super().__init__(message)
+        self.max_abs_multiplier = max_abs_multiplier
+        self.decay = decay
+        self.target = target
+
+    @property
+    def stable(self) -> bool:
+        return self.max_abs_multiplier < 1.0
+
+
+def _margin_failure(what: str, r: float, d: float, target: float) -> LastRowMarginError:
+    if r < 1.0:
+        why = (f"the wake-only system is stable (|z| < 1), but a multiplier that the last-row decay does not "
+               f"move lies inside 1 and outside the margin: ask for a smaller margin")
+    else:
+        why = f"the wake is unstable for another reason than the accumulated last row{_UNSTABLE_HINT}"
+    return LastRowMarginError(f"{what} (|z| = {r:.6f} at decay {d:.3g}); {why}", r, d, target)
+
+
 def stabilise_last_row(panel: DiscretePanelSystem, margin: float = 5e-4, max_decay: float = 0.05,
-                       max_iterations: int = 12) -> LastRowStabilisation:
+                       max_iterations: int = 24, growth: float = 4.0) -> LastRowStabilisation:
     """Raise the last-row decay of ``panel`` until the wake-only system has |z| <= 1 - margin near z = 1.
 
     The accumulated last wake row (``WakeLayout.last_row_factor`` f) carries n_kutta multipliers near f;
     the Kutta feedback of that row through the body shifts them (``WakeOnlySystem.last_row_multipliers``), at
     low collective outwards: the Table-1 rotor's rigid wake has |z| = 1.0013-1.0019 at 1-2 deg with
     f = 1 - 1e-3, an unstable wake that the direct time march and the static correction (1 / (1 - z)) amplify.
-    The multipliers move almost one for one with f, so the decay d = 1 - f is found by a secant on
-    h(d) = max |z| - (1 - margin) from the configured decay, never lowering it.  Only the bookkeeping of the
-    oldest row changes (S_h), not A11/A12 nor the steady solution (every row carries mu_K there).
-    Raises ValueError naming the decay reached if d would exceed max_decay.
+    At the 5 deg step the multipliers move almost one for one with f; on fine steps much less (a fifth or less
+    at 0.625 deg on a coarse Table-1 rotor).  So the decay d = 1 - f is found by a secant on
+    h(d) = max |z| - (1 - margin) from the configured decay, never lowering it: the first step assumes the
+    one-for-one slope, later ones the secant's while |z| falls, each at most ``growth`` times the decay, and
+    ``max_decay`` itself is tried before giving up.  Only the bookkeeping of the oldest row changes (S_h), not
+    A11/A12 nor the steady solution (every row carries mu_K there).
+    Raises :class:`LastRowMarginError` (a ValueError) naming the |z| and decay reached if even max_decay does
+    not meet the margin or the search does not end in max_iterations.  The margin is on |z| per step: on a
+    fine step it asks for more decay per radian (``panel_aero.dynamic_system`` says so in the error).
     """
     if not 0.0 < margin < 0.1:
         raise ValueError(f"last-row margin must lie in (0, 0.1), got {margin!r}")
@@ -382,17 +413,20 @@ def stabilise_last_row(panel: DiscretePanelSystem, margin: float = 5e-4, max_dec
         slope = -1.0                                   # d|z|/d(decay) of a last-row multiplier, first order
         if previous is not None:
             secant = (h - previous[1]) / (d - previous[0])
-            slope = secant if secant < -0.2 else slope
+            # a falling |z| is followed at its own rate: on fine steps the Kutta feedback makes it fall at a
+            # fifth of the first-order rate or less (Table-1 rotor, 8 x 4 panels, 0.625 deg: -0.16 to -0.21)
+            slope = secant if secant < 0.0 else slope
         previous = (d, h)
-        d = d + max(-1.05 * h / slope, 1e-6)
-        if d > max_decay:
-            raise ValueError(f"last-row decay would exceed {max_decay:g} to bring the wake-only system inside "
-                             f"|z| = {target:g} (|z| = {r:.6f} at decay {previous[0]:.3g}); the wake is unstable "
-                             f"for another reason than the accumulated last row{_UNSTABLE_HINT}")
+        trial = min(d + max(-1.05 * h / slope, 1e-6), growth * d)     # at most growth x the decay per step
+        if trial > max_decay:
+            if d >= max_decay:
+                raise _margin_failure(f"last-row decay would exceed {max_decay:g} to bring the wake-only system "
+                                      f"inside |z| = {target:g}", r, d, target)
+            trial = max_decay                          # the largest decay allowed is tried before giving up
+        d = trial
         system, r = radius(d)
-    raise ValueError(f"last-row decay search did not reach |z| <= {target:g} in {max_iterations} steps "
-                     f"(|z| = {r:.6f} at decay {d:.3g}); the wake is unstable for another reason than the "
-                     f"accumulated last row{_UNSTABLE_HINT}")
+    raise _margin_failure(f"last-row decay search did not reach |z| <= {target:g} in {max_iterations} steps",
+                          r, d, target)
 
 
 # --------------------------------------------------------------------------------------------------------

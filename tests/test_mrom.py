@@ -706,8 +706,11 @@ def test_stabilise_last_row_reaches_the_margin_with_the_smallest_decay(real_roto
     assert not kept.raised and kept.decay == pytest.approx(out.decay)
     with pytest.raises(ValueError, match="margin"):
         stabilise_last_row(panel, margin=0.0)
-    with pytest.raises(ValueError, match="exceed"):
+    with pytest.raises(ValueError, match="exceed") as failure:
         stabilise_last_row(_with_factor(panel, 1.0 - 1e-4), margin=5e-4, max_decay=2e-4)
+    # |z| > 1 at the decay reached: an unstable wake, not only a margin out of reach
+    assert not failure.value.stable and failure.value.max_abs_multiplier > 1.0
+    assert "another reason than the accumulated last row" in str(failure.value)
 
 
 def test_real_times_equals_matmul():

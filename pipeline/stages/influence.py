@@ -27,6 +27,7 @@ class InfluenceStage:
     def compute(self, config, upstream) -> StageOutput:
         from rotorcore.aero import bem
         from rotorcore.aero.panel_aero import dynamic_system, rigid_surface
+        from rotorcore.mrom import LastRowMarginError
 
         geometry = upstream["geometry"]
         gconf = geometry.config
@@ -35,7 +36,12 @@ class InfluenceStage:
                              rigid_precone(gconf["rotor"]))
         model = bem.assemble_panel_system(surf, wake_from_arrays(geometry.arrays),
                                           last_row_factor=settings.last_row_factor)
-        system = dynamic_system(model.system, settings)
+        try:
+            system = dynamic_system(model.system, settings)
+        except LastRowMarginError as exc:   # name the config key (the message speaks of PanelSettings fields)
+            raise LastRowMarginError(f"wake.last_row_margin = {settings.last_row_margin:g} at solver.dpsi_deg = "
+                                     f"{math.degrees(settings.dpsi):g}: {exc}", exc.max_abs_multiplier, exc.decay,
+                                     exc.target) from exc
         return StageOutput(arrays=system_arrays(system),
                            meta={"n_body": int(system.n_body), "n_wake": int(system.layout.n_wake),
                                  "last_row_decay": 1.0 - float(system.layout.last_row_factor),

@@ -163,9 +163,38 @@ def dynamic_system(system, settings: PanelSettings):
     (``rotorcore.mrom.stabilise_last_row``).  The steady solution does not depend on it."""
     if settings.last_row_margin is None:
         return system
-    from ..mrom import stabilise_last_row
+    from ..mrom import LastRowMarginError, stabilise_last_row
 
-    return stabilise_last_row(system, margin=settings.last_row_margin).system
+    try:
+        return stabilise_last_row(system, margin=settings.last_row_margin).system
+    except LastRowMarginError as exc:
+        hint = step_margin_hint(settings.last_row_margin, settings.dpsi)
+        if not (exc.stable and hint):
+            raise
+        raise LastRowMarginError(f"{exc}. {hint}", exc.max_abs_multiplier, exc.decay, exc.target) from exc
+
+
+#: the default ``PanelSettings.last_row_margin`` and the time step it was chosen at [rad]
+DEFAULT_MARGIN, MARGIN_REFERENCE_STEP = 5e-4, math.radians(5.0)
+
+
+def margin_at_step(margin: float, dpsi: float, reference_step: float = MARGIN_REFERENCE_STEP) -> float:
+    """The per-step margin that asks the wake-only system for the decay rate per radian that ``margin`` asks
+    at ``reference_step``: 1 - (1 - margin)^(dpsi / reference_step) (about margin x dpsi / reference_step)."""
+    return -math.expm1(math.log1p(-margin) * dpsi / reference_step)
+
+
+def step_margin_hint(margin: float, dpsi: float) -> str:
+    """Why a stable wake can miss a margin on a fine step: the margin is on |z| per step, so it asks for more
+    decay per radian the finer the step.  Empty unless ``margin`` asks more than the default asks at 5 deg."""
+    scaled = margin_at_step(DEFAULT_MARGIN, dpsi)
+    if margin <= scaled * (1.0 + 1e-9):
+        return ""
+    rate, default_rate = -math.log1p(-margin) / dpsi, -math.log1p(-DEFAULT_MARGIN) / MARGIN_REFERENCE_STEP
+    return (f"last_row_margin is a margin on |z| per time step: {margin:g} at dpsi = {math.degrees(dpsi):g} deg "
+            f"asks each wake multiplier near 1 for a decay of {rate:.3g} per rad, {rate / default_rate:.3g} times "
+            f"what the default {DEFAULT_MARGIN:g} asks at the 5 deg step it was chosen at; last_row_margin = "
+            f"{scaled:.3g} asks the default's rate at this step")
 
 
 def rigid_surface(params: RotorParameters, settings: PanelSettings, pitch: float,

@@ -862,6 +862,25 @@ def test_the_panel_chain_runs_at_zero_collective_with_the_wake_thrust_floor(tmp_
     assert panel["wake_thrust_coefficient"] == 2.5e-4 and bool(panel["wake_converged"])
 
 
+def test_a_margin_no_last_row_decay_meets_stops_the_influence_stage_naming_the_key(tmp_path):
+    """wake.last_row_margin = 0.09 asks |z| <= 0.91 of the coarse wake, out of reach of any last-row decay up to
+    0.05 though the wake is stable: the influence stage stops naming itself, the pitch and the key, says the
+    wake is stable and names the margin that asks the default's rate at this 15 deg step; nothing is stored."""
+    from pipeline.app import compose_config
+    from pipeline.sweep import TaskFailed
+
+    out = tmp_path / "outputs"
+    cfg = compose_config([f"paths.root={out}", *COARSE, "sweep.response_pitch_deg=[]", "cluster=sync",
+                          "wake.last_row_margin=0.09"])
+    with pytest.raises(TaskFailed) as failure:
+        run_study(cfg)
+    text = str(failure.value)
+    assert text.startswith("influence at") and "pitch_deg=6.0" in text
+    assert "wake.last_row_margin = 0.09 at solver.dpsi_deg = 15" in text
+    assert "stable (|z| < 1)" in text and "last_row_margin = 0.0015 asks the default's rate" in text
+    assert not list((out / "cache").glob("influence/**/*.h5"))
+
+
 def test_zero_collective_3d_lag_root_converges_to_the_profile_drag_root_of_strip_theory(tmp_path):
     """Reference: at 0 deg the symmetric blade carries no lift, so its aerodynamic lag damping is the profile
     drag's alone, which the 2-D strip model computes (same c_d0 term).  The 3-D panel model must approach that
