@@ -348,9 +348,8 @@ _UNSTABLE_HINT = (" (an unconverged hover wake, or one lying close to the rotor 
 
 class LastRowMarginError(ValueError):
     """:func:`stabilise_last_row` could not bring the wake-only system inside |z| = ``target``: its largest |z|
-    near 1 was ``max_abs_multiplier`` at last-row decay ``decay``.  ``stable`` (|z| < 1) means the wake is stable
-    and only the margin is out of reach: a wake multiplier that the last row does not move lies between
-    ``target`` and 1."""
+    near 1 was ``max_abs_multiplier`` at last-row decay ``decay``.  ``stable`` (|z| < 1 there): the wake-only
+    system is stable at that decay, only not by the margin."""
 
     def __init__(self, message: str, max_abs_multiplier: float, decay: float, target: float):
         super().__init__(message)
@@ -365,8 +364,8 @@ class LastRowMarginError(ValueError):
 
 def _margin_failure(what: str, r: float, d: float, target: float) -> LastRowMarginError:
     if r < 1.0:
-        why = (f"the wake-only system is stable (|z| < 1), but a multiplier that the last-row decay does not "
-               f"move lies inside 1 and outside the margin: ask for a smaller margin")
+        why = ("the wake-only system is stable (|z| < 1) at that decay, only not by the margin: ask for a "
+               "smaller margin, or none")
     else:
         why = f"the wake is unstable for another reason than the accumulated last row{_UNSTABLE_HINT}"
     return LastRowMarginError(f"{what} (|z| = {r:.6f} at decay {d:.3g}); {why}", r, d, target)

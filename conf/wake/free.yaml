@@ -7,7 +7,7 @@ core_radius_over_chord: 0.05  # free-wake vortex core / chord
 relaxation: 0.3               # free-wake under-relaxation per sweep (0.5 let the Table-1 13 deg wake graze a blade)
 near_wake_blend_deg: 30.0     # wake age over which the near wake follows the deflected trailing edge
 last_row_decay: 1.0e-3        # last_row_factor = 1 - decay (1e-4 gives multipliers > 1 on the real rotor; 1 = truncated wake)
-last_row_margin: 5.0e-4       # decay raised per geometry until the wake-only |z| <= 1 - margin (null: off)
+last_row_margin: 5.0e-4       # decay raised per geometry until the wake-only |z| <= 1 - margin, |z| per time step (null: off; README)
 free_wake_iterations: 24      # sweep cap (converged: C_T change < 0.5 % over 3 consecutive sweeps)
 free_wake_stop: step          # step: each of those 3 changes < 0.5 % | window: C_T spans < 0.5 % over them (rejects a slow drift)
 free_wake_rollup_deg: 15.0    # free wake: outboard lines roll up onto one tip vortex with this e-folding age (null: off)

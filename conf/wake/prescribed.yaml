@@ -5,7 +5,7 @@ core_radius_over_chord: 0.05  # used by the free wake only
 relaxation: 0.3               # used by the free wake only
 near_wake_blend_deg: 30.0
 last_row_decay: 1.0e-3        # last_row_factor = 1 - decay, in (0, 1]; 1 drops the oldest row (truncated wake)
-last_row_margin: 5.0e-4       # decay raised per geometry until the wake-only |z| <= 1 - margin (null: off)
+last_row_margin: 5.0e-4       # decay raised per geometry until the wake-only |z| <= 1 - margin, |z| per time step (null: off; README)
 free_wake_iterations: 24      # used by the free wake only
 free_wake_stop: step          # used by the free wake only
 free_wake_rollup_deg: 15.0    # used by the free wake only
