@@ -82,3 +82,22 @@ def test_a_blades_own_near_wake_is_not_lifted_but_other_wakes_are():
     # the own-age limit is a parameter: with own_age = 0 the old index rule comes back
     index_rule = keep_clear_of_blades(wake.with_markers(m), surface, clearance, own_age=0.0).markers
     assert float((index_rule[0, 2, j] - qc) @ up) == pytest.approx(clearance, rel=1e-9)
+
+
+def test_on_a_fine_step_the_prescribed_wake_keeps_clear_only_where_a_wake_meets_the_next_blade():
+    """End to end on a fine step (8 x 4 panels, 0.625 deg, 1-revolution wake, 0 deg collective on the C_T
+    floor, so the wake geometry does not depend on the clearance through C_T): with 0.15 c and with 0.001 c
+    every marker younger than 0.9 pi (short of the other blade, half a revolution on) is the same, the blade's
+    own near wake included, while the clearance does move the tip markers that pass under the other blade."""
+    import dataclasses
+
+    settings = PanelSettings(n_chord=8, n_span=4, dpsi=math.radians(0.625), n_revolutions=1.0,
+                             min_wake_thrust=2.5e-4)
+    kept = panel_aero.hover_wake(RotorParameters(), settings, 0.0)
+    close = panel_aero.hover_wake(RotorParameters(), dataclasses.replace(settings, blade_clearance=0.001), 0.0)
+    assert kept.wake_thrust_coefficient == close.wake_thrust_coefficient == 2.5e-4
+    ages = kept.model.wake.ages
+    young = ages < 0.9 * math.pi
+    moved = np.abs(kept.model.wake.markers - close.model.wake.markers).max(axis=(0, 2, 3))
+    np.testing.assert_array_equal(moved[young], 0.0)
+    assert moved[~young].max() > 0.05 * kept.model.surface.chord
