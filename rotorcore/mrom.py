@@ -361,6 +361,9 @@ class LastRowMarginError(ValueError):
     def stable(self) -> bool:
         return self.max_abs_multiplier < 1.0
 
+    def __reduce__(self):       # picklable with its fields (a stage's error crosses a process boundary)
+        return type(self), (str(self), self.max_abs_multiplier, self.decay, self.target)
+
 
 def _margin_failure(what: str, r: float, d: float, target: float) -> LastRowMarginError:
     if r < 1.0:

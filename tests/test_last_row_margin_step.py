@@ -10,6 +10,7 @@ assumed the one-for-one slope whenever the secant was shallower than -0.2 crawle
 
 import dataclasses
 import math
+import pickle
 
 import numpy as np
 import pytest
@@ -71,3 +72,7 @@ def test_a_margin_no_decay_meets_on_a_fine_step_is_reported_with_the_scaled_defa
     assert "would exceed 0.05" in text and "stable (|z| < 1)" in text and "another reason" not in text
     assert "margin on |z| per time step" in text and "80.2 times what the default" in text
     assert "last_row_margin = 6.25e-05" in text
+    # it crosses a process boundary whole (a stage's error on a dask worker)
+    again = pickle.loads(pickle.dumps(err))
+    assert str(again) == text and (again.max_abs_multiplier, again.decay, again.target) == (
+        err.max_abs_multiplier, err.decay, err.target)
