@@ -134,6 +134,7 @@ stages:
       - outputs/studies/caradonna_tung/cp_r068_r080.png
       - outputs/studies/caradonna_tung/cp_stations.png
       - outputs/studies/caradonna_tung/spanwise_loading.png
+      - outputs/studies/caradonna_tung/thrust_vs_collective.png
       - outputs/studies/caradonna_tung/wake_geometry.png
       - outputs/studies/caradonna_tung/report.md
       - outputs/studies/caradonna_tung/report.stamp.json
@@ -561,6 +562,7 @@ stages:
       - outputs/studies/paper/cp_r068_r080.png
       - outputs/studies/paper/cp_stations.png
       - outputs/studies/paper/spanwise_loading.png
+      - outputs/studies/paper/thrust_vs_collective.png
       - outputs/studies/paper/wake_geometry.png
       - outputs/studies/paper/report.md
       - outputs/studies/paper/report.stamp.json

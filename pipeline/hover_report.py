@@ -59,7 +59,7 @@ HOVER_TABLES = {
     "pressure_error": ["pitch_deg", "r_over_R", "surface", "wake_model", "compressibility", "n_taps",
                        "rms_error", "max_error", "rms_error_2d_potential"],
 }
-HOVER_FIGURES = ("cp_r068_r080", "cp_stations", "spanwise_loading", "wake_geometry")
+HOVER_FIGURES = ("cp_r068_r080", "cp_stations", "spanwise_loading", "thrust_vs_collective", "wake_geometry")
 _METADATA = {"Software": None}
 _COMPRESSIBILITY = ("none", "prandtl_glauert")
 
@@ -293,6 +293,38 @@ def _cp_axes(ax, tables, measured, station, pitch, thickness_ratio=0.12):
     ax.grid(alpha=0.3)
 
 
+#: up to this many collectives the hover figures name each in the legend; beyond, a colour bar
+LEGEND_PITCHES = 3
+
+
+def _pitch_colours(pitches):
+    """({pitch: colour}, None) for up to LEGEND_PITCHES collectives (one legend entry each), else the viridis
+    colour of each and the ScalarMappable for a colour bar of the collective."""
+    pitches = sorted(float(p) for p in pitches)
+    if len(pitches) <= LEGEND_PITCHES:
+        return {p: plt.cm.tab10(i) for i, p in enumerate(pitches)}, None
+    norm = matplotlib.colors.Normalize(min(pitches), max(pitches))
+    return ({p: plt.cm.viridis(norm(p)) for p in pitches},
+            matplotlib.cm.ScalarMappable(norm=norm, cmap=plt.cm.viridis))
+
+
+def _measured_normal_force_by_pitch(measured, pitches) -> dict[float, list[tuple[float, float]]]:
+    """{pitch: [(r/R, c_n)]}: ``measured_normal_force`` (closed section) at each station with taps on both
+    surfaces, for each computed collective the measured file has."""
+    out = {}
+    if measured is None:
+        return out
+    for pitch in pitches:
+        at = measured[np.isclose(measured["theta_c_deg"].astype(float), pitch)]
+        points = []
+        for station, group in at.groupby("r_over_R"):
+            if set(group["surface"]) >= {"upper", "lower"}:
+                points.append((float(station), measured_normal_force(group, float(station))))
+        if points:
+            out[float(pitch)] = points
+    return out
+
+
 def write_hover_figures(tables, study_dir: Path, hover_cfg: dict[str, Any],
                         thickness_ratio: float = 0.12) -> list[Path]:
     measured, _ = read_reference(hover_cfg)
@@ -326,46 +358,92 @@ def write_hover_figures(tables, study_dir: Path, hover_cfg: dict[str, Any],
     fig.suptitle("Chordwise pressure at the five measured stations")
     save(fig, "cp_stations")
 
-    fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
+    sweep = sorted(set(tables["thrust"]["pitch_deg"])) if len(tables["thrust"]) else []
+    colour_of, bar = _pitch_colours(sweep)
     loads = tables["sectional_loads"]
-    for (p, wake_model, comp), group in loads.groupby(["pitch_deg", "wake_model", "compressibility"], sort=False):
-        ax.plot(group["r_over_R"], group["normal_force_coefficient"], "--" if comp != "none" else "-", marker=".",
-                label=f"θ={p:g}°, {wake_model} wake, {'Prandtl-Glauert' if comp != 'none' else 'incompressible'}")
-    if measured is not None and pitch is not None:
-        integ = []
-        for station, group in measured[np.isclose(measured["theta_c_deg"].astype(float), pitch)].groupby("r_over_R"):
-            up, lo = group[group["surface"] == "upper"], group[group["surface"] == "lower"]
-            if len(up) > 1 and len(lo) > 1:
-                xs = np.union1d(up["x_over_c"], lo["x_over_c"])
-                dcp = np.interp(xs, lo["x_over_c"], lo["Cp"]) - np.interp(xs, up["x_over_c"], up["Cp"])
-                integ.append((station, float(np.trapezoid(dcp, xs))))
-        if integ:
-            ax.plot(*zip(*integ), "ko", mfc="none", label="measured: ∫(Cp_lower − Cp_upper) d(x/c) of the taps")
-    ax.set_xlabel("radial station r/R [-]")
-    ax.set_ylabel("section normal force c_n [-] (on ½ρ(Ωr)²c, up +)")
-    ax.set_title("Spanwise loading")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=6)
+    models = list(dict.fromkeys(loads["wake_model"])) or ["-"]
+    measured_cn = _measured_normal_force_by_pitch(measured, sweep)
+    fig, axes = plt.subplots(1, len(models), figsize=(6.5 * len(models), 4.8), constrained_layout=True,
+                             squeeze=False, sharey=True)
+    for ax, wake_model in zip(axes[0], models):
+        for (p, comp), group in loads[loads["wake_model"] == wake_model].groupby(["pitch_deg", "compressibility"],
+                                                                               sort=True):
+            label = (f"θ={p:g}°, {'Prandtl-Glauert' if comp != 'none' else 'incompressible'}" if bar is None
+                     else None)
+            ax.plot(group["r_over_R"], group["normal_force_coefficient"], "--" if comp != "none" else "-",
+                    marker=".", ms=4, color=colour_of[p], label=label)
+        for p, points in measured_cn.items():
+            ax.plot(*zip(*points), "o", mfc="none", mec=colour_of[p] if bar is not None else "k", ms=7,
+                    label=(f"measured θ={p:g}°: taps' ∫(Cp_lower − Cp_upper) d(x/c)" if bar is None else None))
+        if bar is not None:
+            ax.plot([], [], "k-", label="incompressible")
+            ax.plot([], [], "k--", label="Prandtl-Glauert")
+            if measured_cn:
+                ax.plot([], [], "ko", mfc="none", label="measured: taps' ∫(Cp_lower − Cp_upper) d(x/c)")
+        ax.set_xlabel("radial station r/R [-]")
+        ax.set_title(f"{wake_model} wake")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6)
+    axes[0, 0].set_ylabel("section normal force c_n [-] (on ½ρ(Ωr)²c, up +)")
+    if bar is not None:
+        fig.colorbar(bar, ax=axes[0].tolist(), label="collective θ [deg]")
+    fig.suptitle("Spanwise loading, blade 0")
     save(fig, "spanwise_loading")
+
+    fig, ax = plt.subplots(figsize=(7.0, 4.8), constrained_layout=True)
+    thrust = tables["thrust"]
+    for i, ((wake_model, comp), group) in enumerate(thrust.groupby(["wake_model", "compressibility"], sort=False)):
+        group = group.sort_values("pitch_deg")
+        colour = plt.cm.tab10(list(dict.fromkeys(thrust["wake_model"])).index(wake_model))
+        ax.plot(group["pitch_deg"], group["thrust_coefficient"], "--" if comp != "none" else "-",
+                marker="^" if comp != "none" else "o", ms=4, color=colour,
+                label=f"{wake_model} wake, {'Prandtl-Glauert' if comp != 'none' else 'incompressible'}")
+        unsettled = group[~group["wake_converged"].astype(bool)]
+        if len(unsettled):
+            ax.plot(unsettled["pitch_deg"], unsettled["thrust_coefficient"], "x", color="r", ms=9, mew=1.5,
+                    label="hover wake not converged (last iterate)" if i == 0 else None)
+    _, measured_ct = read_reference(hover_cfg)
+    if measured_ct is not None and "CT" in measured_ct and len(measured_ct):
+        ax.plot(measured_ct["theta_c_deg"].astype(float), measured_ct["CT"].astype(float), "ks", mfc="none", ms=8,
+                label=f"measured (hover.reference_thrust, M_tip {hover_cfg.get('tip_mach'):g})")
+    shown = list(thrust["pitch_deg"]) + (list(measured_ct["theta_c_deg"].astype(float))
+                                         if measured_ct is not None and "theta_c_deg" in measured_ct else [])
+    if shown:                               # from zero collective, so that one computed pitch has its context
+        ax.set_xlim(min(0.0, min(shown)) - 0.5, max(shown) + 0.5)
+        values = list(thrust["thrust_coefficient"]) + (list(measured_ct["CT"].astype(float))
+                                                      if measured_ct is not None and "CT" in measured_ct else [])
+        if values and max(values) > 0.0:
+            ax.set_ylim(min(0.0, min(values)), 1.08 * max(values))
+    ax.set_xlabel("collective pitch θ [deg]")
+    ax.set_ylabel("thrust coefficient C_T = T / (ρπR²(ΩR)²) [-]")
+    ax.set_title("Thrust against collective")
+    ax.grid(alpha=0.3)
+    if len(thrust) or measured_ct is not None:
+        ax.legend(fontsize=7)
+    save(fig, "thrust_vs_collective")
 
     wake = tables["wake_geometry"]
     wake = wake[(wake["blade"] == 0)]
     models = list(dict.fromkeys(wake["wake_model"])) or ["-"]
-    pitches = sorted(set(wake["pitch_deg"]))
-    colours = {p: plt.cm.viridis(i / max(len(pitches) - 1, 1)) for i, p in enumerate(pitches)}
+    colours, bar = _pitch_colours(sorted(set(wake["pitch_deg"])))
     fig, axes = plt.subplots(len(models), 2, figsize=(12, 3.6 * len(models)), constrained_layout=True,
                              squeeze=False, sharex=True)
     for row, wake_model in enumerate(models):
         for (p, line), group in wake[wake["wake_model"] == wake_model].groupby(["pitch_deg", "line"], sort=True):
             kw = dict(color=colours[p], ls="-" if line == "tip" else ":", lw=1.6 if line == "tip" else 1.2,
-                      label=f"{line} vortex, θ={p:g}°")
+                      label=f"{line} vortex, θ={p:g}°" if bar is None else None)
             axes[row, 0].plot(group["age_deg"], group["r_over_R"], **kw)
             axes[row, 1].plot(group["age_deg"], group["z_over_R"], **kw)
         axes[row, 0].set_ylabel(f"{wake_model} wake\nradial position r/R [-]")
         axes[row, 1].set_ylabel("axial position z/R [-] (up +)")
+        if bar is not None:
+            axes[row, 0].plot([], [], "k-", lw=1.6, label="tip vortex")
+            axes[row, 0].plot([], [], "k:", lw=1.2, label="root vortex")
         axes[row, 0].legend(fontsize=7, ncol=2, loc="center right")
     for ax in axes.ravel():
         ax.grid(alpha=0.3)
+    if bar is not None:
+        fig.colorbar(bar, ax=axes.ravel().tolist(), label="collective θ [deg]")
     for ax in axes[-1]:
         ax.set_xlabel("wake age ψ_w [deg]")
     fig.suptitle("Wake geometry of blade 0: contraction and descent of the tip vortex (solid) and root vortex "
