@@ -350,12 +350,18 @@ def write_hover_figures(tables, study_dir: Path, hover_cfg: dict[str, Any],
     fig.suptitle("Chordwise pressure, Caradonna-Tung rotor in hover (paper Figs 2-3)")
     save(fig, "cp_r068_r080")
 
-    fig, axes = plt.subplots(1, max(1, len(stations)), figsize=(4.2 * max(1, len(stations)), 4.5),
+    # one row for the figure's collective and one for each other computed collective with measured taps
+    rows = [pitch] + [p for p in pitches if p != pitch and measured is not None
+                      and np.isclose(measured["theta_c_deg"].astype(float), p).any()]
+    fig, axes = plt.subplots(len(rows), max(1, len(stations)),
+                             figsize=(4.2 * max(1, len(stations)), 4.5 * len(rows)),
                              constrained_layout=True, squeeze=False)
-    for ax, station in zip(axes[0], stations):
-        _cp_axes(ax, tables, measured, station, pitch, thickness_ratio)
+    for row, p in zip(axes, rows):
+        for ax, station in zip(row, stations):
+            _cp_axes(ax, tables, measured, station, p, thickness_ratio)
     axes[0, 0].legend(fontsize=5)
-    fig.suptitle("Chordwise pressure at the five measured stations")
+    fig.suptitle("Chordwise pressure at the measured stations" + (", one row per collective with measured taps"
+                                                                 if len(rows) > 1 else ""))
     save(fig, "cp_stations")
 
     sweep = sorted(set(tables["thrust"]["pitch_deg"])) if len(tables["thrust"]) else []

@@ -128,3 +128,23 @@ def test_one_collective_names_it_in_every_legend(drawn):
     thrust = figures["thrust_vs_collective"].axes[0]
     assert thrust.get_xlim()[0] < 0.0 and thrust.get_ylim()[0] == 0.0      # the single point in context
     assert "hover wake not converged (last iterate)" not in _legend_labels(thrust)
+
+
+def test_cp_stations_has_a_row_for_each_collective_with_measured_taps(monkeypatch, tmp_path):
+    """A measured file with another collective (here the 8 deg taps relabelled 5 deg) adds that collective's
+    row of stations; a computed collective without taps (2 deg) adds none."""
+    measured = pd.read_csv(CP_FILE, comment="#")
+    both = pd.concat([measured, measured.assign(theta_c_deg=5)])
+    path = tmp_path / "cp_5_and_8.csv"
+    both.to_csv(path, index=False)
+    figures = []
+    monkeypatch.setattr(hover_report.plt, "close", figures.append)
+    files = hover_report.write_hover_figures(_tables([2.0, 5.0, 8.0]), tmp_path, {**HOVER_CFG,
+                                                                                 "reference_cp": str(path)})
+    stations = dict(zip((f.stem for f in files), figures))["cp_stations"]
+    titles = [ax.get_title() for ax in stations.axes]
+    assert titles == [f"r/R = {s:g}, θ = {p:g}°" for p in (8.0, 5.0) for s in (0.5, 0.68, 0.8, 0.89, 0.96)]
+    # the 5 deg row carries its own measured points
+    row5 = stations.axes[5:]
+    assert all(any(line.get_label() == "measured upper (Caradonna-Tung 1981)" for line in ax.get_lines())
+               for ax in row5)
