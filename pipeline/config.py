@@ -213,7 +213,8 @@ class HoverConfig:
     up +; default 0]; tip_mach : M_tip = Omega R / a (Prandtl-Glauert);
     pitch_deg : collectives [deg] (null: sweep.pitch_deg); wake_models : free and/or prescribed;
     stations : r/R of the pressure stations; reference_cp, reference_thrust : measured-data CSVs (paths
-    relative to the repository root, may be null).
+    relative to the repository root, or absolute; may be null; a named file must exist and have the columns of
+    ``HOVER_REFERENCE_COLUMNS``).
     """
 
     chord_over_R: Optional[float] = None
@@ -320,6 +321,42 @@ _AT_LEAST_ONE = {
 # Collective pitch beyond this magnitude is outside any rotor's operating range and outside the small-angle
 # assumptions of the inflow model; it is a validation bound, not a physical parameter.
 PITCH_LIMIT_DEG = 45.0
+
+
+REPO = Path(__file__).resolve().parents[1]
+
+#: the columns each measured hover file must have (``pipeline.hover_report``; M_tip is optional)
+HOVER_REFERENCE_COLUMNS = {"reference_cp": ("theta_c_deg", "r_over_R", "surface", "x_over_c", "Cp"),
+                           "reference_thrust": ("theta_c_deg", "CT")}
+
+
+def resolve_reference_path(path: str | None) -> Path | None:
+    """A measured-data path of the hover group: absolute, or relative to the repository root; None if unset."""
+    if not path:
+        return None
+    p = Path(path).expanduser()
+    return p if p.is_absolute() else REPO / p
+
+
+def _check_hover_reference(hover, fail) -> None:
+    """Each named measured-data file exists and has the columns the hover report reads."""
+    import pandas as pd
+
+    for name, columns in HOVER_REFERENCE_COLUMNS.items():
+        path = resolve_reference_path(getattr(hover, name))
+        if path is None:
+            continue
+        key = f"hover.{name}"
+        if not path.is_file():
+            fail(key, f"no such file: {path} (a path relative to the repository root {REPO}, or absolute; null "
+                      "for no measured data)")
+        try:
+            header = pd.read_csv(path, comment="#", nrows=1)
+        except (OSError, ValueError, pd.errors.ParserError) as exc:
+            fail(key, f"{path} is not a readable CSV table: {str(exc).splitlines()[0] if str(exc) else exc!r}")
+        missing = [c for c in columns if c not in header.columns]
+        if missing:
+            fail(key, f"{path} lacks the column(s) {', '.join(missing)} (needs {', '.join(columns)}; M_tip optional)")
 
 
 def _finite(value: Any) -> bool:
@@ -562,6 +599,7 @@ def _validate(obj: Config) -> Config:
         for name in ("n_chordwise", "n_spanwise", "root_cutout"):
             if getattr(obj.aero, name) is None:
                 fail(f"aero.{name}", "must be set for a hover study (use aero=panel3d)")
+        _check_hover_reference(hover, fail)
     if obj.aero.model is AeroModel.panel3d or StudyPart.hover in obj.parts:
         _check_panel_settings(obj, fail)
     if obj.cluster.kind is ClusterKind.address and not obj.cluster.address:

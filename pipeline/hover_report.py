@@ -47,7 +47,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-REPO = Path(__file__).resolve().parents[1]
 HOVER_TABLES = {
     "pressure": ["pitch_deg", "r_over_R", "surface", "x_over_c", "cp", "wake_model", "compressibility"],
     "sectional_loads": ["pitch_deg", "r_over_R", "normal_force_coefficient", "chord_force_coefficient",
@@ -65,10 +64,10 @@ _COMPRESSIBILITY = ("none", "prandtl_glauert")
 
 
 def resolve(path: str | None) -> Path | None:
-    if not path:
-        return None
-    p = Path(path)
-    return p if p.is_absolute() else REPO / p
+    """``pipeline.config.resolve_reference_path``: absolute, or relative to the repository root."""
+    from .config import resolve_reference_path
+
+    return resolve_reference_path(path)
 
 
 def reference_digests(hover_cfg: dict[str, Any]) -> dict[str, str]:

@@ -353,3 +353,32 @@ def test_last_row_decay_accepts_a_truncated_wake_and_names_the_key_otherwise(com
         with pytest.raises(ConfigError) as info:
             compose(*args)
         assert str(info.value).startswith("wake.last_row_decay")
+
+
+@pytest.mark.parametrize("name, content, fragment", [
+    ("reference_cp", None, "no such file"),
+    ("reference_thrust", None, "no such file"),
+    ("reference_cp", "# provenance\ntheta_c_deg,r_over_R,surface,x_over_c\n8,0.5,upper,0.1\n", "lacks the column(s) Cp"),
+    ("reference_thrust", "theta_c_deg,M_tip\n8,0.439\n", "lacks the column(s) CT"),
+    ("reference_thrust", "", "is not a readable CSV table"),
+])
+def test_a_measured_hover_file_that_is_missing_or_lacks_columns_names_the_key(compose, tmp_path, name, content,
+                                                                              fragment):
+    """Before 2026-12-24 a missing hover.reference_cp ran the study without measured data and said nothing."""
+    path = tmp_path / "measured" / f"{name}.csv"
+    if content is not None:
+        path.parent.mkdir()
+        path.write_text(content)
+    with pytest.raises(ConfigError) as info:
+        compose("+study=caradonna_tung", f"hover.{name}={path}")
+    assert str(info.value).startswith(f"hover.{name}: ") and fragment in str(info.value)
+
+
+def test_measured_hover_files_resolve_from_the_repository_root_and_may_be_null(compose):
+    from pipeline.config import REPO as CONFIG_REPO, resolve_reference_path
+
+    cfg = compose("+study=caradonna_tung")
+    assert CONFIG_REPO == REPO and resolve_reference_path(cfg.hover.reference_cp).is_file()
+    assert resolve_reference_path("/abs/x.csv") == Path("/abs/x.csv")
+    unmeasured = compose("+study=caradonna_tung", "hover.reference_cp=null", "hover.reference_thrust=null")
+    assert unmeasured.hover.reference_cp is None and unmeasured.hover.reference_thrust is None
