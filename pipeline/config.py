@@ -694,6 +694,11 @@ def _check_panel_settings(obj: Config, fail) -> None:
         if key is None:
             fail("aero", message)
         fail(key, why)
+    # the wake length in time steps (rotorcore.aero.wake: n_rows = round(2 pi n_rev / dpsi)) needs one row
+    revolutions, dpsi_deg = obj.wake.revolutions, obj.solver.dpsi_deg
+    if round(revolutions * 360.0 / dpsi_deg) < 1:
+        fail("wake.revolutions", f"{revolutions:g} revolutions at solver.dpsi_deg = {dpsi_deg:g} is less than one "
+             f"wake row; the wake needs one at least (revolutions above {0.5 * dpsi_deg / 360.0:g})")
 
 
 def check_sharpe(obj: Config) -> None:

@@ -108,6 +108,7 @@ def test_wake_thrust_floor_reaches_the_panel_settings(compose):
     ("aero.root_cutout=0.95", "aero.root_cutout"),
     ("aero.airfoil=naca2412", "aero.airfoil"),             # cambered: not modelled
     ("wake.revolutions=0", "wake.revolutions"),
+    ("wake.revolutions=0.005", "wake.revolutions"),         # less than one 5 deg row (was a failed geometry task)
     ("wake.far_revolutions=-1", "wake.far_revolutions"),
     ("wake.core_radius_over_chord=2", "wake.core_radius_over_chord"),
     ("wake.relaxation=0", "wake.relaxation"),
