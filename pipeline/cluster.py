@@ -1,6 +1,7 @@
 """Executors for the sweep, built from the ``cluster`` config group.
 
-- ``sync``: in-process, tasks run one after the other at submission (tests, debugging, pdb).
+- ``sync``: in-process, tasks run one after the other at submission (tests, debugging, pdb), with the
+  process's BLAS pool held at ``blas_threads`` while they run.
 - ``local``: dask ``LocalCluster`` with ``n_workers`` worker processes x ``threads_per_worker`` threads and
   the BLAS/OpenMP thread pools capped at ``blas_threads`` in every worker, so 2 workers use 2 cores.  The
   workers start without dask's default ``MALLOC_TRIM_THRESHOLD_=65536`` (``WORKER_ENV_UNSET``): with it glibc
@@ -55,9 +56,23 @@ def _reraise(exc: BaseException):
 
 
 class SyncExecutor:
-    """Runs every task immediately, in the caller's process."""
+    """Runs every task immediately, in the caller's process, with this process's BLAS thread pool held at
+    ``blas_threads`` (threadpoolctl; restored by ``close``; None leaves it as the environment set it).
+
+    One thread is the default, as in every worker of the dask executors: on this code's products (wake-sized
+    matrices times a few dozen columns, hundreds of times per root search) a two-thread OpenBLAS pool costs more
+    than it gains.  Measured on 2 cores, flutter onset at a 1.25 deg step (README, "Harmonic motion"): 7:00
+    wall with 2 BLAS threads, 3:43 with 1, the eigen stage 214 s against 54 s; every stage was faster or the
+    same with 1, and the onset the same to 2e-9 deg."""
 
     n_workers = 1
+
+    def __init__(self, blas_threads: int | None = None):
+        self._limits = None
+        if blas_threads is not None:
+            from threadpoolctl import threadpool_limits
+
+            self._limits = threadpool_limits(limits=int(blas_threads), user_api="blas")
 
     def submit(self, fn, *args, deps: Iterable[Any] = (), name: str | None = None) -> _DoneFuture:
         failed = next((dep for dep in deps if dep.exception() is not None), None)
@@ -69,7 +84,9 @@ class SyncExecutor:
         yield from futures
 
     def close(self) -> None:
-        pass
+        if self._limits is not None:
+            self._limits.restore_original_limits()
+            self._limits = None
 
 
 class DaskExecutor:
@@ -118,7 +135,7 @@ def make_executor(cluster: ClusterConfig):
     """Build the executor selected by ``cluster.kind`` (see module docstring)."""
     kind = ClusterKind(cluster.kind)
     if kind is ClusterKind.sync:
-        return SyncExecutor()
+        return SyncExecutor(cluster.blas_threads)
     from distributed import Client
 
     # the scheduler runs in this process; its INFO chatter would drown the sweep's progress lines

@@ -240,3 +240,30 @@ def test_a_failing_task_keeps_every_other_result_and_the_rerun_resumes(compose, 
     manifest = run_study(cfg, registry=REGISTRY)
     assert [e["stage"] for e in manifest["stages"] if e["status"] == "computed"] == ["linearize", "eigen",
                                                                                      "report"]
+
+
+def test_sync_executor_holds_the_blas_pool_at_blas_threads_while_tasks_run_and_restores_it(compose):
+    """cluster=sync runs the tasks in this process with its BLAS pool at cluster.blas_threads (default 1, as in
+    the dask workers), whatever the environment gave it, and gives the pool back on close."""
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    from pipeline.cluster import make_executor
+
+    def blas_threads():
+        return {pool["num_threads"] for pool in threadpool_info() if pool["user_api"] == "blas"}
+
+    # composed first: validation loads scipy's BLAS too, and a library loaded later is outside the limits below
+    configs = {expected: compose("+study=smoke", "cluster=sync", *([setting] if setting else []))
+               for setting, expected in ((None, 1), ("cluster.blas_threads=2", 2))}
+    with threadpool_limits(limits=3, user_api="blas"):          # as an uncapped environment would be
+        before = blas_threads()
+        assert before == {3}
+        for expected, cfg in configs.items():
+            assert cfg.cluster.blas_threads == expected
+            executor = make_executor(cfg.cluster)
+            try:
+                seen = executor.submit(blas_threads).result()
+            finally:
+                executor.close()
+            assert seen == {expected}
+            assert blas_threads() == before
