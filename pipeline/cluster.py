@@ -61,9 +61,10 @@ class SyncExecutor:
 
     One thread is the default, as in every worker of the dask executors: on this code's products (wake-sized
     matrices times a few dozen columns, hundreds of times per root search) a two-thread OpenBLAS pool costs more
-    than it gains.  Measured on 2 cores, flutter onset at a 1.25 deg step (README, "Harmonic motion"): 7:00
-    wall with 2 BLAS threads, 3:43 with 1, the eigen stage 214 s against 54 s; every stage was faster or the
-    same with 1, and the onset the same to 2e-9 deg."""
+    than it gains.  Measured on 2 cores (``benchmarks/bench_sync_blas_threads.py``, one pitch of the 3-D chain):
+    the direct roots 4.7x / 4.5x faster with 1 thread at a 5 / 2.5 deg step, the chain 1.75x / 1.86x, the
+    other parts within 10 %; the flutter onset at a 1.25 deg step (README, "Harmonic motion") 7:00 wall with 2
+    threads, 3:41 with 1, the same to 2e-9 deg."""
 
     n_workers = 1
 
