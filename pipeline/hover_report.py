@@ -397,7 +397,8 @@ def write_hover_figures(tables, study_dir: Path, hover_cfg: dict[str, Any],
 
     fig, ax = plt.subplots(figsize=(7.0, 4.8), constrained_layout=True)
     thrust = tables["thrust"]
-    for i, ((wake_model, comp), group) in enumerate(thrust.groupby(["wake_model", "compressibility"], sort=False)):
+    unsettled_label = "hover wake not converged (last iterate)"
+    for (wake_model, comp), group in thrust.groupby(["wake_model", "compressibility"], sort=False):
         group = group.sort_values("pitch_deg")
         colour = plt.cm.tab10(list(dict.fromkeys(thrust["wake_model"])).index(wake_model))
         ax.plot(group["pitch_deg"], group["thrust_coefficient"], "--" if comp != "none" else "-",
@@ -406,7 +407,8 @@ def write_hover_figures(tables, study_dir: Path, hover_cfg: dict[str, Any],
         unsettled = group[~group["wake_converged"].astype(bool)]
         if len(unsettled):
             ax.plot(unsettled["pitch_deg"], unsettled["thrust_coefficient"], "x", color="r", ms=9, mew=1.5,
-                    label="hover wake not converged (last iterate)" if i == 0 else None)
+                    label=unsettled_label)
+            unsettled_label = None                  # one legend entry for all of them
     _, measured_ct = read_reference(hover_cfg)
     if measured_ct is not None and "CT" in measured_ct and len(measured_ct):
         ax.plot(measured_ct["theta_c_deg"].astype(float), measured_ct["CT"].astype(float), "ks", mfc="none", ms=8,

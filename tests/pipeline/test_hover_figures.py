@@ -34,7 +34,9 @@ def _tables(pitches, models=("free", "prescribed")):
                 gain = 1.0 if comp == "none" else 1.07
                 rows["thrust"].append({"pitch_deg": pitch, "thrust_coefficient": gain * 6e-4 * pitch,
                                        "torque_coefficient": 3e-5 * pitch, **tag,
-                                       "measured_thrust_coefficient": np.nan, "wake_converged": pitch != 1.0,
+                                       "measured_thrust_coefficient": np.nan,
+                                       # the free wake of 1 deg unsettled (not the first group of the table)
+                                       "wake_converged": not (pitch == 1.0 and model == "free"),
                                        "rollup_station": 8, "wake_iterations": 7, "wake_last_change": 1e-3,
                                        "wake_window_change": 2e-3 if model == "free" else np.nan})
                 for rr in r:
@@ -98,10 +100,10 @@ def test_measured_section_loading_per_collective_is_the_closed_tap_integral():
 
 
 def test_a_thirteen_collective_sweep_gets_a_colour_bar_not_a_fifty_entry_legend(drawn):
-    figures = drawn(_tables([float(p) for p in range(13)]))
+    figures = drawn(_tables([float(p) for p in range(13)], models=("prescribed", "free")))
     span = figures["spanwise_loading"]
     panels = [ax for ax in span.axes if ax.get_title().endswith("wake")]
-    assert [ax.get_title() for ax in panels] == ["free wake", "prescribed wake"]
+    assert [ax.get_title() for ax in panels] == ["prescribed wake", "free wake"]       # in the table's order
     assert len(span.axes) == 3                                # the two wake models and the colour bar
     for ax in panels:
         # two line styles and the measured points (8 deg only), whatever the number of collectives
@@ -111,7 +113,7 @@ def test_a_thirteen_collective_sweep_gets_a_colour_bar_not_a_fifty_entry_legend(
     assert len(wake.axes) == 5 and all(len(_legend_labels(ax)) <= 2 for ax in wake.axes)
     thrust = figures["thrust_vs_collective"].axes[0]
     labels = _legend_labels(thrust)
-    assert "hover wake not converged (last iterate)" in labels          # the 1 deg points of _tables
+    assert labels.count("hover wake not converged (last iterate)") == 1   # the 1 deg free wake's points
     assert any(label.startswith("measured") for label in labels)
     measured = [line for line in thrust.get_lines() if line.get_label().startswith("measured")][0]
     assert list(measured.get_xdata()) == [8.0] and list(measured.get_ydata()) == [0.00459]   # M_tip 0.439 only
