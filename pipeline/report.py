@@ -639,6 +639,24 @@ def _rollup_station_steps(plan: Plan, store: ArtifactStore) -> list[str]:
               for p0, s0, p1, s1, m in sorted(steps, key=lambda r: (r[4], r[0]))], ""]
 
 
+def _short_reduced_wakes(eigenvalues: pd.DataFrame) -> list[str]:
+    """Markdown lines naming the reduced wakes (method, n_modes) that have fewer states than the n_modes asked
+    for: a count above what the wake has keeps all of its modes, and the rows still carry the count asked for."""
+    if not len(eigenvalues) or "n_wake_states" not in eigenvalues:
+        return []
+    reduced = eigenvalues[(eigenvalues["method"] != "direct") & eigenvalues["n_wake_states"].notna()]
+    short = reduced[reduced["n_wake_states"].astype(float) < reduced["n_modes"].astype(float)]
+    if not len(short):
+        return []
+    states = short.groupby(["method", "n_modes"])["n_wake_states"].agg(["min", "max"])
+    return ["## Note: reduced wakes with fewer states than asked", "",
+            "These reduced wakes have fewer states than their n_modes (`n_wake_states` in `eigenvalues.csv`): the "
+            "wake has no more modes to keep, or the basis no more than that many independent ones, and the rows "
+            "carry the count asked for.", "",
+            *[f"- {method} {int(n)}: {int(lo)}" + (f"-{int(hi)}" if hi != lo else "") + " states"
+              for (method, n), (lo, hi) in states.iterrows()], ""]
+
+
 def _metrics(tables: dict[str, pd.DataFrame]) -> dict[str, Any]:
     eq, eig = tables["equilibrium"], tables["eigenvalues"]
     lag = eig[(eig["mode"] == "lag") & (eig["order"] == 1)] if len(eig) and "order" in eig else eig.iloc[0:0]
@@ -774,6 +792,7 @@ def _markdown(study_name: str, tables: dict[str, pd.DataFrame], figure_files: li
                   "Deflections at the highest converged pitch; least damping of the first lag mode "
                   "(-Re s, per rev) over the sweep and the pitch where it occurs.", "",
                   _md_table(key_results, list(key_results.columns)), ""]
+    parts += _short_reduced_wakes(tables["eigenvalues"])
     flutter = tables["flutter_boundary"]
     if len(flutter):
         parts += ["## Flutter boundary", "",
