@@ -16,7 +16,7 @@ velocities; the chordwise perturbation velocity is d mu / d s there, Cp from the
    measured taps: RMS per station and surface, each evaluation.
 
 Reference data are read from ../shared/reference.  About 30 s.  Nothing here is tuned to the data: the
-spline evaluation was tried on 2026-12-24 and not adopted (README, "Hover study outputs").
+spline evaluation was tried on 2026-12-24 and not adopted (docs/VALIDATION.md, "Hover study outputs").
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Harmonic plunge and pitch of a thin high-aspect-ratio wing against Theodorsen: the tables of the README's
+"""Harmonic plunge and pitch of a thin high-aspect-ratio wing against Theodorsen: the tables of docs/VALIDATION.md's
 "Harmonic motion" section.
 
     python benchmarks/theodorsen_wing.py [--quick]

@@ -18,7 +18,7 @@ The plain lattice converges slowly in the step (its shed vorticity a whole step 
 tests/test_wing.py, benchmarks/theodorsen_wing.py), so its 5 deg roots are not step-converged: the lag root is
 more stable at a finer step.  With the quarter step at 5 deg, closer to the step-converged roots, the
 flutter_boundary onsets come 1.1-1.3 deg later, further from the paper's 11 deg; the flutter search at finer
-steps (README, omega_v = 1.5) moves the onset later with either lattice, and converges only with the quarter
+steps (docs/VALIDATION.md, omega_v = 1.5) moves the onset later with either lattice, and converges only with the quarter
 step (to about 9.3 deg; 8.10 at 5 deg, the plain lattice 6.79 at 5 and 7.51 at 0.625 deg).  Flap 1 moves by
 < 0.004 at 13 deg.
 BLAS threads are capped at one.

@@ -5,7 +5,7 @@ defaults:
   - schema
   - rotor: hingeless
   - aero: strip2d
-  - wake: prescribed   # the free wake of the rigid blade is not a valid frozen wake for the deflected one (see README)
+  - wake: prescribed   # the free wake of the rigid blade is not a valid frozen wake for the deflected one (see docs/VALIDATION.md)
   - structure: galerkin
   - mrom: default
   - hover: none

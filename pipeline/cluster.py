@@ -63,7 +63,7 @@ class SyncExecutor:
     matrices times a few dozen columns, hundreds of times per root search) a two-thread OpenBLAS pool costs more
     than it gains.  Measured on 2 cores (``benchmarks/bench_sync_blas_threads.py``, one pitch of the 3-D chain):
     the direct roots 4.7x / 4.5x faster with 1 thread at a 5 / 2.5 deg step, the chain 1.75x / 1.86x, the
-    other parts within 10 %; the flutter onset at a 1.25 deg step (README, "Harmonic motion") 7:00 wall with 2
+    other parts within 10 %; the flutter onset at a 1.25 deg step (docs/VALIDATION.md, "Harmonic motion") 7:00 wall with 2
     threads, 3:41 with 1, the same to 2e-9 deg."""
 
     n_workers = 1

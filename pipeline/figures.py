@@ -359,7 +359,7 @@ def flutter_boundary(tables):
             label += f", {model} {method}" + (f"-{int(n_modes)}" if method in _METHOD_NAMES else "")
         line, = ax.plot(group["omega_v"], group["critical_pitch_deg"], marker=markers.get(mode, "o"),
                         ls="-" if len(group) > 1 else "none", label=label)
-        if "onset_kind" in group:        # a jump of Re s across zero: open marker (README, flutter search)
+        if "onset_kind" in group:        # a jump of Re s across zero: open marker (docs/VALIDATION.md, flutter search)
             jumps = group[group["onset_kind"] == "jump"]
             ax.plot(jumps["omega_v"], jumps["critical_pitch_deg"], ls="none", marker=markers.get(mode, "o"),
                     mfc="white", mec=line.get_color(), mew=1.5)

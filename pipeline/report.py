@@ -633,7 +633,7 @@ def _rollup_station_steps(plan: Plan, store: ArtifactStore) -> list[str]:
     return ["## Note: Betz roll-up station steps", "",
             "The hover wake's roll-up starts at a whole trailed line (wake.rollup_station=integer, the default), "
             "which changes between these collectives; the wake, and every 3-D load and root on it, steps there "
-            "(the size of the step on the Table-1 blade: README, wake.rollup_station). "
+            "(the size of the step on the Table-1 blade: docs/VALIDATION.md, wake.rollup_station). "
             "wake.rollup_station=smooth makes the station fractional and the wake smooth in the collective.", "",
             *[f"- θ = {p0:g}° -> {p1:g}°: station {name(s0)} -> {name(s1)} ({m} wake)"
               for p0, s0, p1, s1, m in sorted(steps, key=lambda r: (r[4], r[0]))], ""]

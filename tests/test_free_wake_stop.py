@@ -2,7 +2,7 @@
 
 "step" (the default) stops when each of 3 consecutive sweeps changes C_T by less than 0.5 %; "window" when C_T
 spans less than 0.5 % over them.  The difference is a slow drift: on the Caradonna-Tung rotor at 3 deg the
-relaxation rose 0.45-0.49 % per sweep for many sweeps and "step" stopped on it (README, the free wake's
+relaxation rose 0.45-0.49 % per sweep for many sweeps and "step" stopped on it (docs/VALIDATION.md, the free wake's
 stopping rule).
 """
 

@@ -75,7 +75,7 @@ def test_floor_leaves_a_loaded_rotor_alone():
 
 
 def test_coned_blade_kinematics_are_the_flat_blade_plus_a_spin_about_its_span_axis():
-    """Why a coned rotor lifts at zero collective (README, bem.hover_prescribed_wake): in the blade's own axes the
+    """Why a coned rotor lifts at zero collective (docs/VALIDATION.md, bem.hover_prescribed_wake): in the blade's own axes the
     rotation Omega z of a blade coned by beta is Omega cos(beta) about the flat blade's normal axis plus
     Omega sin(beta) about its span axis, a steady pitch rate (nose up: the leading edge rises).  So the source
     strengths sigma = n . V_b of the coned blades equal cos(beta) sigma_flat + sin(beta) n . (e_span x r) of the
@@ -133,7 +133,7 @@ def test_unloaded_blade_chordwise_force_vanishes_with_chordwise_refinement():
     """At 0 deg potential flow puts no chordwise force on the symmetric blade; the pressure integration of the
     panel solution does, forward (c_c < 0), and it must vanish under chordwise refinement.  This force is why
     the 3-D lag damping is 14 % below 2-D at 0-1 deg with the default 28 chordwise panels (c_c about -0.0017
-    there, -0.00025 at 56; README).  Coarse spanwise grid (6 strips, 10 deg step), strips 1-5 (the tip strip
+    there, -0.00025 at 56; docs/VALIDATION.md).  Coarse spanwise grid (6 strips, 10 deg step), strips 1-5 (the tip strip
     carries a real tip-flow force): |c_c| = 0.014 / 0.0029 / 0.0003 at 12 / 24 / 48 panels."""
     from rotorcore.aero import loads
 

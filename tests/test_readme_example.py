@@ -24,7 +24,7 @@ def test_readme_3d_example_runs_and_its_reduced_wake_follows_the_direct_one():
     printed; at 11 deg the blade is stable, the flap root heavily damped, and the paper's MROM-20 keeps the
     frequencies within 5 % (measured 2026-12-24: lag / flap / torsion 0.6 / 2.5 / 4.8 % off at this coarse
     panelling, so the bound is a regression check of the example, not the issue's 2 % criterion, which the
-    studies' panelling is judged by; its damping is what MROM-20 misses: README, "the paper's MROM")."""
+    studies' panelling is judged by; its damping is what MROM-20 misses: README, "Reduced wakes")."""
     section = README.read_text().split("## Python API", 1)[1]
     code = re.findall(r"```python\n(.*?)```", section, re.S)[1]
     out = io.StringIO()

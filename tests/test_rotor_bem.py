@@ -423,7 +423,7 @@ def test_uniform_momentum_reference_values():
 
 
 def test_uniform_momentum_lift_slope_sensitivity_is_the_analytic_one():
-    """The 0.57 of README / validate_caradonna_tung.py --sections viscous: with C_T = (sigma a / 4)(2 theta / 3
+    """The 0.57 of docs/VALIDATION.md / validate_caradonna_tung.py --sections viscous: with C_T = (sigma a / 4)(2 theta / 3
     - lambda), lambda = sqrt(C_T / 2), differentiating gives d ln C_T / d ln a = 1 / (1 + sigma a / (16 lambda)).
     Caradonna-Tung (sigma = 1 / (3 pi)) at 8 deg: 0.572; the 0.90 lift slope of the measured section lowers
     C_T by 6.0 %."""
@@ -443,7 +443,7 @@ def test_hover_torque_is_above_the_ideal_induced_power_and_rises_with_chordwise_
     thrust the ideal induced power, uniform inflow without swirl or tip loss, is the least any rotor needs,
     C_Q >= C_T^1.5 / sqrt(2).  Measured induced-power factor kappa = C_Q sqrt(2) / C_T^1.5: 1.075 (free wake) /
     1.111 (prescribed) at 28 chordwise, 1.234 (free) at 56.  The leading-edge suction converges slowly: C_Q
-    +16.8 % from 28 to 56 chordwise against C_T +1.1 % (README: read C_Q at 28 panels as 20 % or more low)."""
+    +16.8 % from 28 to 56 chordwise against C_T +1.1 % (docs/VALIDATION.md: read C_Q at 28 panels as 20 % or more low)."""
     free28, free56 = caradonna_tung["free"], caradonna_tung_56_chordwise
     for h in (free28, caradonna_tung["hover"], free56):
         kappa = h.torque_coefficient * np.sqrt(2.0) / h.thrust_coefficient ** 1.5

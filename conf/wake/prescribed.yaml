@@ -11,7 +11,7 @@ free_wake_stop: step          # used by the free wake only
 free_wake_rollup_deg: 15.0    # used by the free wake only
 far_revolutions: 20.0         # steady far wake beyond the dynamic wake (steady solution only)
 prescribed_rollup: true       # Betz roll-up of the prescribed wake's outboard lines (kept blade_clearance from the blades)
-rollup_station: integer       # integer | smooth: fractional self-consistent roll-up station, wake smooth in pitch (README)
-min_thrust_coefficient: 2.5e-4  # floor on the wake geometry's C_T (null: none); lets the 3-D chain run near 0 deg (README)
+rollup_station: integer       # integer | smooth: fractional self-consistent roll-up station, wake smooth in pitch (docs/VALIDATION.md)
+min_thrust_coefficient: 2.5e-4  # floor on the wake geometry's C_T (null: none); lets the 3-D chain run near 0 deg (docs/VALIDATION.md)
 blade_clearance: 0.15         # chords the hover wake's markers are kept from the blade surfaces (roll-up prescribed and free wake)
-kutta_fraction: 1.0           # Kutta panel span / time step, (0, 1]: 1 plain lattice (default); 0.25 Katz-Plotkin, converges faster in dpsi (README)
+kutta_fraction: 1.0           # Kutta panel span / time step, (0, 1]: 1 plain lattice (default); 0.25 Katz-Plotkin, converges faster in dpsi (docs/VALIDATION.md)

@@ -82,7 +82,7 @@ class PanelSettings:
         a numerical safeguard (a wake panel through a collocation point ruins the solution).  It makes the steps
         in a trailed line where it passes a blade, and where the returning tip vortex passes the next blade
         closer than it (Caradonna-Tung below about 6 deg) it decides C_T: at 5 deg 0.00211 / 0.00251 (free) and
-        0.00168 / 0.00235 (prescribed) with 0.15 / 0.05 c; from 8 deg up < 0.001 % (README).  A blade's own
+        0.00168 / 0.00235 (prescribed) with 0.15 / 0.05 c; from 8 deg up < 0.001 % (docs/VALIDATION.md).  A blade's own
         markers younger than half a revolution are left alone (its near wake)
     min_wake_thrust : floor on the C_T the prescribed wake's geometry is built with (``bem.hover_prescribed_wake``;
         the free wake's start wake).  0 (default here) = off.  Without it the wake of a rotor near zero thrust
@@ -91,7 +91,7 @@ class PanelSettings:
         the Table-1 rotor's 2.7e-4 at 1 deg, lets the 3-D chain run from 0 deg and leaves 1 deg and up unchanged
     kutta_fraction : the Kutta panel's wake-age span over dpsi, in (0, 1] (``wake.WakeGeometry``): the
         vorticity shed in the last step sits that fraction of a step behind the trailing edge.  1 (default) is
-        the plain lattice; 0.25 follows Katz & Plotkin and converges faster in dpsi (README, "Harmonic motion")
+        the plain lattice; 0.25 follows Katz & Plotkin and converges faster in dpsi (docs/VALIDATION.md, "Harmonic motion")
     """
 
     n_chord: int = 28

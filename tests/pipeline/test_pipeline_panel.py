@@ -841,7 +841,7 @@ def test_the_panel_chain_runs_at_zero_collective_with_the_wake_thrust_floor(tmp_
     through it and the wake-only system is unstable, so the influence stage stops, naming itself and the pitch.
     With the default floor wake.min_thrust_coefficient (2.5e-4) the wake geometry is that C_T's, and the
     chain runs to the roots: at zero thrust the blade is unloaded and every wake model gives the same lag root
-    (its sign at 8 x 4 panels is not physical; at 28 x 10 it is -0.00090 per rev, README)."""
+    (its sign at 8 x 4 panels is not physical; at 28 x 10 it is -0.00090 per rev, docs/VALIDATION.md)."""
     from pipeline.app import compose_config
     from pipeline.sweep import TaskFailed
 
