@@ -11,7 +11,11 @@
   environment of the run is still passed on.
 - ``address``: a ``distributed.Client`` connected to an existing scheduler (``cluster.address``), the way
   to use any real cluster whose workers see the same ``outputs/`` folder.
-- ``slurm``: ``dask_jobqueue.SLURMCluster(**cluster.jobqueue)`` scaled to ``n_workers`` jobs.
+- ``slurm``: ``dask_jobqueue.SLURMCluster`` with the options under ``cluster.jobqueue`` (:func:`slurm_options`),
+  scaled to ``n_workers`` jobs.  Each job script starts by capping BLAS at ``blas_threads`` and by taking
+  ``MALLOC_TRIM_THRESHOLD_`` out of the compute node's ``pre-spawn-environ`` (the dask config variable of
+  :data:`WORKER_CONFIG_ENV`), so the workers there run as the local ones do; a ``job_script_prologue`` of the
+  site (``module load ...``) follows those lines.
 
 All of them expose ``submit(fn, *args, deps=[...]) -> future`` and ``as_completed(futures)``.
 """
@@ -30,6 +34,11 @@ BLAS_ENV_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "
                  "NUMEXPR_NUM_THREADS")
 #: variables of dask's ``distributed.nanny.pre-spawn-environ`` that the local workers do not get
 WORKER_ENV_UNSET = ("MALLOC_TRIM_THRESHOLD_",)
+#: the same for workers started elsewhere (``cluster=slurm`` job scripts, or by hand for ``cluster=address``):
+#: dask reads this variable as config, a None value drops the variable from what its nanny sets before
+#: spawning the worker (a value exported in the worker's own environment still reaches it)
+WORKER_CONFIG_ENV = ("DASK_DISTRIBUTED__NANNY__PRE_SPAWN_ENVIRON",
+                     "{" + ", ".join(f"'{name}': None" for name in WORKER_ENV_UNSET) + "}")
 
 
 class _DoneFuture:
@@ -132,6 +141,22 @@ def blas_environment(threads: int) -> dict[str, str]:
     return {name: str(threads) for name in BLAS_ENV_VARS}
 
 
+def slurm_options(cluster: ClusterConfig) -> dict[str, Any]:
+    """Keyword arguments of ``dask_jobqueue.SLURMCluster`` for ``cluster=slurm``: everything under
+    ``cluster.jobqueue``, with its ``job_script_prologue`` (if any) after the lines that cap BLAS at
+    ``cluster.blas_threads`` and keep dask's ``MALLOC_TRIM_THRESHOLD_`` from the workers
+    (:data:`WORKER_CONFIG_ENV`)."""
+    options = dict(cluster.jobqueue)
+    site = options.pop("job_script_prologue", None) or []
+    if isinstance(site, str):
+        site = [site]
+    name, value = WORKER_CONFIG_ENV
+    ours = [f"export {k}={v}" for k, v in blas_environment(cluster.blas_threads).items()]
+    ours.append(f"export {name}=\"{value}\"")
+    options["job_script_prologue"] = ours + [str(line) for line in site]
+    return options
+
+
 def make_executor(cluster: ClusterConfig):
     """Build the executor selected by ``cluster.kind`` (see module docstring)."""
     kind = ClusterKind(cluster.kind)
@@ -171,10 +196,7 @@ def make_executor(cluster: ClusterConfig):
             from dask_jobqueue import SLURMCluster
         except ImportError as exc:
             raise RuntimeError("cluster=slurm needs dask-jobqueue: pip install 'rotor-mrom[slurm]'") from exc
-        options = dict(cluster.jobqueue)
-        options.setdefault("job_script_prologue", [f"export {k}={v}"
-                                                   for k, v in blas_environment(cluster.blas_threads).items()])
-        slurm = SLURMCluster(**options)
+        slurm = SLURMCluster(**slurm_options(cluster))
         slurm.scale(jobs=cluster.n_workers)
         return DaskExecutor(Client(slurm), slurm)
     raise ValueError(f"cluster.kind: unknown kind {kind!r}")

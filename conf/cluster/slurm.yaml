@@ -3,6 +3,8 @@
 # is passed to dask_jobqueue.SLURMCluster; adapt queue/account/walltime to your site:
 #   python -m pipeline +study=flutter_boundary cluster=slurm cluster.n_workers=16 \
 #       cluster.jobqueue.queue=short +cluster.jobqueue.account=myproject
+# Each job script starts with lines capping BLAS at blas_threads and dropping dask's MALLOC_TRIM_THRESHOLD_ from
+# the worker (pipeline.cluster.slurm_options); a site's jobqueue.job_script_prologue (module load ...) follows them.
 kind: slurm
 n_workers: 8
 threads_per_worker: 1
