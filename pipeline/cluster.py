@@ -6,8 +6,8 @@
   the BLAS/OpenMP thread pools capped at ``blas_threads`` in every worker, so 2 workers use 2 cores.  The
   workers start without dask's default ``MALLOC_TRIM_THRESHOLD_=65536`` (``WORKER_ENV_UNSET``): with it glibc
   hands every freed block above 64 KiB back to the kernel, and the panel stages, which allocate and free
-  arrays of tens of MB, spend as much time in page faults as in numpy (3-D chain at one pitch: 2.2x the
-  wall time at 8 deg, ``benchmarks/worker_malloc_trim.py``).  An explicit ``MALLOC_TRIM_THRESHOLD_`` in the
+  arrays of tens of MB, lose much of their time to page faults (3-D chain at one pitch, 8 deg: 1.3-2.2x the wall time with
+  the host's state, system time 6x, ``benchmarks/worker_malloc_trim.py``).  An explicit ``MALLOC_TRIM_THRESHOLD_`` in the
   environment of the run is still passed on.
 - ``address``: a ``distributed.Client`` connected to an existing scheduler (``cluster.address``), the way
   to use any real cluster whose workers see the same ``outputs/`` folder.

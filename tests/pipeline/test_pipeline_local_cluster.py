@@ -39,8 +39,8 @@ def test_local_cluster_runs_sweep_on_two_single_threaded_workers(compose, output
         assert len(info) == 2 and all(w["nthreads"] == 1 for w in info.values())
         env = executor.client.run(_blas_env)
         assert all(set(v.values()) == {"1"} for v in env.values()), env
-        # dask's default MALLOC_TRIM_THRESHOLD_=65536 is not set on the workers (it doubles the 3-D stages'
-        # wall time, benchmarks/worker_malloc_trim.py); one set for the run itself would be passed on
+        # dask's default MALLOC_TRIM_THRESHOLD_=65536 is not set on the workers (it costs the 3-D stages
+        # 1.3-2.2x their wall time, benchmarks/worker_malloc_trim.py); one set for the run itself is passed on
         # (and starting them leaves this process's environment as it was)
         assert set(executor.client.run(_trim_env).values()) == {parent} and _trim_env() == parent
         # Ctrl-C signals the workers too (same process group): they ignore it and the run reports it once

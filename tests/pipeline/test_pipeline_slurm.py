@@ -1,7 +1,7 @@
 """cluster=slurm without a SLURM installation: ``sbatch`` and ``scancel`` stand-ins on PATH run each job script
 dask-jobqueue submits on this machine, as a compute node would, so the study goes through the real
 SLURMCluster, the real job scripts and their dask workers.  The workers must run as the local ones do: BLAS
-at one thread, and without dask's ``MALLOC_TRIM_THRESHOLD_=65536`` (which doubles the 3-D stages' wall time,
+at one thread, and without dask's ``MALLOC_TRIM_THRESHOLD_=65536`` (1.3-2.2x the 3-D stages' wall time,
 benchmarks/worker_malloc_trim.py)."""
 
 from __future__ import annotations
