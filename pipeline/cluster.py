@@ -6,9 +6,9 @@
   the BLAS/OpenMP thread pools capped at ``blas_threads`` in every worker, so 2 workers use 2 cores.  The
   workers start without dask's default ``MALLOC_TRIM_THRESHOLD_=65536`` (``WORKER_ENV_UNSET``): with it glibc
   hands every freed block above 64 KiB back to the kernel, and the panel stages, which allocate and free
-  arrays of tens of MB, lose much of their time to page faults (3-D chain at one pitch, 8 deg: 1.3-2.2x the wall time with
-  the host's state, system time 6x, ``benchmarks/worker_malloc_trim.py``).  An explicit ``MALLOC_TRIM_THRESHOLD_`` in the
-  environment of the run is still passed on.
+  arrays of tens of MB, lose much of their time to page faults (3-D chain at one pitch, 8 deg: 1.3-2.2x the
+  wall time with the host's state, system time 6x, ``benchmarks/worker_malloc_trim.py``).  An explicit
+  ``MALLOC_TRIM_THRESHOLD_`` in the environment of the run is still passed on.
 - ``address``: a ``distributed.Client`` connected to an existing scheduler (``cluster.address``), the way
   to use any real cluster whose workers see the same ``outputs/`` folder.
 - ``slurm``: ``dask_jobqueue.SLURMCluster`` with the options under ``cluster.jobqueue`` (:func:`slurm_options`),
@@ -72,8 +72,8 @@ class SyncExecutor:
     matrices times a few dozen columns, hundreds of times per root search) a two-thread OpenBLAS pool costs more
     than it gains.  Measured on 2 cores (``benchmarks/bench_sync_blas_threads.py``, one pitch of the 3-D chain):
     the direct roots 4.7x / 4.5x faster with 1 thread at a 5 / 2.5 deg step, the chain 1.75x / 1.86x, the
-    other parts within 10 %; the flutter onset at a 1.25 deg step (docs/VALIDATION.md, "Harmonic motion") 7:00 wall with 2
-    threads, 3:41 with 1, the same to 2e-9 deg."""
+    other parts within 10 %; the flutter onset at a 1.25 deg step (docs/VALIDATION.md, "Harmonic motion")
+    7:00 wall with 2 threads, 3:41 with 1, the same to 2e-9 deg."""
 
     n_workers = 1
 
