@@ -1,0 +1,64 @@
+"""The Caradonna-Tung free wake at low collective, relaxed past its stopping rule: C_T after every sweep.
+
+    python benchmarks/free_wake_low_collective.py [--collective 1,2] [--sweeps 60]
+
+The `caradonna_tung` study relaxes the free wake for at most 24 sweeps and stops when 3 successive sweeps
+change C_T by less than 0.5 % (``wake.free_wake_stop=step``).  At 1 deg it does not stop in 24 sweeps.  This
+runs the same relaxation (28 x 10 panels, 5 deg step, 2 + 20 revolutions, 0.15 c blade clearance, the study's
+2.5e-4 floor on the start wake's C_T) with the stopping tolerance set to 1e-9, so that it runs until the
+sweep budget or a rejected step (a C_T jump of more than 25 % after three halvings of the relaxation) ends it,
+and prints C_T per sweep, the relative change per sweep and the spread of the last 20.  About 90 s per
+collective.  Not a test: it answers whether a longer relaxation or another stopping rule would give a steady
+low-collective wake (measured 2026-12-24: no, see docs/VALIDATION.md, "Caradonna-Tung hover").
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import validate_caradonna_tung as vct  # noqa: E402
+
+from rotorcore.aero import bem  # noqa: E402
+
+STUDY_WAKE_FLOOR = 2.5e-4          # conf/wake/*.yaml min_thrust_coefficient
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--collective", default="1,2", help="collectives, deg, comma-separated")
+    ap.add_argument("--sweeps", type=int, default=60, help="sweep budget")
+    args = ap.parse_args(argv)
+    _, _, rotor = vct.reference()
+    for theta in (float(a) for a in args.collective.split(",")):
+        surface = vct.blades(rotor, theta)
+        t0 = time.perf_counter()
+        h = bem.hover_free_wake(surface, solidity=vct.solidity(rotor), dpsi=np.deg2rad(5.0), n_revolutions=2.0,
+                                far_revolutions=20.0, core_radius=0.05 * surface.chord,
+                                max_iterations=args.sweeps, tolerance=1e-9, min_wake_thrust=STUDY_WAKE_FLOOR)
+        hist = np.asarray(h.thrust_history)
+        rel = np.abs(np.diff(hist)) / np.abs(hist[1:])
+        stopped = "sweep budget" if len(hist) - 1 == args.sweeps else "a rejected step"
+        print(f"{theta:g} deg: {len(hist) - 1} sweeps ({stopped}) in {time.perf_counter() - t0:.0f} s; "
+              f"C_T x 1e4 from the start wake on:")
+        print("  " + " ".join(f"{c * 1e4:.3f}" for c in hist))
+        print("  change per sweep, %: " + " ".join(f"{100 * r:.2f}" for r in rel))
+        step = [k for k in range(3, len(rel) + 1) if np.all(rel[k - 3:k] < 5e-3)]
+        if step:
+            print(f"  the study's rule (3 sweeps < 0.5 %) first met at sweep {step[0]}: C_T {hist[step[0]]:.6f}")
+        else:
+            print("  the study's rule (3 sweeps < 0.5 %) is never met")
+        last = hist[-20:]
+        print(f"  last 20 sweeps: mean {last.mean():.6f}, spread {(last.max() - last.min()) / last.mean():.1%}",
+              flush=True)
+
+
+if __name__ == "__main__":
+    main()
