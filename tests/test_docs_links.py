@@ -1,6 +1,6 @@
 """References to docs/VALIDATION.md name sections it has: its table of contents links to its own headers, and
 every ``docs/VALIDATION.md, "Section"`` in the README, the code, the configs and the benchmarks names the start
-of one of its section titles."""
+of one of its section titles.  The images the README and docs/VALIDATION.md show exist."""
 
 import re
 from pathlib import Path
@@ -46,3 +46,12 @@ def test_references_name_existing_sections():
             found += 1
             assert any(h.startswith(name) for h in headers), f"{path.relative_to(REPO)}: no section {name!r}"
     assert found >= 5          # the README and the code do point into it
+
+
+def test_images_in_the_docs_exist():
+    images = 0
+    for doc in (REPO / "README.md", VALIDATION):
+        for target in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", doc.read_text()):
+            images += 1
+            assert (doc.parent / target).is_file(), f"{doc.name}: missing image {target}"
+    assert images >= 3
