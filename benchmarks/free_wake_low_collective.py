@@ -1,6 +1,6 @@
 """The Caradonna-Tung free wake at low collective, relaxed past its stopping rule: C_T after every sweep.
 
-    python benchmarks/free_wake_low_collective.py [--collective 1,2] [--sweeps 60]
+    python benchmarks/free_wake_low_collective.py [--collective 1,2] [--sweeps 60] [--clearance-log]
 
 The `caradonna_tung` study relaxes the free wake for at most 24 sweeps and stops when 3 successive sweeps
 change C_T by less than 0.5 % (``wake.free_wake_stop=step``).  At 1 deg it does not stop in 24 sweeps.  This
@@ -10,6 +10,11 @@ sweep budget or a rejected step (a C_T jump of more than 25 % after three halvin
 and prints C_T per sweep, the relative change per sweep and the spread of the last 20.  About 90 s per
 collective.  Not a test: it answers whether a longer relaxation or another stopping rule would give a steady
 low-collective wake (measured 2026-12-24: no, see docs/VALIDATION.md, "Caradonna-Tung hover").
+
+``--clearance-log`` also prints, for every call of the blade-clearance safeguard
+(``rotorcore.aero.wake.keep_clear_of_blades``: those of the start wake's fixed-point iteration, then one per
+trial sweep, rejected trials included), how many markers it moved, by how much at most (chords), which trailed lines (0 = root,
+n_span = tip) and which wake rows.  It wraps the function for this run only.
 """
 
 from __future__ import annotations
@@ -27,6 +32,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import validate_caradonna_tung as vct  # noqa: E402
 
 from rotorcore.aero import bem  # noqa: E402
+from rotorcore.aero import wake as wake_module  # noqa: E402
 
 STUDY_WAKE_FLOOR = 2.5e-4          # conf/wake/*.yaml min_thrust_coefficient
 
@@ -35,9 +41,25 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--collective", default="1,2", help="collectives, deg, comma-separated")
     ap.add_argument("--sweeps", type=int, default=60, help="sweep budget")
+    ap.add_argument("--clearance-log", action="store_true", help="what the blade-clearance safeguard moves")
     args = ap.parse_args(argv)
     _, _, rotor = vct.reference()
+    calls = []
+    if args.clearance_log:
+        original = wake_module.keep_clear_of_blades
+
+        def logged(wake, surface, clearance, **kw):
+            out = original(wake, surface, clearance, **kw)
+            moved = np.linalg.norm(out.markers - wake.markers, axis=-1)       # (n_blades, rows, lines)
+            _, rows, lines = np.nonzero(moved > 1e-12)
+            stage = "sweep" if sys._getframe(1).f_code.co_name == "relaxed_wake" else "start wake"
+            calls.append((stage, rows.size, moved.max() / surface.chord, sorted(set(lines.tolist())),
+                          _ranges(sorted(set(rows.tolist())))))
+            return out
+
+        wake_module.keep_clear_of_blades = logged
     for theta in (float(a) for a in args.collective.split(",")):
+        calls.clear()
         surface = vct.blades(rotor, theta)
         t0 = time.perf_counter()
         h = bem.hover_free_wake(surface, solidity=vct.solidity(rotor), dpsi=np.deg2rad(5.0), n_revolutions=2.0,
@@ -58,6 +80,23 @@ def main(argv=None):
         last = hist[-20:]
         print(f"  last 20 sweeps: mean {last.mean():.6f}, spread {(last.max() - last.min()) / last.mean():.1%}",
               flush=True)
+        trial = 0
+        for stage, n, most, lines, rows in calls:
+            trial += stage == "sweep"
+            label = f"sweep trial {trial}" if stage == "sweep" else stage
+            print(f"  safeguard, {label}: {n} markers moved, at most {most:.3f} c, lines {lines}, rows {rows}")
+
+
+def _ranges(values):
+    """'16-37, 54-74' for sorted integers."""
+    out, start = [], None
+    for i, v in enumerate(values):
+        if start is None:
+            start = v
+        if i + 1 == len(values) or values[i + 1] != v + 1:
+            out.append(f"{start}-{v}" if v > start else f"{v}")
+            start = None
+    return ", ".join(out) or "none"
 
 
 if __name__ == "__main__":
