@@ -80,6 +80,10 @@ def main(argv=None):
         last = hist[-20:]
         print(f"  last 20 sweeps: mean {last.mean():.6f}, spread {(last.max() - last.min()) / last.mean():.1%}",
               flush=True)
+        if args.clearance_log and not any(stage == "sweep" for stage, *_ in calls):
+            # the wrap relies on rotorcore.aero.bem.relaxed_wake importing keep_clear_of_blades at call time
+            raise SystemExit("--clearance-log saw no sweep's call of keep_clear_of_blades: the wrap no longer "
+                             "reaches rotorcore.aero.bem.relaxed_wake")
         trial = 0
         for stage, n, most, lines, rows in calls:
             trial += stage == "sweep"

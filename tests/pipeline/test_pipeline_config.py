@@ -383,3 +383,30 @@ def test_measured_hover_files_resolve_from_the_repository_root_and_may_be_null(c
     assert resolve_reference_path("/abs/x.csv") == Path("/abs/x.csv")
     unmeasured = compose("+study=caradonna_tung", "hover.reference_cp=null", "hover.reference_thrust=null")
     assert unmeasured.hover.reference_cp is None and unmeasured.hover.reference_thrust is None
+
+
+@pytest.mark.parametrize("dpsi_deg", [5.0, 7.0, 15.0])
+@pytest.mark.parametrize("rows", [0.4, 0.6, 1.4])
+def test_the_wake_length_check_agrees_with_the_rows_rotorcore_builds(compose, dpsi_deg, rows):
+    """pipeline.config repeats rotorcore's row count (round(2 pi n_rev / dpsi), rotorcore.aero.wake) so that a
+    too-short wake is a config error before any stage runs: the config accepts exactly the lengths for which
+    the prescribed wake has at least one row."""
+    import math
+
+    import numpy as np
+
+    from rotorcore.aero.geometry import rotor_blades
+    from rotorcore.aero.wake import landgrebe_hover_wake
+
+    revolutions = rows * dpsi_deg / 360.0
+    surface = rotor_blades(n_chord=4, n_span=2)
+    built = landgrebe_hover_wake(surface.te_points, thrust_coefficient=0.004, solidity=0.1,
+                                 dpsi=math.radians(dpsi_deg), n_revolutions=revolutions).n_rows
+    overrides = ("+study=flutter_boundary", f"solver.dpsi_deg={dpsi_deg}", f"wake.revolutions={revolutions!r}")
+    if built >= 1:
+        assert compose(*overrides).wake.revolutions == revolutions
+        assert built == int(np.round(rows))
+    else:
+        with pytest.raises(ConfigError) as info:
+            compose(*overrides)
+        assert str(info.value).startswith("wake.revolutions")
