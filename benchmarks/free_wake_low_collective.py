@@ -72,7 +72,7 @@ def main(argv=None):
               f"C_T x 1e4 from the start wake on:")
         print("  " + " ".join(f"{c * 1e4:.3f}" for c in hist))
         print("  change per sweep, %: " + " ".join(f"{100 * r:.2f}" for r in rel))
-        step = [k for k in range(3, len(rel) + 1) if np.all(rel[k - 3:k] < 5e-3)]
+        step = [k for k in range(3, len(hist)) if bem.free_wake_settled(hist[:k + 1], 5e-3, 3, "step")]
         if step:
             print(f"  the study's rule (3 sweeps < 0.5 %) first met at sweep {step[0]}: C_T {hist[step[0]]:.6f}")
         else:
