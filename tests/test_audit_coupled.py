@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
-from rotorcore.aero.discrete import DiscretePanelSystem, WakeLayout
 from rotorcore.coupled import PanelLoadLinearization, assemble_coupled
 from rotorcore.mrom import DirectWake, ModalWake, wake_eigenbasis, wake_only_system
+from synthetic_panel import synthetic_panel
 
 
 def _structure(n, rng):
@@ -24,18 +24,7 @@ def _structure(n, rng):
 
 
 def _panel(n_strips, n_rows, rng, wake_strength):
-    """Body of 2 panels per strip plus one Kutta unknown per strip; A12 = wake_strength x (decay with age)."""
-    n_body = 2 * n_strips
-    nb = n_body + n_strips
-    a11 = -0.5 * np.eye(nb) + 0.05 * rng.standard_normal((nb, nb))
-    a11[n_body:, :] = 0.0
-    for j in range(n_strips):
-        a11[n_body + j, 2 * j], a11[n_body + j, 2 * j + 1], a11[n_body + j, n_body + j] = -1.0, 1.0, 1.0
-    age = np.tile(np.arange(n_rows), n_strips)
-    a12 = np.zeros((nb, n_strips * n_rows))
-    a12[:n_body] = wake_strength * (0.5 + rng.random((n_body, n_strips * n_rows))) / (1.0 + age) ** 2
-    return DiscretePanelSystem(A11=a11, A12=a12, source_influence=rng.standard_normal((n_body, n_body)),
-                               layout=WakeLayout(n_strips, n_rows, 1.0 - 1e-3))
+    return synthetic_panel(n_strips, n_rows, rng, wake_strength)
 
 
 def _aero(panel, n, rng, scale=0.3):

@@ -4,25 +4,12 @@ panel system, fast)."""
 import numpy as np
 import pytest
 
-from rotorcore.aero.discrete import DiscretePanelSystem, WakeLayout
 from rotorcore.mrom import DirectWake, ModalWake, wake_eigenbasis, wake_only_system
+from synthetic_panel import synthetic_panel
 
 
 def _panel(n_strips=3, n_rows=16, seed=2, wake_strength=0.4):
-    """Body of 2 panels per strip plus one Kutta unknown per strip (rows mu_K = mu_up - mu_low); the wake's
-    influence on the body decays with its age."""
-    rng = np.random.default_rng(seed)
-    n_body = 2 * n_strips
-    nb = n_body + n_strips
-    a11 = -0.5 * np.eye(nb) + 0.05 * rng.standard_normal((nb, nb))
-    a11[n_body:, :] = 0.0
-    for j in range(n_strips):
-        a11[n_body + j, 2 * j], a11[n_body + j, 2 * j + 1], a11[n_body + j, n_body + j] = -1.0, 1.0, 1.0
-    age = np.tile(np.arange(n_rows), n_strips)
-    a12 = np.zeros((nb, n_strips * n_rows))
-    a12[:n_body] = wake_strength * (0.5 + rng.random((n_body, n_strips * n_rows))) / (1.0 + age) ** 2
-    return DiscretePanelSystem(A11=a11, A12=a12, source_influence=rng.standard_normal((n_body, n_body)),
-                               layout=WakeLayout(n_strips, n_rows, 1.0 - 1e-3))
+    return synthetic_panel(n_strips, n_rows, np.random.default_rng(seed), wake_strength)
 
 
 @pytest.fixture(scope="module")
