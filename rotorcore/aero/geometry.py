@@ -8,7 +8,9 @@ Panel ordering (per blade, blades stacked blade-major):
     surface panel (strip j, chordwise i) -> j * n_chord + i, with i = 0 the lower trailing-edge panel, running
     along the lower surface to the leading edge and back along the upper surface, i = n_chord - 1 the upper
     trailing-edge panel; then (closed ends only) n_chord/2 root-cap panels and n_chord/2 tip-cap panels.
-Corner order: the right-hand normal (c2 - c0) x (c3 - c1) points out of the body (into the fluid).  The cap
+Corner order: the right-hand normal (c2 - c0) x (c3 - c1) points out of the body (into the fluid).  That is
+the reverse of ``kernels.panel_set``'s order (its normal is (c3 - c1) x (c2 - c0)): build panel sets from
+these corners as ``panel_set(bem.oriented(corners))``, or the normals point into the body.  The cap
 panels next to the leading and trailing edges are triangles stored as quadrilaterals with one repeated corner.
 """
 
