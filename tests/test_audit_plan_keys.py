@@ -120,3 +120,10 @@ def test_strip_tasks_carry_the_strip_fingerprint(tmp_path):
         assert {t.code for t in plan.by_stage(stage)} == {strip}, stage
         checked += 1
     assert checked >= 3
+
+
+def test_no_flutter_search_over_a_single_pitch(plan_keys):
+    """A sweep of one pitch has no bracket: the plan holds no flutter task (a search on [8, 8] would have
+    nothing to bracket); two pitches get one."""
+    assert not plan_keys("+study=smoke", "sweep.pitch_deg=[8]").get("flutter")
+    assert plan_keys("+study=smoke", "sweep.pitch_deg=[4,8]").get("flutter")
