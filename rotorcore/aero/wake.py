@@ -380,10 +380,11 @@ def keep_clear_of_blades(wake: WakeGeometry, surface, clearance: float,
                          previous: WakeGeometry | None = None, margin: float | None = None,
                          own_age: float = np.pi) -> WakeGeometry:
     """Numerical safeguard of the free-wake relaxation: markers (from the third of each line on) inside a
-    blade's planform (widened by ``clearance``) that come within ``clearance`` of its chord surface, or that
-    crossed it since ``previous``, are put back at that distance on the side they came from (the side in
-    ``previous`` when given).  The planform is widened chordwise by ``margin`` (default: half a chord) so that
-    a panel between a marker ahead of the leading edge and one under the blade cannot cut through it.
+    blade's planform (widened by ``clearance`` beyond the tip; not inboard of the root station) that come within
+    ``clearance`` of its chord surface, or that crossed it since ``previous``, are put back at that distance on
+    the side they came from (the side in ``previous`` when given).  The planform is widened chordwise by
+    ``margin`` (default: half a chord) so that a panel between a marker ahead of the leading edge and one under
+    the blade cannot cut through it.
 
     A blade's own markers younger than ``own_age`` (wake age in rad of azimuth, default half a revolution) are
     not checked against that blade: they are its near wake, leaving the trailing edge, and a marker can meet
