@@ -71,3 +71,72 @@ def test_force_y_is_the_rate_derivative_of_the_bernoulli_loads(case):
     h = 1e-2
     fd = np.column_stack([(gen(h * e) - gen(-h * e)) / (2 * h) for e in np.eye(blade.n_dof)])
     np.testing.assert_allclose(lin.force_y, fd, rtol=1e-6, atol=1e-9 * np.abs(fd).max())
+
+
+def test_force_phi_rate_is_the_mu_dot_derivative_of_the_loads_and_the_caps_carry_none(case):
+    """force_phi_rate = dQ/d(dmu/dpsi): central difference of the projected loads from surface_pressure with a
+    random mu_dot (linear in it); the end caps carry no pressure (``loads.surface_pressure``), so their columns
+    (and the Kutta/wake columns) are zero."""
+    params, blade, aero, q0 = case
+    sl = aero.steady_loads(blade, q0)
+    lin = aero.linearize(blade, q0, sl.solution.mu_body, sl.model)
+    surf, panels = sl.model.surface, sl.model.panels
+    vb = bem.rotor_surface_velocity(panels.centroids)
+    disp = aero.modal_displacements(blade, q0, surf, panels.centroids)
+    mu0 = sl.solution.mu_body
+    on0 = surf.blade == 0
+
+    def gen(mudot):
+        p = loads.surface_pressure(surf, panels.centroids, panels.normals, mu0, vb, mudot)
+        f = loads.panel_forces(panels.areas, panels.normals, p)
+        return params.density_ratio * np.einsum("ink,nk->i", disp[:, on0], f[on0])
+
+    dm = np.random.default_rng(3).standard_normal(mu0.size) * 1e-2
+    fd = (gen(dm) - gen(-dm)) / 2
+    np.testing.assert_allclose(lin.force_phi_rate[:, :mu0.size] @ dm, fd, rtol=1e-9, atol=1e-12 * np.abs(fd).max())
+    caps = np.flatnonzero(surf.strip < 0)
+    assert caps.size and np.all(lin.force_phi_rate[:, caps] == 0.0)
+    assert np.all(lin.force_phi_rate[:, mu0.size:] == 0.0)
+
+
+def test_differential_phasing_is_blade_one_moving_minus_q(case):
+    """phasing="differential" (two blades, blade 1 moves -q): by superposition of the source perturbations,
+    (rhs_coll + rhs_diff) / 2 is blade 0 moving alone and (rhs_coll - rhs_diff) / 2 blade 1 alone; sigma = n . V_b
+    on a panel depends on its own blade only, so each is -B[:, blade] d sigma_blade / dq (central differences of
+    the source strengths).  The loads on blade 0 at frozen mu do not change with the phasing.  Three blades are
+    refused."""
+    params, blade, aero, q0 = case
+    sl = aero.steady_loads(blade, q0)
+    coll = aero.linearize(blade, q0, sl.solution.mu_body, sl.model)
+    diff = aero.linearize(blade, q0, sl.solution.mu_body, sl.model, phasing="differential")
+    sys0, surf = sl.model.system, sl.model.surface
+    nb = sys0.n_body
+
+    def sigma(q):
+        s = aero.surface(blade, q)
+        panels = kernels.panel_set(bem.oriented(s.corners))
+        return bem.source_strength(panels, bem.rotor_surface_velocity(panels.centroids))
+
+    h = 1e-6
+    dsig = np.column_stack([(sigma(q0 + h * e) - sigma(q0 - h * e)) / (2 * h) for e in np.eye(blade.n_dof)])
+    for k, half in ((0, 0.5 * (coll.rhs_q + diff.rhs_q)), (1, 0.5 * (coll.rhs_q - diff.rhs_q))):
+        alone = dsig * (surf.blade == k)[:, None]
+        expected = -sys0.source_influence @ alone
+        np.testing.assert_allclose(half[:nb], expected, rtol=1e-5, atol=1e-6 * np.abs(expected).max())
+        assert np.all(half[nb:] == 0.0)
+    assert np.abs(0.5 * (coll.rhs_q - diff.rhs_q)).max() > 1e-3 * np.abs(coll.rhs_q).max()
+    # the rate terms: sigma = n . (Omega x r + sum_i q'_i delta r_i) is linear in q', d sigma / dq'_i = n . delta r_i
+    panels = sl.model.panels
+    dsig_y = np.einsum("ink,nk->ni", aero.modal_displacements(blade, q0, surf, panels.centroids), panels.normals)
+    for k, half in ((0, 0.5 * (coll.rhs_y + diff.rhs_y)), (1, 0.5 * (coll.rhs_y - diff.rhs_y))):
+        expected = -sys0.source_influence @ (dsig_y * (surf.blade == k)[:, None])
+        np.testing.assert_allclose(half[:nb], expected, rtol=1e-6, atol=1e-8 * np.abs(expected).max())
+    for name in ("force_q", "force_y", "force_phi", "force_phi_rate"):
+        np.testing.assert_array_equal(getattr(diff, name), getattr(coll, name))
+
+    three = RotorParameters(n_blades=3, omega_v=1.2, omega_w=1.15, omega_phi=2.5)
+    aero3 = PanelAerodynamics(three, aero.settings, aero.pitch, wake=None)
+    with pytest.raises(ValueError, match="two blades"):
+        aero3.linearize(BladeModel(three, n_lag=2, n_flap=2, n_torsion=2), q0, None, None, phasing="differential")
+    with pytest.raises(ValueError, match="phasing"):
+        aero.linearize(blade, q0, sl.solution.mu_body, sl.model, phasing="cyclic")
