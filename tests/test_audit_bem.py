@@ -118,3 +118,22 @@ def test_no_acceptable_step_keeps_the_last_accepted_wake(monkeypatch):
     sol, tried = _scripted_free_wake(monkeypatch, 2.0, max_iterations=5, max_halvings=1)
     assert tried == pytest.approx([0.3, 0.15])
     assert sol.thrust_history == (1e-3,) and sol.thrust_coefficient == 1e-3 and not sol.converged
+
+
+def test_steady_solution_carries_mu_kutta_in_every_wake_row_and_solves_the_instantaneous_system():
+    """solve_steady (no far wake): every wake row of strip s carries mu_K,s, and (Phi_b, mu_K; mu_wake) satisfy
+    the instantaneous body equation A11 Phi_b = w_b - A12 Phi_w (``discrete``), i.e. it is the march's fixed
+    point of the body rows."""
+    s = rotor_blades(n_blades=2, chord=1 / 6, root_cutout=0.1, collective=np.deg2rad(8.0), n_chord=8, n_span=4)
+    w = landgrebe_hover_wake(s.te_points, thrust_coefficient=0.004, solidity=2 / (6 * math.pi),
+                             dpsi=np.deg2rad(30.0), n_revolutions=1.0)
+    model = bem.assemble_panel_system(s, w, last_row_factor=0.999)
+    sigma = bem.source_strength(model.panels, bem.rotor_surface_velocity(model.panels.centroids))
+    sol = bem.solve_steady(model, sigma)
+    sys_ = model.system
+    n_rows = sys_.layout.n_rows
+    assert n_rows > 1 and np.ptp(sol.mu_kutta) > 0
+    np.testing.assert_array_equal(sol.mu_wake.reshape(-1, n_rows), np.repeat(sol.mu_kutta[:, None], n_rows, axis=1))
+    phi = np.concatenate([sol.mu_body, sol.mu_kutta])
+    res = sys_.A11 @ phi + sys_.A12 @ sol.mu_wake - sys_.body_rhs(sigma)
+    assert np.abs(res).max() < 1e-10 * np.abs(sys_.body_rhs(sigma)).max()
