@@ -140,3 +140,28 @@ def test_differential_phasing_is_blade_one_moving_minus_q(case):
         aero3.linearize(BladeModel(three, n_lag=2, n_flap=2, n_torsion=2), q0, None, None, phasing="differential")
     with pytest.raises(ValueError, match="phasing"):
         aero.linearize(blade, q0, sl.solution.mu_body, sl.model, phasing="cyclic")
+
+
+def test_dynamic_system_raises_the_decay_just_until_the_margin_is_met():
+    """dynamic_system raises the last-row decay *until* the wake-only system has |z| <= 1 - last_row_margin
+    (a secant on max|z| - (1 - margin), ``mrom.stabilise_last_row``): on the coarse Table-1 rotor at 1 deg
+    (floored wake, max|z| 1.004 at the configured 1e-3) the result sits on the margin, not well inside it;
+    last_row_margin=None returns the system itself."""
+    import dataclasses
+
+    from rotorcore.aero.panel_aero import dynamic_system, hover_wake
+    from rotorcore.mrom import wake_only_system
+
+    params = RotorParameters()
+    settings = PanelSettings(n_chord=12, n_span=6, dpsi=math.radians(10.0), min_wake_thrust=2.5e-4)
+    system = hover_wake(params, settings, math.radians(1.0)).model.system
+
+    def max_z(sy):
+        return float(np.max(np.abs(np.linalg.eigvals(wake_only_system(sy).transition_dense))))
+
+    assert max_z(system) > 1.0
+    raised = dynamic_system(system, settings)
+    m = settings.last_row_margin
+    assert 1.0 - 1.2 * m < max_z(raised) <= 1.0 - m + 1e-9
+    assert raised.layout.last_row_factor < system.layout.last_row_factor
+    assert dynamic_system(system, dataclasses.replace(settings, last_row_margin=None)) is system
