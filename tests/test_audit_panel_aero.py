@@ -165,3 +165,17 @@ def test_dynamic_system_raises_the_decay_just_until_the_margin_is_met():
     assert 1.0 - 1.2 * m < max_z(raised) <= 1.0 - m + 1e-9
     assert raised.layout.last_row_factor < system.layout.last_row_factor
     assert dynamic_system(system, dataclasses.replace(settings, last_row_margin=None)) is system
+
+
+@pytest.mark.parametrize("field, bad", [
+    ("wake_model", "vortex"), ("n_chord", 15), ("n_chord", 2), ("n_span", 1), ("root_cutout", 0.95),
+    ("dpsi", 0.0), ("dpsi", math.radians(45.0)), ("n_revolutions", 0.0), ("far_revolutions", -1.0),
+    ("core_radius_over_chord", 0.0), ("core_growth_a1", -1e-4), ("core_growth_a1", 0.02),
+    ("last_row_margin", 0.0), ("last_row_margin", 0.2), ("free_wake_rollup", 0.0), ("free_wake_relaxation", 0.0),
+    ("free_wake_relaxation", 1.5), ("free_wake_iterations", 0), ("free_wake_iterations", 2.5),
+    ("kutta_fraction", 0.0), ("kutta_fraction", 1.5), ("blend_age", 0.0), ("blend_age", float("nan"))])
+def test_panel_settings_refuse_values_outside_their_documented_ranges(field, bad):
+    """Every documented range of PanelSettings (its docstring and field checks) refuses a value outside it,
+    naming the field."""
+    with pytest.raises(ValueError, match=field):
+        PanelSettings(**{field: bad})
