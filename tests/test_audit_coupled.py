@@ -24,7 +24,7 @@ def _structure(n, rng):
 
 
 def _panel(n_strips, n_rows, rng, wake_strength):
-    return synthetic_panel(n_strips, n_rows, rng, wake_strength)
+    return synthetic_panel(n_strips, n_rows, rng, wake_strength, last_row_factor=1 - 1e-3)
 
 
 def _aero(panel, n, rng, scale=0.3):

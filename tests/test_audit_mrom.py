@@ -9,7 +9,7 @@ from synthetic_panel import synthetic_panel
 
 
 def _panel(n_strips=3, n_rows=16, seed=2, wake_strength=0.4):
-    return synthetic_panel(n_strips, n_rows, np.random.default_rng(seed), wake_strength)
+    return synthetic_panel(n_strips, n_rows, seed, wake_strength, last_row_factor=1 - 1e-3)
 
 
 @pytest.fixture(scope="module")
